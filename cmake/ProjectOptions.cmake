@@ -1,0 +1,27 @@
+# One place for the language standard, warnings and sanitizers of every project target.
+option(RELOC_WERROR "Treat compiler warnings as errors" OFF)
+set(RELOC_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+function(reloc_target_defaults target)
+  target_compile_features(${target} PUBLIC cxx_std_17)
+  set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+  if(RELOC_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(RELOC_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=${RELOC_SANITIZE} -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=${RELOC_SANITIZE})
+  endif()
+endfunction()
+
+# An executable that lands in build/bin/ under the given name.
+function(reloc_executable target)
+  cmake_parse_arguments(ARG "" "OUTPUT_NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(${target} ${ARG_SOURCES})
+  reloc_target_defaults(${target})
+  target_link_libraries(${target} PRIVATE ${ARG_LIBS})
+  if(ARG_OUTPUT_NAME)
+    set_target_properties(${target} PROPERTIES OUTPUT_NAME ${ARG_OUTPUT_NAME})
+  endif()
+endfunction()

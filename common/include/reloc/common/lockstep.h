@@ -1,0 +1,34 @@
+#pragma once
+// The book a lockstep producer keeps of its consumers' acknowledgements: viewpoint t+1 may go out
+// only when every expected consumer has acknowledged t. Plain data, no middleware, no clock.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace reloc {
+
+class AckBook {
+ public:
+  explicit AckBook(std::vector<std::string> expected_consumers);
+
+  // Records that `consumer` finished viewpoint `seq` (0: ready). Acknowledgements from consumers
+  // that are not expected are ignored and counted; an older seq never lowers the record.
+  void Record(const std::string& consumer, std::uint64_t seq);
+
+  // True when every expected consumer has acknowledged `seq` or later.
+  bool AllAcknowledged(std::uint64_t seq) const;
+  // Expected consumers that have not acknowledged `seq` yet, in name order.
+  std::vector<std::string> Missing(std::uint64_t seq) const;
+
+  const std::vector<std::string>& expected() const { return expected_; }
+  std::uint64_t unexpected_acks() const { return unexpected_acks_; }
+
+ private:
+  std::vector<std::string> expected_;
+  std::map<std::string, std::int64_t> last_acked_;  // -1: nothing heard yet
+  std::uint64_t unexpected_acks_ = 0;
+};
+
+}  // namespace reloc

@@ -1,0 +1,76 @@
+#pragma once
+// Core data types that flow between stages. They mirror the IDL topic types (idl/*.idl) without
+// any DDS dependency; reloc/node/convert.h converts between the two.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "reloc/common/se2.h"
+
+namespace reloc {
+
+// Identifies one viewpoint of one run. seq counts from 1; 0 means "before the first viewpoint".
+struct StampedSeq {
+  std::uint64_t run_id = 0;
+  std::uint64_t seq = 0;
+  std::int64_t stamp_ns = 0;
+};
+
+struct RangeBearing {
+  double range_m = 0.0;
+  double bearing_rad = 0.0;
+};
+
+// Measured motion between two consecutive viewpoints, in the earlier robot frame.
+struct OdometryStep {
+  StampedSeq stamp;
+  Pose2 prev_from_current;
+  double sigma_forward_m = 0.0;
+  double sigma_lateral_m = 0.0;
+  double sigma_theta_rad = 0.0;
+};
+
+struct Scan {
+  StampedSeq stamp;
+  double max_range_m = 0.0;
+  std::vector<RangeBearing> returns;
+};
+
+struct TrueReturn {
+  std::int32_t landmark_id = -1;
+  std::int32_t map_index = -1;
+  std::int32_t object_id = -1;
+  bool changed = false;
+};
+
+struct GroundTruth {
+  StampedSeq stamp;
+  Pose2 robot_in_world;
+  std::vector<TrueReturn> returns;
+};
+
+struct GlobalMap {
+  StampedSeq stamp;
+  Box2 mapped_area;
+  std::vector<Eigen::Vector2d> landmarks;
+};
+
+struct RunInfo {
+  StampedSeq stamp;
+  std::string scenario_name;
+  std::uint64_t seed = 0;
+  double change_ratio = 0.0;
+  std::uint32_t viewpoint_count = 0;
+  std::string mode;
+  bool finished = false;
+};
+
+// Converts a range-bearing return seen from `robot` to a point in the robot's parent frame.
+inline Eigen::Vector2d ReturnToPoint(const Pose2& robot, const RangeBearing& r) {
+  const double a = robot.theta() + r.bearing_rad;
+  return robot.translation() + r.range_m * Eigen::Vector2d(std::cos(a), std::sin(a));
+}
+
+}  // namespace reloc

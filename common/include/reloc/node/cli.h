@@ -1,0 +1,25 @@
+#pragma once
+// Options every service shares, and the CLI11 wiring for them.
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace reloc {
+
+struct CommonOptions {
+  std::string log_level = "info";
+  int domain = 0;
+  // Fast DDS XML profile file; empty: RELOC_DDS_PROFILE, else the project's localhost profile.
+  std::string dds_profile;
+};
+
+void AddCommonOptions(CLI::App& app, CommonOptions& options);
+
+// Parses the command line. Returns -1 to go on; otherwise the exit status to return at once:
+// 0 after --help, 2 after a usage error (message on stderr), like every configuration error.
+int ParseCommandLine(CLI::App& app, int argc, char** argv);
+
+// Exit status of every configuration error (bad flag, bad scenario, missing profile).
+inline constexpr int kConfigErrorExit = 2;
+
+}  // namespace reloc

@@ -1,0 +1,35 @@
+#pragma once
+// Conversions between core types (reloc/common/types.h) and IDL topic types (idl/*.idl).
+// Each pair round-trips exactly; tests/unit/convert_test.cpp holds them to it.
+
+#include "GlobalMap.h"
+#include "GroundTruth.h"
+#include "Odometry.h"
+#include "RunInfo.h"
+#include "Scan.h"
+#include "reloc/common/types.h"
+
+namespace reloc {
+
+msg::Header ToIdl(const StampedSeq& stamp);
+StampedSeq FromIdl(const msg::Header& header);
+
+msg::Pose2 ToIdl(const Pose2& pose);
+Pose2 FromIdl(const msg::Pose2& pose);
+
+msg::Odometry ToIdl(const OdometryStep& odometry);
+OdometryStep FromIdl(const msg::Odometry& odometry);
+
+msg::Scan ToIdl(const Scan& scan);
+Scan FromIdl(const msg::Scan& scan);
+
+msg::GroundTruth ToIdl(const GroundTruth& truth);
+GroundTruth FromIdl(const msg::GroundTruth& truth);
+
+msg::GlobalMap ToIdl(const GlobalMap& map);
+GlobalMap FromIdl(const msg::GlobalMap& map);
+
+msg::RunInfo ToIdl(const RunInfo& info);
+RunInfo FromIdl(const msg::RunInfo& info);
+
+}  // namespace reloc

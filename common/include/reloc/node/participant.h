@@ -1,0 +1,70 @@
+#pragma once
+// A DDS domain participant made from the project's profile, with typed writers and readers.
+//
+// The participant QoS comes from the XML profile "reloc_participant" of the selected profile file
+// (see common/profiles/localhost.xml): --dds-profile, else $RELOC_DDS_PROFILE, else the project's
+// localhost profile (FindProjectFile).
+// Never a freshly built DomainParticipantQos: that would ignore the profile and multicast on every
+// interface.
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "reloc/node/qos.h"
+
+namespace reloc::dds {
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A file the project ships: <source tree>/<source_relative> while the source tree exists (so an
+// edit takes effect without a rebuild), else share/reloc/<share_relative> beside the executable's
+// bin/ folder (the build tree's copy, or an installed layout such as a container image).
+std::string FindProjectFile(const std::string& share_relative, const std::string& source_relative);
+
+// The profile file to use: `requested` (a --dds-profile value) if not empty, else
+// $RELOC_DDS_PROFILE, else the project's localhost profile.
+std::string ResolveProfilePath(const std::string& requested);
+
+class Participant {
+ public:
+  // Throws DdsError when the profile cannot be loaded or an entity cannot be created.
+  Participant(const std::string& name, int domain, const std::string& profile_path);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // The topic `name` of type `PubSubType`, created on first use.
+  template <class PubSubType>
+  eprosima::fastdds::dds::Topic* GetTopic(const std::string& name) {
+    return GetTopic(name, [] { return new PubSubType(); });
+  }
+
+  eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
+  eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
+  const std::string& name() const { return name_; }
+  const std::string& profile_path() const { return profile_path_; }
+
+ private:
+  eprosima::fastdds::dds::Topic* GetTopic(
+      const std::string& name, const std::function<eprosima::fastdds::dds::TopicDataType*()>& make);
+
+  std::string name_;
+  std::string profile_path_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+}  // namespace reloc::dds

@@ -1,0 +1,27 @@
+#pragma once
+// Named QoS presets. Both sides of a topic use the same preset; readers default to best-effort
+// and volatile in Fast DDS, so every field that matters is set explicitly.
+//
+// kStream: reliable, keep-all, transient-local with a bounded history. No sample is lost between
+//   matched endpoints, and a reader that matches a moment after a write (lockstep start-up) still
+//   receives it. A writer whose history is full blocks until the oldest sample is acknowledged.
+// kLatched: reliable, transient-local, keep-last of a few: the last value of state (the global
+//   map, run info) for late joiners. Depth > 1: with depth 1 a first sample was seen lost.
+
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+namespace reloc::dds {
+
+enum class QosPreset { kStream, kLatched };
+
+eprosima::fastdds::dds::DataWriterQos MakeWriterQos(
+    QosPreset preset, const eprosima::fastdds::dds::DataWriterQos& base);
+eprosima::fastdds::dds::DataReaderQos MakeReaderQos(
+    QosPreset preset, const eprosima::fastdds::dds::DataReaderQos& base);
+
+// History bound of the stream preset (samples per instance).
+inline constexpr int kStreamHistoryDepth = 64;
+inline constexpr int kLatchedHistoryDepth = 4;
+
+}  // namespace reloc::dds

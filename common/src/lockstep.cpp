@@ -1,0 +1,37 @@
+#include "reloc/common/lockstep.h"
+
+#include <algorithm>
+
+namespace reloc {
+
+AckBook::AckBook(std::vector<std::string> expected_consumers)
+    : expected_(std::move(expected_consumers)) {
+  std::sort(expected_.begin(), expected_.end());
+  expected_.erase(std::unique(expected_.begin(), expected_.end()), expected_.end());
+  for (const auto& name : expected_) last_acked_[name] = -1;
+}
+
+void AckBook::Record(const std::string& consumer, std::uint64_t seq) {
+  const auto it = last_acked_.find(consumer);
+  if (it == last_acked_.end()) {
+    ++unexpected_acks_;
+    return;
+  }
+  it->second = std::max(it->second, static_cast<std::int64_t>(seq));
+}
+
+bool AckBook::AllAcknowledged(std::uint64_t seq) const {
+  return std::all_of(last_acked_.begin(), last_acked_.end(), [seq](const auto& entry) {
+    return entry.second >= static_cast<std::int64_t>(seq);
+  });
+}
+
+std::vector<std::string> AckBook::Missing(std::uint64_t seq) const {
+  std::vector<std::string> missing;
+  for (const auto& [name, last] : last_acked_) {
+    if (last < static_cast<std::int64_t>(seq)) missing.push_back(name);
+  }
+  return missing;
+}
+
+}  // namespace reloc

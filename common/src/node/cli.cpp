@@ -1,0 +1,34 @@
+#include "reloc/node/cli.h"
+
+#include "reloc/node/logging.h"
+
+namespace reloc {
+
+void AddCommonOptions(CLI::App& app, CommonOptions& options) {
+  app.add_option("--log-level", options.log_level, "Log level")
+      ->check(CLI::IsMember(LogLevelNames()))
+      ->capture_default_str();
+  app.add_option("--domain", options.domain, "DDS domain id")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  app.add_option("--dds-profile",
+                 options.dds_profile,
+                 "Fast DDS XML profile file (default: $RELOC_DDS_PROFILE, else the project's "
+                 "localhost-only profile)");
+}
+
+int ParseCommandLine(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kConfigErrorExit;
+  }
+  return -1;
+}
+
+}  // namespace reloc

@@ -1,0 +1,158 @@
+#include "reloc/node/convert.h"
+
+namespace reloc {
+
+msg::Header ToIdl(const StampedSeq& stamp) {
+  msg::Header header;
+  header.run_id(stamp.run_id);
+  header.seq(stamp.seq);
+  header.stamp_ns(stamp.stamp_ns);
+  return header;
+}
+
+StampedSeq FromIdl(const msg::Header& header) {
+  return StampedSeq{header.run_id(), header.seq(), header.stamp_ns()};
+}
+
+msg::Pose2 ToIdl(const Pose2& pose) {
+  msg::Pose2 out;
+  out.x_m(pose.x());
+  out.y_m(pose.y());
+  out.theta_rad(pose.theta());
+  return out;
+}
+
+Pose2 FromIdl(const msg::Pose2& pose) { return Pose2(pose.x_m(), pose.y_m(), pose.theta_rad()); }
+
+msg::Odometry ToIdl(const OdometryStep& odometry) {
+  msg::Odometry out;
+  out.header(ToIdl(odometry.stamp));
+  out.dx_m(odometry.prev_from_current.x());
+  out.dy_m(odometry.prev_from_current.y());
+  out.dtheta_rad(odometry.prev_from_current.theta());
+  out.sigma_forward_m(odometry.sigma_forward_m);
+  out.sigma_lateral_m(odometry.sigma_lateral_m);
+  out.sigma_theta_rad(odometry.sigma_theta_rad);
+  return out;
+}
+
+OdometryStep FromIdl(const msg::Odometry& odometry) {
+  OdometryStep out;
+  out.stamp = FromIdl(odometry.header());
+  out.prev_from_current = Pose2(odometry.dx_m(), odometry.dy_m(), odometry.dtheta_rad());
+  out.sigma_forward_m = odometry.sigma_forward_m();
+  out.sigma_lateral_m = odometry.sigma_lateral_m();
+  out.sigma_theta_rad = odometry.sigma_theta_rad();
+  return out;
+}
+
+namespace {
+
+std::vector<msg::RangeBearing> ReturnsToIdl(const std::vector<RangeBearing>& returns) {
+  std::vector<msg::RangeBearing> out(returns.size());
+  for (std::size_t i = 0; i < returns.size(); ++i) {
+    out[i].range_m(returns[i].range_m);
+    out[i].bearing_rad(returns[i].bearing_rad);
+  }
+  return out;
+}
+
+std::vector<RangeBearing> ReturnsFromIdl(const std::vector<msg::RangeBearing>& returns) {
+  std::vector<RangeBearing> out(returns.size());
+  for (std::size_t i = 0; i < returns.size(); ++i) {
+    out[i] = RangeBearing{returns[i].range_m(), returns[i].bearing_rad()};
+  }
+  return out;
+}
+
+}  // namespace
+
+msg::Scan ToIdl(const Scan& scan) {
+  msg::Scan out;
+  out.header(ToIdl(scan.stamp));
+  out.max_range_m(scan.max_range_m);
+  out.returns(ReturnsToIdl(scan.returns));
+  return out;
+}
+
+Scan FromIdl(const msg::Scan& scan) {
+  return Scan{FromIdl(scan.header()), scan.max_range_m(), ReturnsFromIdl(scan.returns())};
+}
+
+msg::GroundTruth ToIdl(const GroundTruth& truth) {
+  msg::GroundTruth out;
+  out.header(ToIdl(truth.stamp));
+  out.robot_in_world(ToIdl(truth.robot_in_world));
+  out.returns().resize(truth.returns.size());
+  for (std::size_t i = 0; i < truth.returns.size(); ++i) {
+    auto& r = out.returns()[i];
+    r.landmark_id(truth.returns[i].landmark_id);
+    r.map_index(truth.returns[i].map_index);
+    r.object_id(truth.returns[i].object_id);
+    r.changed(truth.returns[i].changed);
+  }
+  return out;
+}
+
+GroundTruth FromIdl(const msg::GroundTruth& truth) {
+  GroundTruth out;
+  out.stamp = FromIdl(truth.header());
+  out.robot_in_world = FromIdl(truth.robot_in_world());
+  out.returns.resize(truth.returns().size());
+  for (std::size_t i = 0; i < truth.returns().size(); ++i) {
+    const auto& r = truth.returns()[i];
+    out.returns[i] = TrueReturn{r.landmark_id(), r.map_index(), r.object_id(), r.changed()};
+  }
+  return out;
+}
+
+msg::GlobalMap ToIdl(const GlobalMap& map) {
+  msg::GlobalMap out;
+  out.header(ToIdl(map.stamp));
+  out.mapped_area().min_x_m(map.mapped_area.min_x_m);
+  out.mapped_area().min_y_m(map.mapped_area.min_y_m);
+  out.mapped_area().max_x_m(map.mapped_area.max_x_m);
+  out.mapped_area().max_y_m(map.mapped_area.max_y_m);
+  out.landmarks().resize(map.landmarks.size());
+  for (std::size_t i = 0; i < map.landmarks.size(); ++i) {
+    out.landmarks()[i].x_m(map.landmarks[i].x());
+    out.landmarks()[i].y_m(map.landmarks[i].y());
+  }
+  return out;
+}
+
+GlobalMap FromIdl(const msg::GlobalMap& map) {
+  GlobalMap out;
+  out.stamp = FromIdl(map.header());
+  const auto& area = map.mapped_area();
+  out.mapped_area = Box2{area.min_x_m(), area.min_y_m(), area.max_x_m(), area.max_y_m()};
+  out.landmarks.reserve(map.landmarks().size());
+  for (const auto& p : map.landmarks()) out.landmarks.emplace_back(p.x_m(), p.y_m());
+  return out;
+}
+
+msg::RunInfo ToIdl(const RunInfo& info) {
+  msg::RunInfo out;
+  out.header(ToIdl(info.stamp));
+  out.scenario_name(info.scenario_name);
+  out.seed(info.seed);
+  out.change_ratio(info.change_ratio);
+  out.viewpoint_count(info.viewpoint_count);
+  out.mode(info.mode);
+  out.finished(info.finished);
+  return out;
+}
+
+RunInfo FromIdl(const msg::RunInfo& info) {
+  RunInfo out;
+  out.stamp = FromIdl(info.header());
+  out.scenario_name = info.scenario_name();
+  out.seed = info.seed();
+  out.change_ratio = info.change_ratio();
+  out.viewpoint_count = info.viewpoint_count();
+  out.mode = info.mode();
+  out.finished = info.finished();
+  return out;
+}
+
+}  // namespace reloc

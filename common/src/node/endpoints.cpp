@@ -1,0 +1,44 @@
+#include "reloc/node/endpoints.h"
+
+#include <fastdds/dds/core/status/StatusMask.hpp>
+
+namespace reloc::dds::internal {
+
+namespace fdds = eprosima::fastdds::dds;
+
+fdds::DataWriter* CreateWriter(Participant& participant,
+                               fdds::Topic* topic,
+                               QosPreset preset,
+                               fdds::DataWriterListener* listener) {
+  auto* publisher = participant.publisher();
+  const auto qos = MakeWriterQos(preset, publisher->get_default_datawriter_qos());
+  auto* writer =
+      publisher->create_datawriter(topic, qos, listener, fdds::StatusMask::publication_matched());
+  if (writer == nullptr) throw DdsError("cannot create a writer on topic " + topic->get_name());
+  return writer;
+}
+
+fdds::DataReader* CreateReader(Participant& participant,
+                               fdds::Topic* topic,
+                               QosPreset preset,
+                               fdds::DataReaderListener* listener) {
+  auto* subscriber = participant.subscriber();
+  const auto qos = MakeReaderQos(preset, subscriber->get_default_datareader_qos());
+  const auto mask = fdds::StatusMask::data_available()
+                    << fdds::StatusMask::subscription_matched() << fdds::StatusMask::sample_lost();
+  auto* reader = subscriber->create_datareader(topic, qos, listener, mask);
+  if (reader == nullptr) throw DdsError("cannot create a reader on topic " + topic->get_name());
+  return reader;
+}
+
+bool WriteBlocking(fdds::DataWriter* writer,
+                   void* sample,
+                   const std::function<bool()>& keep_trying) {
+  // write() returns false when the keep-all history stayed full for max_blocking_time.
+  while (!writer->write(sample)) {
+    if (!keep_trying()) return false;
+  }
+  return true;
+}
+
+}  // namespace reloc::dds::internal

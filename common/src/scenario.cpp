@@ -1,0 +1,240 @@
+#include "reloc/common/scenario.h"
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace reloc {
+namespace {
+
+constexpr std::size_t kMaxScenarioBytes = 16u << 20;
+
+// Collects parser messages as "file:line:column: message" (1-based, like compilers).
+class LocatedErrors : public google::protobuf::io::ErrorCollector {
+ public:
+  explicit LocatedErrors(std::string source) : source_(std::move(source)) {}
+  void AddError(int line,
+                google::protobuf::io::ColumnNumber column,
+                const std::string& message) override {
+    Add("error", line, column, message);
+  }
+  void AddWarning(int line,
+                  google::protobuf::io::ColumnNumber column,
+                  const std::string& message) override {
+    Add("warning", line, column, message);
+  }
+  std::string str() const { return out_.str(); }
+
+ private:
+  void Add(const char* kind, int line, int column, const std::string& message) {
+    out_ << source_ << ":" << line + 1 << ":" << column + 1 << ": " << kind << ": " << message
+         << "\n";
+  }
+  std::string source_;
+  std::ostringstream out_;
+};
+
+// Accumulates validation messages, each naming the field path.
+class Problems {
+ public:
+  void Require(bool ok, const std::string& field, const std::string& what) {
+    if (!ok) messages_.push_back(field + ": " + what);
+  }
+  void Finite(double value, const std::string& field) {
+    Require(std::isfinite(value), field, "must be a finite number");
+  }
+  // lo <= value <= hi (hi_open: value < hi).
+  void InRange(double value,
+               double lo,
+               double hi,
+               bool hi_open,
+               const std::string& field,
+               const std::string& range_text) {
+    const bool ok = std::isfinite(value) && value >= lo && (hi_open ? value < hi : value <= hi);
+    std::ostringstream what;
+    what << "is " << value << ", allowed " << range_text;
+    Require(ok, field, what.str());
+  }
+  void NonNegative(double value, const std::string& field) {
+    InRange(value, 0.0, INFINITY, false, field, "[0, inf)");
+  }
+  void Positive(double value, const std::string& field) {
+    const bool ok = std::isfinite(value) && value > 0.0;
+    std::ostringstream what;
+    what << "is " << value << ", allowed (0, inf)";
+    Require(ok, field, what.str());
+  }
+  void Box(const config::Box& box, const std::string& field) {
+    Finite(box.min_x_m(), field + ".min_x_m");
+    Finite(box.min_y_m(), field + ".min_y_m");
+    Finite(box.max_x_m(), field + ".max_x_m");
+    Finite(box.max_y_m(), field + ".max_y_m");
+    Require(box.min_x_m() < box.max_x_m(), field, "min_x_m must be less than max_x_m");
+    Require(box.min_y_m() < box.max_y_m(), field, "min_y_m must be less than max_y_m");
+  }
+  std::vector<std::string> Take() { return std::move(messages_); }
+
+ private:
+  std::vector<std::string> messages_;
+};
+
+bool BoxContains(const config::Box& outer, const config::Box& inner) {
+  return inner.min_x_m() >= outer.min_x_m() && inner.max_x_m() <= outer.max_x_m() &&
+         inner.min_y_m() >= outer.min_y_m() && inner.max_y_m() <= outer.max_y_m();
+}
+
+bool BoxContains(const config::Box& box, const config::Vec2& p) {
+  return p.x_m() >= box.min_x_m() && p.x_m() <= box.max_x_m() && p.y_m() >= box.min_y_m() &&
+         p.y_m() <= box.max_y_m();
+}
+
+}  // namespace
+
+config::Scenario ParseScenarioText(const std::string& text, const std::string& source_name) {
+  config::Scenario scenario;
+  LocatedErrors errors(source_name);
+  google::protobuf::TextFormat::Parser parser;
+  parser.RecordErrorsTo(&errors);
+  if (!parser.ParseFromString(text, &scenario)) {
+    throw ConfigError("cannot parse scenario:\n" + errors.str());
+  }
+  return scenario;
+}
+
+config::Scenario ReadScenarioFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot open scenario file");
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::size_t>(in.tellg());
+  if (size > kMaxScenarioBytes) {
+    throw ConfigError(path + ": scenario file is " + std::to_string(size) +
+                      " bytes, more than the 16 MiB allowed");
+  }
+  in.seekg(0);
+  std::string text(size, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  if (!in) throw ConfigError(path + ": cannot read scenario file");
+  return ParseScenarioText(text, path);
+}
+
+std::vector<std::string> ValidateScenario(const config::Scenario& s) {
+  Problems p;
+  p.Require(!s.name().empty(), "name", "required (a short identifier of the scenario)");
+
+  p.Require(s.world().has_bounds(), "world.bounds", "required");
+  p.Box(s.world().bounds(), "world.bounds");
+  p.Require(s.world().landmark_count() > 0 && s.world().landmark_count() <= 10000000,
+            "world.landmark_count",
+            "is " + std::to_string(s.world().landmark_count()) + ", allowed [1, 10000000]");
+
+  p.Require(s.has_mapped_area(), "mapped_area", "required");
+  p.Box(s.mapped_area(), "mapped_area");
+  p.Require(BoxContains(s.world().bounds(), s.mapped_area()),
+            "mapped_area",
+            "must lie inside world.bounds");
+
+  p.InRange(s.change().ratio(), 0.0, 1.0, true, "change.ratio", "[0, 1)");
+
+  const auto& path = s.path();
+  p.Require(path.has_start(), "path.start", "required");
+  p.Require(path.has_goal(), "path.goal", "required");
+  p.Require(
+      BoxContains(s.world().bounds(), path.start()), "path.start", "must lie inside world.bounds");
+  p.Require(
+      BoxContains(s.world().bounds(), path.goal()), "path.goal", "must lie inside world.bounds");
+  for (int i = 0; i < path.waypoints_size(); ++i) {
+    p.Require(BoxContains(s.world().bounds(), path.waypoints(i)),
+              "path.waypoints[" + std::to_string(i) + "]",
+              "must lie inside world.bounds");
+  }
+  p.Positive(path.step_m(), "path.step_m");
+  p.Positive(path.speed_mps(), "path.speed_mps");
+  if (path.step_m() > 0.0 && std::isfinite(path.step_m())) {
+    const double length = PathLength(path);
+    p.Require(std::isfinite(length) && length >= path.step_m(),
+              "path",
+              "must be at least one path.step_m long");
+    p.Require(!(length / path.step_m() > 1e7), "path", "has more than 10^7 viewpoints");
+  }
+
+  p.Positive(s.laser().max_range_m(), "laser.max_range_m");
+  p.NonNegative(s.laser().range_sigma_m(), "laser.range_sigma_m");
+  p.InRange(
+      s.laser().bearing_sigma_deg(), 0.0, 180.0, false, "laser.bearing_sigma_deg", "[0, 180]");
+
+  p.NonNegative(s.odometry().translation_sigma_ratio(), "odometry.translation_sigma_ratio");
+  p.NonNegative(s.odometry().rotation_sigma_ratio(), "odometry.rotation_sigma_ratio");
+  p.NonNegative(s.odometry().heading_sigma_rad_per_sqrt_m(),
+                "odometry.heading_sigma_rad_per_sqrt_m");
+  p.Finite(s.odometry().heading_bias_rad_per_m(), "odometry.heading_bias_rad_per_m");
+
+  const auto& objects = s.moving_objects();
+  p.Require(objects.count() <= 1000000,
+            "moving_objects.count",
+            "is " + std::to_string(objects.count()) + ", allowed [0, 1000000]");
+  p.NonNegative(objects.min_speed_mps(), "moving_objects.min_speed_mps");
+  p.NonNegative(objects.max_speed_mps(), "moving_objects.max_speed_mps");
+  p.Require(objects.min_speed_mps() <= objects.max_speed_mps(),
+            "moving_objects",
+            "min_speed_mps must not exceed max_speed_mps");
+  p.NonNegative(objects.heading_sigma_rad_per_sqrt_s(),
+                "moving_objects.heading_sigma_rad_per_sqrt_s");
+
+  const auto& timing = s.timing();
+  if (timing.mode() == config::Timing::REALTIME) p.Positive(timing.rate_hz(), "timing.rate_hz");
+  p.Positive(timing.lockstep_warn_after_s(), "timing.lockstep_warn_after_s");
+  for (int i = 0; i < timing.lockstep_consumers_size(); ++i) {
+    p.Require(!timing.lockstep_consumers(i).empty(),
+              "timing.lockstep_consumers[" + std::to_string(i) + "]",
+              "must not be empty");
+  }
+  return p.Take();
+}
+
+void CheckScenario(const config::Scenario& scenario, const std::string& source_name) {
+  const auto problems = ValidateScenario(scenario);
+  if (problems.empty()) return;
+  std::string message = source_name + ": invalid scenario:";
+  for (const auto& problem : problems) message += "\n  " + problem;
+  throw ConfigError(message);
+}
+
+config::Scenario LoadScenario(const std::string& path) {
+  config::Scenario scenario = ReadScenarioFile(path);
+  CheckScenario(scenario, path);
+  return scenario;
+}
+
+double PathLength(const config::Path& path) {
+  double length = 0.0;
+  config::Vec2 previous = path.start();
+  auto add = [&](const config::Vec2& next) {
+    length += std::hypot(next.x_m() - previous.x_m(), next.y_m() - previous.y_m());
+    previous = next;
+  };
+  for (const auto& waypoint : path.waypoints()) add(waypoint);
+  add(path.goal());
+  return length;
+}
+
+std::uint32_t ViewpointCount(const config::Path& path) {
+  // A small tolerance so that 200 m / 0.5 m gives 400, not 399, under rounding.
+  return static_cast<std::uint32_t>(std::floor(PathLength(path) / path.step_m() + 1e-9));
+}
+
+std::string TimingModeName(config::Timing::Mode mode) {
+  switch (mode) {
+    case config::Timing::LOCKSTEP:
+      return "lockstep";
+    case config::Timing::REALTIME:
+      return "realtime";
+    case config::Timing::FREE:
+      return "free";
+  }
+  return "unknown";
+}
+
+}  // namespace reloc

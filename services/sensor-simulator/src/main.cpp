@@ -1,0 +1,28 @@
+// sensor-simulator: publishes a scenario's simulated run on the pipeline's DDS topics.
+#include <iostream>
+
+#include "reloc/common/scenario.h"
+#include "reloc/node/logging.h"
+#include "reloc/node/shutdown.h"
+#include "reloc/simulator/describe.h"
+#include "reloc/simulator/simulator_cli.h"
+
+int main(int argc, char** argv) {
+  reloc::InstallShutdownHandler();
+  CLI::App app{"sensor-simulator: the paper's world, odometry and laser on DDS topics"};
+  reloc::sim::SimulatorCli cli;
+  reloc::sim::AddSimulatorOptions(app, cli);
+  if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
+  try {
+    reloc::SetupLogging("sensor-simulator", cli.node.common.log_level);
+    reloc::sim::ApplySimulatorOptions(cli);
+    if (cli.describe) return reloc::sim::PrintDescription(cli.node.scenario, std::cout);
+    return reloc::sim::RunSimulatorNode(cli.node);
+  } catch (const reloc::ConfigError& e) {
+    std::cerr << "sensor-simulator: " << e.what() << "\n";
+    return reloc::kConfigErrorExit;
+  } catch (const std::exception& e) {
+    std::cerr << "sensor-simulator: " << e.what() << "\n";
+    return 1;
+  }
+}

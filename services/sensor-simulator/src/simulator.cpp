@@ -1,0 +1,186 @@
+#include "reloc/simulator/simulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "reloc/common/scenario.h"
+#include "reloc/simulator/trajectory.h"
+
+namespace reloc::sim {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+std::vector<Eigen::Vector2d> Positions(const std::vector<WorldLandmark>& landmarks) {
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(landmarks.size());
+  for (const auto& l : landmarks) out.push_back(l.position_m);
+  return out;
+}
+
+// Reflects a coordinate into [lo, hi], flipping the velocity component's sign when it bounced.
+double Reflect(double value, double lo, double hi, bool* bounced) {
+  *bounced = false;
+  if (hi <= lo) return lo;
+  while (value < lo || value > hi) {
+    value = value < lo ? 2.0 * lo - value : 2.0 * hi - value;
+    *bounced = !*bounced;
+  }
+  return value;
+}
+
+}  // namespace
+
+Simulator::Simulator(const config::Scenario& scenario, std::uint64_t run_id)
+    : scenario_(scenario),
+      run_id_(run_id),
+      world_(MakeWorld(scenario)),
+      landmark_index_(std::make_unique<PointIndex2d>(Positions(world_.landmarks))),
+      poses_(TruePoses(scenario.path())),
+      odometry_rng_(MakeRandomStream(scenario.seed(), "sensor-simulator/odometry")),
+      laser_rng_(MakeRandomStream(scenario.seed(), "sensor-simulator/laser")),
+      object_rng_(MakeRandomStream(scenario.seed(), "sensor-simulator/objects")),
+      dt_s_(scenario.path().step_m() / scenario.path().speed_mps()) {
+  const auto& config = scenario.moving_objects();
+  std::uniform_real_distribution<double> ux(world_.bounds.min_x_m, world_.bounds.max_x_m);
+  std::uniform_real_distribution<double> uy(world_.bounds.min_y_m, world_.bounds.max_y_m);
+  std::uniform_real_distribution<double> heading(-M_PI, M_PI);
+  std::uniform_real_distribution<double> speed(config.min_speed_mps(), config.max_speed_mps());
+  objects_.resize(config.count());
+  for (auto& object : objects_) {
+    object.position_m.x() = ux(object_rng_);
+    object.position_m.y() = uy(object_rng_);
+    object.heading_rad = heading(object_rng_);
+    object.speed_mps = speed(object_rng_);
+  }
+}
+
+GlobalMap Simulator::global_map() const {
+  GlobalMap map = world_.global_map;
+  map.stamp = StampedSeq{run_id_, 0, 0};
+  return map;
+}
+
+RunInfo Simulator::run_info(bool finished) const {
+  RunInfo info;
+  info.stamp = StampedSeq{run_id_, 0, 0};
+  info.scenario_name = scenario_.name();
+  info.seed = scenario_.seed();
+  info.change_ratio = scenario_.change().ratio();
+  info.viewpoint_count = viewpoint_count();
+  info.mode = TimingModeName(scenario_.timing().mode());
+  info.finished = finished;
+  return info;
+}
+
+Viewpoint Simulator::Next() {
+  const std::uint64_t k = next_++;
+  MoveObjects(dt_s_);
+  const auto stamp_ns =
+      static_cast<std::int64_t>(std::llround(static_cast<double>(k) * dt_s_ * 1e9));
+  const StampedSeq stamp{run_id_, k, stamp_ns};
+
+  Viewpoint viewpoint;
+  viewpoint.odometry = MeasureOdometry(poses_[k - 1], poses_[k]);
+  viewpoint.odometry.stamp = stamp;
+  SenseAt(poses_[k], &viewpoint.scan, &viewpoint.truth);
+  viewpoint.scan.stamp = stamp;
+  viewpoint.truth.stamp = stamp;
+  return viewpoint;
+}
+
+OdometryStep Simulator::MeasureOdometry(const Pose2& from, const Pose2& to) {
+  const auto& config = scenario_.odometry();
+  const Pose2 truth = from.Inverse() * to;
+  const double d = truth.translation().norm();
+  const double dtheta = truth.theta();
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const double sigma_t = config.translation_sigma_ratio() * d;
+  const double sigma_r = std::sqrt(std::pow(config.rotation_sigma_ratio() * std::abs(dtheta), 2) +
+                                   std::pow(config.heading_sigma_rad_per_sqrt_m(), 2) * d);
+  const double scale = 1.0 + config.translation_sigma_ratio() * unit(odometry_rng_);
+  const double measured_theta =
+      dtheta + config.heading_bias_rad_per_m() * d + sigma_r * unit(odometry_rng_);
+
+  OdometryStep step;
+  step.prev_from_current = Pose2(truth.translation() * scale, measured_theta);
+  step.sigma_forward_m = sigma_t;
+  step.sigma_lateral_m = 0.0;
+  step.sigma_theta_rad = sigma_r;
+  return step;
+}
+
+void Simulator::MoveObjects(double dt_s) {
+  const double turn_sigma =
+      scenario_.moving_objects().heading_sigma_rad_per_sqrt_s() * std::sqrt(dt_s);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (auto& object : objects_) {
+    object.heading_rad = NormalizeAngle(object.heading_rad + turn_sigma * unit(object_rng_));
+    double vx = object.speed_mps * std::cos(object.heading_rad);
+    double vy = object.speed_mps * std::sin(object.heading_rad);
+    bool bounced_x = false;
+    bool bounced_y = false;
+    object.position_m.x() = Reflect(object.position_m.x() + vx * dt_s,
+                                    world_.bounds.min_x_m,
+                                    world_.bounds.max_x_m,
+                                    &bounced_x);
+    object.position_m.y() = Reflect(object.position_m.y() + vy * dt_s,
+                                    world_.bounds.min_y_m,
+                                    world_.bounds.max_y_m,
+                                    &bounced_y);
+    if (bounced_x) vx = -vx;
+    if (bounced_y) vy = -vy;
+    if (bounced_x || bounced_y) object.heading_rad = std::atan2(vy, vx);
+  }
+}
+
+void Simulator::SenseAt(const Pose2& robot_in_world, Scan* scan, GroundTruth* truth) {
+  const auto& laser = scenario_.laser();
+  const double max_range = laser.max_range_m();
+  const double bearing_sigma = laser.bearing_sigma_deg() * kDegToRad;
+  std::normal_distribution<double> unit(0.0, 1.0);
+
+  struct Sensed {
+    RangeBearing measured;
+    TrueReturn truth;
+  };
+  std::vector<Sensed> sensed;
+  auto sense = [&](const Eigen::Vector2d& point, const TrueReturn& origin) {
+    const Eigen::Vector2d delta = point - robot_in_world.translation();
+    const double range = delta.norm();
+    if (range > max_range) return;
+    const double bearing = std::atan2(delta.y(), delta.x()) - robot_in_world.theta();
+    const double noisy_range = range + laser.range_sigma_m() * unit(laser_rng_);
+    const double noisy_bearing = NormalizeAngle(bearing + bearing_sigma * unit(laser_rng_));
+    // A return closer than the noise can place it: the laser reports nothing sensible, drop it.
+    if (noisy_range <= 0.0) return;
+    sensed.push_back(Sensed{RangeBearing{noisy_range, noisy_bearing}, origin});
+  };
+
+  landmark_index_->RadiusSearch(robot_in_world.translation(), max_range, &scratch_indices_);
+  // The k-d tree returns matches in tree order; sort by id so that noise draws are reproducible.
+  std::sort(scratch_indices_.begin(), scratch_indices_.end());
+  for (const std::size_t i : scratch_indices_) {
+    const auto& landmark = world_.landmarks[i];
+    sense(landmark.position_m, TrueReturn{landmark.id, landmark.map_index, -1, landmark.changed});
+  }
+  for (std::size_t i = 0; i < objects_.size(); ++i) {
+    sense(objects_[i].position_m, TrueReturn{-1, -1, static_cast<std::int32_t>(i), false});
+  }
+  // A laser sweeps by bearing; the order must not reveal which return is a landmark.
+  std::sort(sensed.begin(), sensed.end(), [](const Sensed& a, const Sensed& b) {
+    return a.measured.bearing_rad < b.measured.bearing_rad;
+  });
+
+  scan->max_range_m = max_range;
+  scan->returns.clear();
+  truth->returns.clear();
+  truth->robot_in_world = robot_in_world;
+  for (const auto& s : sensed) {
+    scan->returns.push_back(s.measured);
+    truth->returns.push_back(s.truth);
+  }
+}
+
+}  // namespace reloc::sim

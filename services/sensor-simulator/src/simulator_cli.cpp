@@ -1,0 +1,56 @@
+#include "reloc/simulator/simulator_cli.h"
+
+#include "reloc/common/scenario.h"
+#include "reloc/node/participant.h"
+
+namespace reloc::sim {
+
+std::string DefaultScenarioPath() {
+  return dds::FindProjectFile("scenarios/paper.textproto", "scenarios/paper.textproto");
+}
+
+void AddSimulatorOptions(CLI::App& app, SimulatorCli& cli) {
+  app.add_option(
+      "--scenario", cli.scenario_path, "Scenario file (default: scenarios/paper.textproto)");
+  app.add_option("--change-ratio", cli.change_ratio, "Override change.ratio, in [0, 1)");
+  app.add_option("--seed", cli.seed, "Override the scenario seed");
+  app.add_option("--mode", cli.mode, "Override timing.mode")
+      ->check(CLI::IsMember({"lockstep", "realtime", "free"}));
+  app.add_option("--rate", cli.rate_hz, "Override timing.rate_hz (realtime mode), in Hz");
+  app.add_option("--expect",
+                 cli.expect,
+                 "Lockstep consumer to wait for (repeatable); replaces timing.lockstep_consumers");
+  app.add_flag("--describe", cli.describe, "Print the world the scenario makes as JSON and exit");
+  AddCommonOptions(app, cli.node.common);
+}
+
+void ApplySimulatorOptions(SimulatorCli& cli) {
+  const std::string path = cli.scenario_path.empty() ? DefaultScenarioPath() : cli.scenario_path;
+  config::Scenario scenario = ReadScenarioFile(path);
+  if (cli.change_ratio) scenario.mutable_change()->set_ratio(*cli.change_ratio);
+  if (cli.seed) scenario.set_seed(*cli.seed);
+  if (cli.rate_hz) scenario.mutable_timing()->set_rate_hz(*cli.rate_hz);
+  if (cli.mode) {
+    config::Timing::Mode mode = config::Timing::LOCKSTEP;
+    if (*cli.mode == "realtime") mode = config::Timing::REALTIME;
+    if (*cli.mode == "free") mode = config::Timing::FREE;
+    scenario.mutable_timing()->set_mode(mode);
+  }
+  if (!cli.expect.empty()) {
+    scenario.mutable_timing()->clear_lockstep_consumers();
+    for (const auto& name : cli.expect) scenario.mutable_timing()->add_lockstep_consumers(name);
+  }
+  CheckScenario(scenario, path + " (with command-line overrides)");
+  if (!cli.describe && scenario.timing().mode() == config::Timing::LOCKSTEP &&
+      scenario.timing().lockstep_consumers_size() == 0) {
+    throw ConfigError(
+        "lockstep mode needs the consumers to wait for: pass --expect NAME (repeatable) or set "
+        "timing.lockstep_consumers in " +
+        path);
+  }
+  cli.node.scenario = std::move(scenario);
+  cli.node.lockstep_consumers.assign(cli.node.scenario.timing().lockstep_consumers().begin(),
+                                     cli.node.scenario.timing().lockstep_consumers().end());
+}
+
+}  // namespace reloc::sim

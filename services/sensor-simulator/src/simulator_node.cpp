@@ -1,0 +1,170 @@
+#include "reloc/simulator/simulator_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <random>
+#include <thread>
+
+#include "AckPubSubTypes.h"
+#include "GlobalMapPubSubTypes.h"
+#include "GroundTruthPubSubTypes.h"
+#include "OdometryPubSubTypes.h"
+#include "RunInfoPubSubTypes.h"
+#include "ScanPubSubTypes.h"
+#include "reloc/common/lockstep.h"
+#include "reloc/common/scenario.h"
+#include "reloc/node/convert.h"
+#include "reloc/node/endpoints.h"
+#include "reloc/node/shutdown.h"
+#include "reloc/node/topics.h"
+#include "reloc/simulator/simulator.h"
+
+namespace reloc::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::uint64_t NewRunId() {
+  std::random_device device;
+  return (static_cast<std::uint64_t>(device()) << 32) ^ device();
+}
+
+std::string Join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& name : names) out += (out.empty() ? "" : ", ") + name;
+  return out;
+}
+
+class SimulatorNode {
+ public:
+  explicit SimulatorNode(const SimulatorNodeOptions& options)
+      : options_(options),
+        simulator_(options.scenario, NewRunId()),
+        participant_("sensor-simulator",
+                     options.common.domain,
+                     dds::ResolveProfilePath(options.common.dds_profile)),
+        run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched),
+        global_map_(participant_, topics::kGlobalMap, dds::QosPreset::kLatched),
+        odometry_(participant_, topics::kOdometry, dds::QosPreset::kStream),
+        scan_(participant_, topics::kScan, dds::QosPreset::kStream),
+        ground_truth_(participant_, topics::kGroundTruth, dds::QosPreset::kStream),
+        acks_(participant_, topics::kAck, dds::QosPreset::kStream, &wakeup_),
+        book_(options.lockstep_consumers),
+        on_shutdown_([this] { wakeup_.Notify(); }) {}
+
+  int Run() {
+    const auto& timing = options_.scenario.timing();
+    const auto n = simulator_.viewpoint_count();
+    spdlog::info("run {:016x}: scenario '{}', seed {}, change ratio {}, {} viewpoints, mode {}",
+                 simulator_.run_id(),
+                 options_.scenario.name(),
+                 options_.scenario.seed(),
+                 options_.scenario.change().ratio(),
+                 n,
+                 TimingModeName(timing.mode()));
+    spdlog::info("world: {} landmarks ({} changed), global map: {} landmarks, {} moving objects",
+                 simulator_.world().landmarks.size(),
+                 simulator_.world().changed_count,
+                 simulator_.world().global_map.landmarks.size(),
+                 simulator_.objects().size());
+    spdlog::info("DDS profile: {}", participant_.profile_path());
+
+    const auto keep_trying = [] { return !ShutdownRequested(); };
+    if (!run_info_.Write(ToIdl(simulator_.run_info(false)), keep_trying)) return 1;
+    if (!global_map_.Write(ToIdl(simulator_.global_map()), keep_trying)) return 1;
+    spdlog::info("published run_info and global map (latched)");
+
+    const bool lockstep = timing.mode() == config::Timing::LOCKSTEP;
+    if (lockstep) {
+      spdlog::info("lockstep: waiting for consumers: {}", Join(book_.expected()));
+      if (!AwaitAcknowledgements(0)) return 1;
+    }
+    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+        timing.mode() == config::Timing::REALTIME ? 1.0 / timing.rate_hz() : 0.0));
+    auto next_tick = Clock::now();
+    while (!simulator_.done()) {
+      if (ShutdownRequested()) return Stopped();
+      const Viewpoint viewpoint = simulator_.Next();
+      const auto seq = viewpoint.odometry.stamp.seq;
+      if (!odometry_.Write(ToIdl(viewpoint.odometry), keep_trying) ||
+          !scan_.Write(ToIdl(viewpoint.scan), keep_trying) ||
+          !ground_truth_.Write(ToIdl(viewpoint.truth), keep_trying)) {
+        return Stopped();
+      }
+      spdlog::debug("viewpoint {}/{}: {} returns", seq, n, viewpoint.scan.returns.size());
+      if (seq % 50 == 0 || seq == n) spdlog::info("viewpoint {}/{} published", seq, n);
+      if (lockstep && !AwaitAcknowledgements(seq)) return Stopped();
+      if (timing.mode() == config::Timing::REALTIME) {
+        next_tick += period;
+        std::this_thread::sleep_until(next_tick);
+      }
+    }
+    run_info_.Write(ToIdl(simulator_.run_info(true)), keep_trying);
+    // Nothing is lost at the end: wait until every matched reader has every sample.
+    const auto timeout = std::chrono::milliseconds(5000);
+    const bool delivered =
+        odometry_.WaitForAcknowledgments(timeout) && scan_.WaitForAcknowledgments(timeout) &&
+        ground_truth_.WaitForAcknowledgments(timeout) && run_info_.WaitForAcknowledgments(timeout);
+    if (!delivered) spdlog::warn("some readers did not acknowledge every sample within 5 s");
+    spdlog::info("done: {} viewpoints published", n);
+    return 0;
+  }
+
+ private:
+  int Stopped() {
+    spdlog::info("stopped by signal at viewpoint {} of {}",
+                 simulator_.next_seq() - 1,
+                 simulator_.viewpoint_count());
+    return 1;
+  }
+
+  // Waits until every expected consumer acknowledged `seq` of this run; false on shutdown.
+  bool AwaitAcknowledgements(std::uint64_t seq) {
+    const auto warn_after = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(options_.scenario.timing().lockstep_warn_after_s()));
+    auto warn_at = Clock::now() + warn_after;
+    std::vector<msg::Ack> acks;
+    while (true) {
+      acks.clear();
+      acks_.Take(&acks);
+      for (const auto& ack : acks) {
+        if (ack.header().run_id() != simulator_.run_id()) {
+          ++foreign_acks_;
+          continue;
+        }
+        book_.Record(ack.consumer(), ack.header().seq());
+      }
+      if (book_.AllAcknowledged(seq)) return true;
+      if (ShutdownRequested()) return false;
+      if (Clock::now() >= warn_at) {
+        spdlog::warn("lockstep: viewpoint {} still waits for: {}", seq, Join(book_.Missing(seq)));
+        warn_at = Clock::now() + warn_after;
+      }
+      wakeup_.WaitFor(std::chrono::milliseconds(200));
+    }
+  }
+
+  const SimulatorNodeOptions& options_;
+  Simulator simulator_;
+  dds::Wakeup wakeup_;
+  dds::Participant participant_;
+  dds::Writer<msg::RunInfoPubSubType> run_info_;
+  dds::Writer<msg::GlobalMapPubSubType> global_map_;
+  dds::Writer<msg::OdometryPubSubType> odometry_;
+  dds::Writer<msg::ScanPubSubType> scan_;
+  dds::Writer<msg::GroundTruthPubSubType> ground_truth_;
+  dds::Reader<msg::AckPubSubType> acks_;
+  AckBook book_;
+  std::uint64_t foreign_acks_ = 0;
+  ShutdownCallback on_shutdown_;
+};
+
+}  // namespace
+
+int RunSimulatorNode(const SimulatorNodeOptions& options) {
+  SimulatorNode node(options);
+  return node.Run();
+}
+
+}  // namespace reloc::sim

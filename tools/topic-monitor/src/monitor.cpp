@@ -1,0 +1,274 @@
+#include "monitor.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <sstream>
+
+#include "AckPubSubTypes.h"
+#include "GlobalMapPubSubTypes.h"
+#include "GroundTruthPubSubTypes.h"
+#include "OdometryPubSubTypes.h"
+#include "RunInfoPubSubTypes.h"
+#include "ScanPubSubTypes.h"
+#include "reloc/common/sequence.h"
+#include "reloc/node/endpoints.h"
+#include "reloc/node/shutdown.h"
+#include "reloc/node/topics.h"
+
+namespace reloc::monitor {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// One stream's sequence bookkeeping, restricted to the current run.
+struct StreamBook {
+  const char* name;
+  SequenceTracker tracker;
+  std::uint64_t foreign = 0;  // samples of another run
+
+  // True when the sample is the next one of this run (gaps are accepted and counted).
+  bool Accept(std::uint64_t run_id, const msg::Header& header) {
+    if (header.run_id() != run_id) {
+      ++foreign;
+      return false;
+    }
+    const auto verdict = tracker.Observe(header.seq());
+    if (verdict == SequenceTracker::Verdict::kGap) {
+      spdlog::warn("{}: gap before seq {}", name, header.seq());
+    } else if (verdict == SequenceTracker::Verdict::kDuplicate ||
+               verdict == SequenceTracker::Verdict::kStale) {
+      spdlog::warn("{}: {} seq {}",
+                   name,
+                   verdict == SequenceTracker::Verdict::kDuplicate ? "duplicate" : "out-of-order",
+                   header.seq());
+      return false;
+    }
+    return true;
+  }
+  std::uint64_t last() const { return tracker.next_expected() - 1; }
+  bool clean() const {
+    return tracker.missing() == 0 && tracker.duplicates() == 0 && tracker.stale() == 0;
+  }
+  std::string Json() const {
+    std::ostringstream out;
+    out << "{\"accepted\": " << tracker.accepted() << ", \"missing\": " << tracker.missing()
+        << ", \"duplicates\": " << tracker.duplicates() << ", \"out_of_order\": " << tracker.stale()
+        << ", \"other_runs\": " << foreign << "}";
+    return out.str();
+  }
+};
+
+class Monitor {
+ public:
+  explicit Monitor(const MonitorOptions& options)
+      : options_(options),
+        participant_("topic-monitor/" + options.name,
+                     options.common.domain,
+                     dds::ResolveProfilePath(options.common.dds_profile)),
+        run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched, &wakeup_),
+        global_map_(participant_, topics::kGlobalMap, dds::QosPreset::kLatched, &wakeup_),
+        odometry_(participant_, topics::kOdometry, dds::QosPreset::kStream, &wakeup_),
+        scan_(participant_, topics::kScan, dds::QosPreset::kStream, &wakeup_),
+        ground_truth_(participant_, topics::kGroundTruth, dds::QosPreset::kStream, &wakeup_),
+        on_shutdown_([this] { wakeup_.Notify(); }) {
+    if (options.ack) {
+      acks_ = std::make_unique<dds::Writer<msg::AckPubSubType>>(
+          participant_, topics::kAck, dds::QosPreset::kStream);
+    }
+  }
+
+  int Run() {
+    const auto start = Clock::now();
+    const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(options_.timeout_s));
+    bool complete = false;
+    while (!ShutdownRequested() && Clock::now() < deadline) {
+      Poll();
+      if (options_.map_only ? map_size_.has_value() : Complete()) {
+        complete = true;
+        break;
+      }
+      wakeup_.WaitFor(std::chrono::milliseconds(200));
+    }
+    elapsed_s_ = std::chrono::duration<double>(Clock::now() - start).count();
+    if (!complete) {
+      spdlog::error("{} after {:.1f} s: {} of {} viewpoints complete",
+                    ShutdownRequested() ? "stopped" : "timed out",
+                    elapsed_s_,
+                    done_,
+                    expected_viewpoints_);
+    }
+    const bool clean = odometry_book_.clean() && scan_book_.clean() && truth_book_.clean();
+    if (acks_) acks_->WaitForAcknowledgments(std::chrono::milliseconds(2000));
+    WriteSummary(complete, clean);
+    if (complete && !options_.map_only) {
+      spdlog::info(
+          "all {} viewpoints arrived: {} returns in all, {} from moving objects; "
+          "missing {}, duplicated {}, out of order {}",
+          done_,
+          returns_,
+          moving_returns_,
+          odometry_book_.tracker.missing() + scan_book_.tracker.missing() +
+              truth_book_.tracker.missing(),
+          odometry_book_.tracker.duplicates() + scan_book_.tracker.duplicates() +
+              truth_book_.tracker.duplicates(),
+          odometry_book_.tracker.stale() + scan_book_.tracker.stale() +
+              truth_book_.tracker.stale());
+    }
+    return complete && clean ? 0 : 1;
+  }
+
+ private:
+  void Poll() {
+    std::vector<msg::RunInfo> infos;
+    run_info_.Take(&infos);
+    for (const auto& info : infos) OnRunInfo(info);
+    if (!run_id_) return;  // stream samples wait in the readers until the run is known
+
+    std::vector<msg::GlobalMap> maps;
+    global_map_.Take(&maps);
+    for (const auto& map : maps) {
+      if (map.header().run_id() != *run_id_) continue;
+      if (!map_size_) {
+        spdlog::info("global map: {} landmarks in [{}, {}] x [{}, {}]",
+                     map.landmarks().size(),
+                     map.mapped_area().min_x_m(),
+                     map.mapped_area().max_x_m(),
+                     map.mapped_area().min_y_m(),
+                     map.mapped_area().max_y_m());
+      }
+      map_size_ = map.landmarks().size();
+    }
+    if (options_.map_only) return;
+    if (acks_ && !ready_sent_ && map_size_) {
+      SendAck(0);
+      ready_sent_ = true;
+    }
+
+    std::vector<msg::Odometry> odometry;
+    odometry_.Take(&odometry);
+    for (const auto& o : odometry) odometry_book_.Accept(*run_id_, o.header());
+    std::vector<msg::Scan> scans;
+    scan_.Take(&scans);
+    for (const auto& s : scans) {
+      if (scan_book_.Accept(*run_id_, s.header())) returns_ += s.returns().size();
+    }
+    std::vector<msg::GroundTruth> truths;
+    ground_truth_.Take(&truths);
+    for (const auto& t : truths) {
+      if (!truth_book_.Accept(*run_id_, t.header())) continue;
+      for (const auto& r : t.returns()) moving_returns_ += r.object_id() >= 0 ? 1 : 0;
+      last_truth_ = t;
+    }
+
+    const std::uint64_t now_done =
+        std::min({odometry_book_.last(), scan_book_.last(), truth_book_.last()});
+    if (now_done > done_) {
+      done_ = now_done;
+      if (acks_ && ready_sent_) SendAck(done_);
+      if (done_ % options_.progress_every == 0 || done_ == expected_viewpoints_) {
+        const auto& pose = last_truth_.robot_in_world();
+        spdlog::info("viewpoint {}/{}: {} returns, robot at ({:.1f}, {:.1f})",
+                     done_,
+                     expected_viewpoints_,
+                     last_truth_.returns().size(),
+                     pose.x_m(),
+                     pose.y_m());
+      }
+    }
+  }
+
+  void OnRunInfo(const msg::RunInfo& info) {
+    if (run_id_ && *run_id_ == info.header().run_id()) return;  // the same run, e.g. finished
+    if (run_id_)
+      spdlog::warn("a new run {:016x} replaces run {:016x}", info.header().run_id(), *run_id_);
+    run_id_ = info.header().run_id();
+    expected_viewpoints_ = options_.viewpoints.value_or(info.viewpoint_count());
+    spdlog::info("run {:016x}: scenario '{}', seed {}, change ratio {}, {} viewpoints ({})",
+                 *run_id_,
+                 info.scenario_name(),
+                 info.seed(),
+                 info.change_ratio(),
+                 info.viewpoint_count(),
+                 info.mode());
+  }
+
+  bool Complete() const {
+    return run_id_ && expected_viewpoints_ > 0 && done_ >= expected_viewpoints_;
+  }
+
+  void SendAck(std::uint64_t seq) {
+    msg::Ack ack;
+    ack.consumer(options_.name);
+    ack.header().run_id(*run_id_);
+    ack.header().seq(seq);
+    acks_->Write(ack, [] { return !ShutdownRequested(); });
+  }
+
+  void WriteSummary(bool complete, bool clean) const {
+    if (options_.summary_path.empty()) return;
+    std::ofstream out(options_.summary_path);
+    out << "{\"name\": \"" << options_.name << "\", \"complete\": " << (complete ? "true" : "false")
+        << ", \"clean\": " << (clean ? "true" : "false") << ", \"run_id\": " << run_id_.value_or(0)
+        << ", \"viewpoints_expected\": " << expected_viewpoints_
+        << ", \"viewpoints_complete\": " << done_
+        << ", \"global_map_landmarks\": " << (map_size_ ? static_cast<long long>(*map_size_) : -1)
+        << ", \"returns\": " << returns_ << ", \"moving_returns\": " << moving_returns_
+        << ", \"elapsed_s\": " << elapsed_s_ << ", \"odometry\": " << odometry_book_.Json()
+        << ", \"scan\": " << scan_book_.Json() << ", \"ground_truth\": " << truth_book_.Json()
+        << "}\n";
+  }
+
+  const MonitorOptions& options_;
+  dds::Wakeup wakeup_;
+  dds::Participant participant_;
+  dds::Reader<msg::RunInfoPubSubType> run_info_;
+  dds::Reader<msg::GlobalMapPubSubType> global_map_;
+  dds::Reader<msg::OdometryPubSubType> odometry_;
+  dds::Reader<msg::ScanPubSubType> scan_;
+  dds::Reader<msg::GroundTruthPubSubType> ground_truth_;
+  std::unique_ptr<dds::Writer<msg::AckPubSubType>> acks_;
+  ShutdownCallback on_shutdown_;
+
+  std::optional<std::uint64_t> run_id_;
+  std::optional<std::size_t> map_size_;
+  std::uint32_t expected_viewpoints_ = 0;
+  bool ready_sent_ = false;
+  std::uint64_t done_ = 0;
+  std::uint64_t returns_ = 0;
+  std::uint64_t moving_returns_ = 0;
+  msg::GroundTruth last_truth_;
+  double elapsed_s_ = 0.0;
+  StreamBook odometry_book_{"odometry", SequenceTracker(1)};
+  StreamBook scan_book_{"scan", SequenceTracker(1)};
+  StreamBook truth_book_{"ground_truth", SequenceTracker(1)};
+};
+
+}  // namespace
+
+void AddMonitorOptions(CLI::App& app, MonitorOptions& options) {
+  app.add_option("--name", options.name, "Consumer name (in lockstep acknowledgements)")
+      ->capture_default_str();
+  app.add_flag("--ack", options.ack, "Acknowledge each complete viewpoint (lockstep consumer)");
+  app.add_flag("--map-only", options.map_only, "Exit once the global map has arrived");
+  app.add_option(
+      "--viewpoints", options.viewpoints, "Viewpoints to wait for (default: run_info's count)");
+  app.add_option("--timeout-s", options.timeout_s, "Give up after this many seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--progress-every", options.progress_every, "Print every N viewpoints")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--summary", options.summary_path, "Write a JSON summary to this file");
+  AddCommonOptions(app, options.common);
+}
+
+int RunMonitor(const MonitorOptions& options) {
+  Monitor monitor(options);
+  return monitor.Run();
+}
+
+}  // namespace reloc::monitor
