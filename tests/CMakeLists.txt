@@ -1,1 +1,43 @@
+# Unit tests (gtest, one executable per area) and multi-process integration tests (Python,
+# standard library only, each on its own DDS domain so that ctest may run them in parallel).
+include(GoogleTest)
 
+add_library(reloc_test_support support/test_support.cpp)
+add_library(reloc::test_support ALIAS reloc_test_support)
+reloc_target_defaults(reloc_test_support)
+target_include_directories(reloc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(reloc_test_support PUBLIC RELOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(reloc_test_support PUBLIC reloc::common GTest::gtest)
+
+function(reloc_unit_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  reloc_target_defaults(${name})
+  target_link_libraries(${name} PRIVATE reloc::test_support ${ARG_LIBS} GTest::gtest_main)
+  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+endfunction()
+
+reloc_unit_test(common_test
+  SOURCES unit/se2_test.cpp unit/rng_test.cpp unit/sequence_test.cpp unit/lockstep_test.cpp
+          unit/point_index_test.cpp unit/scenario_test.cpp)
+reloc_unit_test(node_test SOURCES unit/convert_test.cpp LIBS reloc::node)
+reloc_unit_test(simulator_test
+  SOURCES unit/world_test.cpp unit/trajectory_test.cpp unit/simulator_test.cpp
+  LIBS reloc::simulator)
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+function(reloc_integration_test name script domain)
+  add_test(NAME ${name}
+           COMMAND ${Python3_EXECUTABLE} -m unittest -v ${script}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+  set_tests_properties(${name} PROPERTIES
+    LABELS integration
+    TIMEOUT 240
+    ENVIRONMENT "RELOC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;RELOC_SOURCE_DIR=${PROJECT_SOURCE_DIR};RELOC_TEST_DOMAIN=${domain}")
+endfunction()
+
+reloc_integration_test(integration.simulator_lockstep test_simulator_lockstep 11)
+reloc_integration_test(integration.simulator_cli test_simulator_cli 12)
+reloc_integration_test(integration.shutdown test_shutdown 13)
+# The shutdown test counts shared-memory files; nothing else may create them meanwhile.
+set_tests_properties(integration.shutdown PROPERTIES RUN_SERIAL TRUE)

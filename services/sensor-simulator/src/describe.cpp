@@ -1,19 +1,34 @@
 #include "reloc/simulator/describe.h"
 
 #include "reloc/common/scenario.h"
-#include "reloc/simulator/world.h"
+#include "reloc/simulator/simulator.h"
 
 namespace reloc::sim {
 
 int PrintDescription(const config::Scenario& scenario, std::ostream& out) {
-  const World world = MakeWorld(scenario);
+  // Dead reckoning over the same noise draws as the real run: how far odometry alone drifts.
+  Simulator simulator(scenario, 0);
+  Pose2 dead_reckoning = simulator.true_poses().front();
+  std::size_t returns = 0;
+  while (!simulator.done()) {
+    const Viewpoint viewpoint = simulator.Next();
+    dead_reckoning = dead_reckoning * viewpoint.odometry.prev_from_current;
+    returns += viewpoint.scan.returns.size();
+  }
+  const Pose2& goal = simulator.true_poses().back();
+  const World& world = simulator.world();
   out << "{\"scenario\": \"" << scenario.name() << "\", \"seed\": " << scenario.seed()
       << ", \"change_ratio\": " << scenario.change().ratio()
       << ", \"landmarks\": " << world.landmarks.size() << ", \"changed\": " << world.changed_count
       << ", \"global_map_landmarks\": " << world.global_map.landmarks.size()
       << ", \"moving_objects\": " << scenario.moving_objects().count()
       << ", \"viewpoints\": " << ViewpointCount(scenario.path())
-      << ", \"path_length_m\": " << PathLength(scenario.path()) << "}\n";
+      << ", \"path_length_m\": " << PathLength(scenario.path()) << ", \"mean_returns_per_scan\": "
+      << static_cast<double>(returns) / simulator.viewpoint_count()
+      << ", \"dead_reckoning_goal_error_m\": "
+      << (dead_reckoning.translation() - goal.translation()).norm()
+      << ", \"dead_reckoning_goal_heading_error_rad\": "
+      << NormalizeAngle(dead_reckoning.theta() - goal.theta()) << "}\n";
   return 0;
 }
 

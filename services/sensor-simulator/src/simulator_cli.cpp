@@ -20,6 +20,10 @@ void AddSimulatorOptions(CLI::App& app, SimulatorCli& cli) {
   app.add_option("--expect",
                  cli.expect,
                  "Lockstep consumer to wait for (repeatable); replaces timing.lockstep_consumers");
+  app.add_option("--wait-readers",
+                 cli.node.wait_readers,
+                 "Realtime/free: wait for this many matched readers on every stream first")
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--describe", cli.describe, "Print the world the scenario makes as JSON and exit");
   AddCommonOptions(app, cli.node.common);
 }

@@ -78,7 +78,9 @@ class SimulatorNode {
     const bool lockstep = timing.mode() == config::Timing::LOCKSTEP;
     if (lockstep) {
       spdlog::info("lockstep: waiting for consumers: {}", Join(book_.expected()));
-      if (!AwaitAcknowledgements(0)) return 1;
+      if (!AwaitAcknowledgements(0)) return Stopped();
+    } else if (options_.wait_readers > 0 && !AwaitReaders(options_.wait_readers)) {
+      return Stopped();
     }
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
         timing.mode() == config::Timing::REALTIME ? 1.0 / timing.rate_hz() : 0.0));
@@ -117,6 +119,17 @@ class SimulatorNode {
                  simulator_.next_seq() - 1,
                  simulator_.viewpoint_count());
     return 1;
+  }
+
+  // Waits until every stream writer has at least `count` matched readers; false on shutdown.
+  bool AwaitReaders(int count) {
+    spdlog::info("waiting for {} matched reader(s) on every stream", count);
+    while (odometry_.matched() < count || scan_.matched() < count ||
+           ground_truth_.matched() < count) {
+      if (ShutdownRequested()) return false;
+      wakeup_.WaitFor(std::chrono::milliseconds(50));
+    }
+    return true;
   }
 
   // Waits until every expected consumer acknowledged `seq` of this run; false on shutdown.

@@ -9,7 +9,9 @@
 namespace reloc::sim {
 
 // Writes {"scenario", "seed", "change_ratio", "landmarks", "changed", "global_map_landmarks",
-// "moving_objects", "viewpoints", "path_length_m"}; returns exit status 0.
+// "moving_objects", "viewpoints", "path_length_m", "mean_returns_per_scan",
+// "dead_reckoning_goal_error_m", "dead_reckoning_goal_heading_error_rad"}: the last three from
+// simulating the whole run in-process, so they are the real run's values. Returns exit status 0.
 int PrintDescription(const config::Scenario& scenario, std::ostream& out);
 
 }  // namespace reloc::sim

@@ -20,6 +20,9 @@ struct SimulatorNodeOptions {
   CommonOptions common;
   config::Scenario scenario;
   std::vector<std::string> lockstep_consumers;  // from the scenario, or --expect
+  // Realtime and free modes: before the first viewpoint, wait until every stream writer has at
+  // least this many matched readers (lockstep needs no such wait: the acks gate it).
+  int wait_readers = 0;
 };
 
 // Runs the whole simulation; returns the process exit status (0: every viewpoint published, and in

@@ -1,0 +1,80 @@
+"""The simulator as its own process in lockstep with separate consumer processes."""
+
+import unittest
+
+from harness import PipelineTestCase
+
+
+class SimulatorLockstepTest(PipelineTestCase):
+
+    def test_every_viewpoint_arrives_in_order_none_lost_or_duplicated(self):
+        world = self.describe()
+        sim = self.start("sensor-simulator", "--expect", "mon")
+        summary = self.tmp / "mon.json"
+        mon = self.start("topic-monitor", "--name", "mon", "--ack", "--timeout-s", "120",
+                         "--summary", summary)
+        self.assertEqual(mon.wait(150), 0, mon.output())
+        self.assertEqual(sim.wait(30), 0, sim.output())
+        s = self.read_json(summary)
+        self.assertTrue(s["complete"])
+        self.assertEqual(s["viewpoints_expected"], world["viewpoints"])
+        self.assertEqual(s["viewpoints_complete"], 400)
+        for stream in ("odometry", "scan", "ground_truth"):
+            with self.subTest(stream=stream):
+                self.assertEqual(s[stream]["accepted"], 400)
+                self.assertEqual(s[stream]["missing"], 0)
+                self.assertEqual(s[stream]["duplicates"], 0)
+                self.assertEqual(s[stream]["out_of_order"], 0)
+        self.assertEqual(s["global_map_landmarks"], world["global_map_landmarks"])
+        self.assertGreater(s["moving_returns"], 0)
+
+    def test_two_consumers_gate_the_simulator_together(self):
+        scenario = self.tmp / "quick-warn.textproto"
+        scenario.write_text(self.paper_text().replace("lockstep_warn_after_s: 5",
+                                                      "lockstep_warn_after_s: 0.3"))
+        sim = self.start("sensor-simulator", "--scenario", scenario, "--expect", "a", "--expect",
+                         "b", "--seed", "5", "--log-level", "debug")
+        sa, sb = self.tmp / "a.json", self.tmp / "b.json"
+        a = self.start("topic-monitor", "--name", "a", "--ack", "--timeout-s", "120", "--summary", sa)
+        sim.wait_for_line("waiting for consumers: a, b", 60)
+        # Only `a` is there: the simulator names `b` as missing and publishes no viewpoint.
+        sim.wait_for_line("viewpoint 0 still waits for: b", 60)
+        self.assertNotIn("viewpoint 1/400", sim.output())
+        b = self.start("topic-monitor", "--name", "b", "--ack", "--timeout-s", "120", "--summary", sb)
+        self.assertEqual(a.wait(150), 0, a.output())
+        self.assertEqual(b.wait(150), 0, b.output())
+        self.assertEqual(sim.wait(30), 0, sim.output())
+        for summary in (sa, sb):
+            s = self.read_json(summary)
+            self.assertEqual(s["viewpoints_complete"], 400)
+            self.assertTrue(s["clean"])
+
+    def test_a_late_joiner_still_receives_the_global_map_whole(self):
+        world = self.describe()
+        sim = self.start("sensor-simulator", "--expect", "gate")
+        # The map is published before any consumer exists; join only afterwards.
+        sim.wait_for_line("published run_info and global map", 60)
+        late = self.tmp / "late.json"
+        joiner = self.start("topic-monitor", "--name", "late", "--map-only", "--timeout-s", "60",
+                            "--summary", late)
+        self.assertEqual(joiner.wait(90), 0, joiner.output())
+        self.assertEqual(self.read_json(late)["global_map_landmarks"],
+                         world["global_map_landmarks"])
+        # The simulator is still waiting for its lockstep consumer; let the run finish.
+        gate = self.start("topic-monitor", "--name", "gate", "--ack", "--timeout-s", "120")
+        self.assertEqual(gate.wait(150), 0, gate.output())
+        self.assertEqual(sim.wait(30), 0, sim.output())
+
+    def test_free_mode_loses_nothing_either(self):
+        summary = self.tmp / "free.json"
+        mon = self.start("topic-monitor", "--name", "free", "--timeout-s", "120", "--summary", summary)
+        sim = self.start("sensor-simulator", "--mode", "free", "--wait-readers", "1")
+        self.assertEqual(mon.wait(150), 0, mon.output())
+        self.assertEqual(sim.wait(60), 0, sim.output())
+        s = self.read_json(summary)
+        self.assertEqual(s["viewpoints_complete"], 400)
+        self.assertTrue(s["clean"])
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,132 @@
+#include "reloc/common/scenario.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "reloc/testing/test_support.h"
+
+namespace reloc {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The problems ValidateScenario finds in the paper's scenario after `edit`.
+std::string ProblemsAfter(const std::function<void(config::Scenario&)>& edit) {
+  config::Scenario s = testing::PaperScenario();
+  edit(s);
+  std::string all;
+  for (const auto& p : ValidateScenario(s)) all += p + "\n";
+  return all;
+}
+
+TEST(Scenario, ThePaperScenarioIsValidAndIsThePapersSetup) {
+  const config::Scenario s = testing::PaperScenario();
+  EXPECT_TRUE(ValidateScenario(s).empty());
+  EXPECT_EQ(s.world().landmark_count(), 20000u);
+  EXPECT_DOUBLE_EQ(s.world().bounds().min_x_m(), -400);
+  EXPECT_DOUBLE_EQ(s.world().bounds().max_y_m(), 100);
+  EXPECT_DOUBLE_EQ(s.mapped_area().min_y_m(), -20);
+  EXPECT_DOUBLE_EQ(s.mapped_area().max_y_m(), 20);
+  EXPECT_DOUBLE_EQ(s.change().ratio(), 0.5);
+  EXPECT_DOUBLE_EQ(s.laser().max_range_m(), 10);
+  EXPECT_DOUBLE_EQ(s.laser().range_sigma_m(), 0.01);
+  EXPECT_DOUBLE_EQ(s.laser().bearing_sigma_deg(), 0.5);
+  EXPECT_DOUBLE_EQ(s.odometry().translation_sigma_ratio(), 0.01);
+  EXPECT_EQ(ViewpointCount(s.path()), 400u);
+}
+
+TEST(Scenario, AMalformedFileFailsWithFileLineAndColumn) {
+  const std::string text = "name: \"x\"\nworld {\n  landmark_count: -3\n}\n";
+  EXPECT_THAT(ErrorOf([&] { ParseScenarioText(text, "bad.textproto"); }),
+              HasSubstr("bad.textproto:3:19"));
+}
+
+TEST(Scenario, AMisspelledKeyIsAnErrorNotADefault) {
+  const std::string text = "name: \"x\"\nchange { ration: 0.3 }\n";
+  const std::string error = ErrorOf([&] { ParseScenarioText(text, "typo.textproto"); });
+  EXPECT_THAT(error, HasSubstr("typo.textproto:2:"));
+  EXPECT_THAT(error, HasSubstr("ration"));
+}
+
+TEST(Scenario, AMissingFileNamesThePath) {
+  EXPECT_THAT(ErrorOf([] { LoadScenario("/nonexistent/x.textproto"); }),
+              HasSubstr("/nonexistent/x.textproto: cannot open"));
+}
+
+TEST(Scenario, ARatioOutsideTheHalfOpenUnitIntervalNamesFieldAndRange) {
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_change()->set_ratio(1.0); }),
+              HasSubstr("change.ratio: is 1, allowed [0, 1)"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_change()->set_ratio(-0.1); }),
+              HasSubstr("change.ratio"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_change()->set_ratio(NAN); }),
+              HasSubstr("change.ratio"));
+}
+
+TEST(Scenario, AMappedAreaOutsideTheWorldIsRejected) {
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_mapped_area()->set_max_x_m(500); }),
+              HasSubstr("mapped_area: must lie inside world.bounds"));
+}
+
+TEST(Scenario, ZeroLandmarksAreRejected) {
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_world()->set_landmark_count(0); }),
+              HasSubstr("world.landmark_count: is 0, allowed [1, 10000000]"));
+}
+
+TEST(Scenario, NegativeNoiseIsRejected) {
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_laser()->set_range_sigma_m(-0.01); }),
+              HasSubstr("laser.range_sigma_m: is -0.01, allowed [0, inf)"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_odometry()->set_translation_sigma_ratio(-1); }),
+              HasSubstr("odometry.translation_sigma_ratio"));
+}
+
+TEST(Scenario, AnInvertedBoxAndAPathOutsideTheWorldAreRejected) {
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_world()->mutable_bounds()->set_min_y_m(200); }),
+              HasSubstr("world.bounds: min_y_m must be less than max_y_m"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_path()->mutable_goal()->set_y_m(150); }),
+              HasSubstr("path.goal: must lie inside world.bounds"));
+}
+
+TEST(Scenario, MissingRequiredSectionsAreNamed) {
+  const config::Scenario s = ParseScenarioText("name: \"empty\"\n", "empty");
+  std::string all;
+  for (const auto& p : ValidateScenario(s)) all += p + "\n";
+  EXPECT_THAT(all, HasSubstr("world.bounds: required"));
+  EXPECT_THAT(all, HasSubstr("mapped_area: required"));
+  EXPECT_THAT(all, HasSubstr("path.start: required"));
+}
+
+TEST(Scenario, CheckScenarioListsEveryProblem) {
+  config::Scenario s = testing::PaperScenario();
+  s.mutable_change()->set_ratio(2);
+  s.mutable_laser()->set_max_range_m(0);
+  const std::string error = ErrorOf([&] { CheckScenario(s, "edited"); });
+  EXPECT_THAT(error, HasSubstr("edited: invalid scenario"));
+  EXPECT_THAT(error, HasSubstr("change.ratio"));
+  EXPECT_THAT(error, HasSubstr("laser.max_range_m"));
+}
+
+TEST(Scenario, PathLengthFollowsTheWaypoints) {
+  config::Path path;
+  path.mutable_start()->set_x_m(0);
+  path.mutable_start()->set_y_m(0);
+  auto* w = path.add_waypoints();
+  w->set_x_m(3);
+  w->set_y_m(4);
+  path.mutable_goal()->set_x_m(3);
+  path.mutable_goal()->set_y_m(10);
+  path.set_step_m(0.5);
+  EXPECT_DOUBLE_EQ(PathLength(path), 11.0);
+  EXPECT_EQ(ViewpointCount(path), 22u);
+}
+
+}  // namespace
+}  // namespace reloc
