@@ -2,7 +2,7 @@
 
 import unittest
 
-from harness import PipelineTestCase
+from harness import SOURCE_DIR, PipelineTestCase
 
 
 class SimulatorLockstepTest(PipelineTestCase):
@@ -74,6 +74,41 @@ class SimulatorLockstepTest(PipelineTestCase):
         s = self.read_json(summary)
         self.assertEqual(s["viewpoints_complete"], 400)
         self.assertTrue(s["clean"])
+
+    def test_the_global_map_arrives_whole_over_udp_alone(self):
+        # No shared memory, and twice the paper's density: the ~128 KB map exceeds one UDP
+        # datagram (64 KB) and must be fragmented and reassembled.
+        profile = SOURCE_DIR / "common" / "profiles" / "localhost-udp.xml"
+        scenario = self.tmp / "dense.textproto"
+        scenario.write_text(self.paper_text().replace("landmark_count: 20000",
+                                                      "landmark_count: 40000"))
+        world = self.describe("--scenario", scenario)
+        self.assertGreater(world["global_map_landmarks"] * 16, 65500)
+        sim = self.start("sensor-simulator", "--scenario", scenario, "--expect", "udp",
+                         "--dds-profile", profile)
+        summary = self.tmp / "udp.json"
+        mon = self.start("topic-monitor", "--name", "udp", "--ack", "--timeout-s", "120",
+                         "--summary", summary, "--dds-profile", profile)
+        self.assertEqual(mon.wait(150), 0, mon.output())
+        self.assertEqual(sim.wait(30), 0, sim.output())
+        self.assertIn("localhost-udp.xml", sim.output())
+        s = self.read_json(summary)
+        self.assertEqual(s["global_map_landmarks"], world["global_map_landmarks"])
+        self.assertEqual(s["viewpoints_complete"], 400)
+        self.assertTrue(s["clean"])
+
+    def test_realtime_mode_paces_the_viewpoints(self):
+        # 400 viewpoints at 400 Hz take at least one second (a lower bound only: never flaky).
+        summary = self.tmp / "rt.json"
+        mon = self.start("topic-monitor", "--name", "rt", "--timeout-s", "120", "--summary", summary)
+        sim = self.start("sensor-simulator", "--mode", "realtime", "--rate", "400",
+                         "--wait-readers", "1")
+        self.assertEqual(mon.wait(150), 0, mon.output())
+        self.assertEqual(sim.wait(60), 0, sim.output())
+        s = self.read_json(summary)
+        self.assertEqual(s["viewpoints_complete"], 400)
+        self.assertTrue(s["clean"])
+        self.assertGreaterEqual(s["elapsed_s"], 0.99)
 
 
 if __name__ == "__main__":
