@@ -5,7 +5,8 @@ add_library(reloc_common
     src/scenario.cpp
     src/sequence.cpp
     src/lockstep.cpp
-    src/point_index.cpp)
+    src/point_index.cpp
+    src/viewpoint_pairer.cpp)
 add_library(reloc::common ALIAS reloc_common)
 reloc_target_defaults(reloc_common)
 target_include_directories(reloc_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -40,3 +41,11 @@ foreach(file ${scenario_files})
   get_filename_component(name ${file} NAME)
   configure_file(${file} ${CMAKE_BINARY_DIR}/share/reloc/scenarios/${name} COPYONLY)
 endforeach()
+
+# reloc::eval: measurements against ground truth, for evaluation tools and tests only. No
+# algorithm stage links it (DESIGN.md: only the evaluator and the recorder read ground truth).
+add_library(reloc_eval src/detection_quality.cpp)
+add_library(reloc::eval ALIAS reloc_eval)
+reloc_target_defaults(reloc_eval)
+target_include_directories(reloc_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(reloc_eval PUBLIC reloc::common)

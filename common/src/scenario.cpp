@@ -183,6 +183,22 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
   p.NonNegative(objects.heading_sigma_rad_per_sqrt_s(),
                 "moving_objects.heading_sigma_rad_per_sqrt_s");
 
+  const auto& detector = s.detector();
+  p.NonNegative(detector.speed_threshold_mps(), "detector.speed_threshold_mps");
+  p.Positive(detector.moving_chi2(), "detector.moving_chi2");
+  p.Positive(detector.gating_distance_m(), "detector.gating_distance_m");
+  p.Positive(detector.gate_chi2(), "detector.gate_chi2");
+  p.InRange(detector.track_lifetime_viewpoints(),
+            0,
+            1000,
+            false,
+            "detector.track_lifetime_viewpoints",
+            "[0, 1000]");
+  p.InRange(detector.min_sightings(), 1, 100, false, "detector.min_sightings", "[1, 100]");
+  p.Positive(detector.initial_speed_sigma_mps(), "detector.initial_speed_sigma_mps");
+  p.NonNegative(detector.accel_sigma_mps2(), "detector.accel_sigma_mps2");
+  p.NonNegative(detector.position_floor_sigma_m(), "detector.position_floor_sigma_m");
+
   const auto& timing = s.timing();
   if (timing.mode() == config::Timing::REALTIME) p.Positive(timing.rate_hz(), "timing.rate_hz");
   p.Positive(timing.lockstep_warn_after_s(), "timing.lockstep_warn_after_s");

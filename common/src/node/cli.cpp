@@ -1,6 +1,7 @@
 #include "reloc/node/cli.h"
 
 #include "reloc/node/logging.h"
+#include "reloc/node/participant.h"
 
 namespace reloc {
 
@@ -15,6 +16,10 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options) {
                  options.dds_profile,
                  "Fast DDS XML profile file (default: $RELOC_DDS_PROFILE, else the project's "
                  "localhost-only profile)");
+}
+
+std::string DefaultScenarioPath() {
+  return dds::FindProjectFile("scenarios/paper.textproto", "scenarios/paper.textproto");
 }
 
 int ParseCommandLine(CLI::App& app, int argc, char** argv) {

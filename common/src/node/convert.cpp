@@ -79,6 +79,22 @@ Scan FromIdl(const msg::Scan& scan) {
   return Scan{FromIdl(scan.header()), scan.max_range_m(), ReturnsFromIdl(scan.returns())};
 }
 
+msg::Features ToIdl(const Features& features) {
+  msg::Features out;
+  out.header(ToIdl(features.stamp));
+  out.max_range_m(features.max_range_m);
+  out.returns(ReturnsToIdl(features.returns));
+  out.scan_indices(features.scan_indices);
+  return out;
+}
+
+Features FromIdl(const msg::Features& features) {
+  return Features{FromIdl(features.header()),
+                  features.max_range_m(),
+                  ReturnsFromIdl(features.returns()),
+                  features.scan_indices()};
+}
+
 msg::GroundTruth ToIdl(const GroundTruth& truth) {
   msg::GroundTruth out;
   out.header(ToIdl(truth.stamp));

@@ -1,13 +1,8 @@
 #include "reloc/simulator/simulator_cli.h"
 
 #include "reloc/common/scenario.h"
-#include "reloc/node/participant.h"
 
 namespace reloc::sim {
-
-std::string DefaultScenarioPath() {
-  return dds::FindProjectFile("scenarios/paper.textproto", "scenarios/paper.textproto");
-}
 
 void AddSimulatorOptions(CLI::App& app, SimulatorCli& cli) {
   app.add_option(

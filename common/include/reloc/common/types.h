@@ -38,6 +38,14 @@ struct Scan {
   std::vector<RangeBearing> returns;
 };
 
+// The returns of one viewpoint judged static by the landmark detector, with their scan indices.
+struct Features {
+  StampedSeq stamp;
+  double max_range_m = 0.0;
+  std::vector<RangeBearing> returns;
+  std::vector<std::uint32_t> scan_indices;
+};
+
 struct TrueReturn {
   std::int32_t landmark_id = -1;
   std::int32_t map_index = -1;

@@ -15,6 +15,9 @@ struct CommonOptions {
 
 void AddCommonOptions(CLI::App& app, CommonOptions& options);
 
+// The default scenario of every service and tool: scenarios/paper.textproto (FindProjectFile).
+std::string DefaultScenarioPath();
+
 // Parses the command line. Returns -1 to go on; otherwise the exit status to return at once:
 // 0 after --help, 2 after a usage error (message on stderr), like every configuration error.
 int ParseCommandLine(CLI::App& app, int argc, char** argv);

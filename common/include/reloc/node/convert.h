@@ -2,6 +2,7 @@
 // Conversions between core types (reloc/common/types.h) and IDL topic types (idl/*.idl).
 // Each pair round-trips exactly; tests/unit/convert_test.cpp holds them to it.
 
+#include "Features.h"
 #include "GlobalMap.h"
 #include "GroundTruth.h"
 #include "Odometry.h"
@@ -22,6 +23,9 @@ OdometryStep FromIdl(const msg::Odometry& odometry);
 
 msg::Scan ToIdl(const Scan& scan);
 Scan FromIdl(const msg::Scan& scan);
+
+msg::Features ToIdl(const Features& features);
+Features FromIdl(const msg::Features& features);
 
 msg::GroundTruth ToIdl(const GroundTruth& truth);
 GroundTruth FromIdl(const msg::GroundTruth& truth);

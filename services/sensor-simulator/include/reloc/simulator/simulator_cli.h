@@ -26,7 +26,4 @@ void AddSimulatorOptions(CLI::App& app, SimulatorCli& cli);
 // Throws ConfigError naming the file, the field or the flag.
 void ApplySimulatorOptions(SimulatorCli& cli);
 
-// The default scenario file (scenarios/paper.textproto).
-std::string DefaultScenarioPath();
-
 }  // namespace reloc::sim

@@ -1,0 +1,29 @@
+#pragma once
+// The landmark-detector node: pairs odometry and scan by viewpoint, runs LandmarkDetector, and
+// publishes the static returns on `features` with the scan's seq, then acknowledges the viewpoint.
+//
+// Bad input never stops it and never costs a valid viewpoint: samples of another run, duplicated
+// or stale seqs are rejected (counted, logged); out-of-order samples are put back in order; a scan
+// whose odometry never arrives (within pair_timeout_s, or overtaken by a complete viewpoint) is
+// dropped and the tracks are reset (the motion between them is unknown); odometry without its
+// scan only moves the tracks. Invalid returns inside a scan are dropped by the core.
+
+#include <string>
+
+#include "reloc/node/cli.h"
+#include "scenario.pb.h"
+
+namespace reloc::detector {
+
+struct DetectorNodeOptions {
+  CommonOptions common;
+  config::Scenario scenario;               // detector and laser sections are used
+  std::string name = "landmark-detector";  // consumer name in lockstep acknowledgements
+  double pair_timeout_s = 2.0;
+  bool exit_when_done = false;  // exit once the run's last viewpoint is processed
+};
+
+// Returns 0 when stopped by a signal or done (exit_when_done). Throws on DDS set-up failure.
+int RunDetectorNode(const DetectorNodeOptions& options);
+
+}  // namespace reloc::detector

@@ -1,0 +1,164 @@
+#include "reloc/detector/detector.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace reloc::detector {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+// Longer than this between viewpoints, or backwards in time, and predictions mean nothing.
+constexpr double kMaxPredictionGapS = 10.0;
+
+struct Candidate {
+  double distance_m;
+  std::size_t return_index;
+  std::size_t track_index;
+};
+
+}  // namespace
+
+LandmarkDetector::LandmarkDetector(const config::Detector& options, const config::Laser& laser)
+    : options_(options),
+      range_sigma_m_(laser.range_sigma_m()),
+      bearing_sigma_rad_(laser.bearing_sigma_deg() * kDegToRad) {}
+
+void LandmarkDetector::Reset() {
+  tracks_.clear();
+  has_last_stamp_ = false;
+  ++stats_.resets;
+}
+
+void LandmarkDetector::Advance(const OdometryStep& odometry) {
+  odom_from_robot_ = odom_from_robot_ * odometry.prev_from_current;
+  const std::int64_t stamp_ns = odometry.stamp.stamp_ns;
+  if (has_last_stamp_) {
+    const double dt_s = static_cast<double>(stamp_ns - last_stamp_ns_) * 1e-9;
+    if (dt_s <= 0.0 || dt_s > kMaxPredictionGapS) {
+      tracks_.clear();
+      ++stats_.resets;
+    } else {
+      for (auto& track : tracks_) track.Predict(dt_s, options_.accel_sigma_mps2());
+    }
+  }
+  last_stamp_ns_ = stamp_ns;
+  has_last_stamp_ = true;
+}
+
+void LandmarkDetector::Coast(const OdometryStep& odometry) {
+  Advance(odometry);
+  for (auto& track : tracks_) track.Miss();
+  tracks_.erase(std::remove_if(tracks_.begin(),
+                               tracks_.end(),
+                               [this](const Track& t) {
+                                 return t.misses() > options_.track_lifetime_viewpoints();
+                               }),
+                tracks_.end());
+}
+
+Eigen::Matrix2d LandmarkDetector::ReturnCovariance(const RangeBearing& r) const {
+  // Range-bearing noise mapped to the odometry frame: J diag(sr^2, sb^2) J^T.
+  const double a = odom_from_robot_.theta() + r.bearing_rad;
+  Eigen::Matrix2d j;
+  j << std::cos(a), -r.range_m * std::sin(a), std::sin(a), r.range_m * std::cos(a);
+  const Eigen::Vector2d variances(range_sigma_m_ * range_sigma_m_,
+                                  bearing_sigma_rad_ * bearing_sigma_rad_);
+  const double floor = options_.position_floor_sigma_m() * options_.position_floor_sigma_m();
+  return j * variances.asDiagonal() * j.transpose() + floor * Eigen::Matrix2d::Identity();
+}
+
+Detection LandmarkDetector::Process(const OdometryStep& odometry, const Scan& scan) {
+  Advance(odometry);
+  ++stats_.viewpoints;
+  Detection detection;
+
+  // 1. Valid returns as points in the odometry frame.
+  std::vector<std::size_t> valid;
+  std::vector<Eigen::Vector2d> points;
+  std::vector<Eigen::Matrix2d> covariances;
+  for (std::size_t i = 0; i < scan.returns.size(); ++i) {
+    const RangeBearing& r = scan.returns[i];
+    if (!std::isfinite(r.range_m) || !std::isfinite(r.bearing_rad)) {
+      ++stats_.rejected_nonfinite;
+      ++detection.rejected;
+      continue;
+    }
+    if (r.range_m <= 0.0 || (scan.max_range_m > 0.0 && r.range_m > scan.max_range_m * 1.01)) {
+      ++stats_.rejected_range;
+      ++detection.rejected;
+      continue;
+    }
+    valid.push_back(i);
+    points.push_back(ReturnToPoint(odom_from_robot_, r));
+    covariances.push_back(ReturnCovariance(r));
+  }
+  if (scan.returns.empty()) ++stats_.empty_scans;
+  stats_.returns += valid.size();
+
+  // 2. Greedy one-to-one association, nearest first, inside both gates.
+  std::vector<Candidate> candidates;
+  const double gate = options_.gating_distance_m();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (std::size_t j = 0; j < tracks_.size(); ++j) {
+      const Eigen::Vector2d delta = points[i] - tracks_[j].position();
+      if (std::abs(delta.x()) > gate || std::abs(delta.y()) > gate) continue;
+      const double distance = delta.norm();
+      if (distance > gate) continue;
+      if (tracks_[j].MahalanobisSquared(points[i], covariances[i]) > options_.gate_chi2()) continue;
+      candidates.push_back(Candidate{distance, i, j});
+    }
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return a.distance_m < b.distance_m ||
+           (a.distance_m == b.distance_m &&
+            (a.return_index < b.return_index ||
+             (a.return_index == b.return_index && a.track_index < b.track_index)));
+  });
+  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  std::vector<std::size_t> track_of_return(points.size(), kNone);
+  std::vector<bool> track_taken(tracks_.size(), false);
+  for (const auto& c : candidates) {
+    if (track_of_return[c.return_index] != kNone || track_taken[c.track_index]) continue;
+    track_of_return[c.return_index] = c.track_index;
+    track_taken[c.track_index] = true;
+  }
+
+  // 3. Update, miss, create; then judge each return by its track.
+  for (std::size_t j = 0; j < tracks_.size(); ++j) {
+    if (!track_taken[j]) tracks_[j].Miss();
+  }
+  std::vector<std::size_t> track_index(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (track_of_return[i] != kNone) {
+      tracks_[track_of_return[i]].Update(points[i], covariances[i]);
+      track_index[i] = track_of_return[i];
+    } else {
+      track_index[i] = tracks_.size();
+      tracks_.emplace_back(
+          next_track_id_++, points[i], covariances[i], options_.initial_speed_sigma_mps());
+    }
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Track& track = tracks_[track_index[i]];
+    if (track.sightings() < options_.min_sightings()) {
+      ++detection.held;
+    } else if (track.IsMoving(options_.speed_threshold_mps(), options_.moving_chi2())) {
+      ++detection.moving;
+    } else {
+      detection.static_indices.push_back(valid[i]);
+    }
+  }
+  tracks_.erase(std::remove_if(tracks_.begin(),
+                               tracks_.end(),
+                               [this](const Track& t) {
+                                 return t.misses() > options_.track_lifetime_viewpoints();
+                               }),
+                tracks_.end());
+
+  stats_.emitted += detection.static_indices.size();
+  stats_.moving += detection.moving;
+  stats_.held += detection.held;
+  return detection;
+}
+
+}  // namespace reloc::detector

@@ -1,0 +1,46 @@
+#include "reloc/detector/detector_cli.h"
+
+#include "reloc/common/scenario.h"
+
+namespace reloc::detector {
+
+void AddDetectorOptions(CLI::App& app, DetectorCli& cli) {
+  app.add_option(
+      "--scenario",
+      cli.scenario_path,
+      "Scenario file for the detector and laser sections (default: scenarios/paper.textproto)");
+  app.add_option(
+      "--speed-threshold", cli.speed_threshold_mps, "Override detector.speed_threshold_mps (m/s)");
+  app.add_option(
+      "--gating-distance", cli.gating_distance_m, "Override detector.gating_distance_m (m)");
+  app.add_option(
+      "--track-lifetime", cli.track_lifetime, "Override detector.track_lifetime_viewpoints");
+  app.add_option("--min-sightings",
+                 cli.min_sightings,
+                 "Override detector.min_sightings (1: pass first sightings, 2: hold them)");
+  app.add_option("--name", cli.node.name, "Consumer name in lockstep acknowledgements")
+      ->capture_default_str();
+  app.add_option("--pair-timeout-s",
+                 cli.node.pair_timeout_s,
+                 "Give up waiting for a viewpoint's odometry or scan after this long")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_flag("--exit-when-done",
+               cli.node.exit_when_done,
+               "Exit once the run's last viewpoint is processed");
+  AddCommonOptions(app, cli.node.common);
+}
+
+void ApplyDetectorOptions(DetectorCli& cli) {
+  const std::string path = cli.scenario_path.empty() ? DefaultScenarioPath() : cli.scenario_path;
+  config::Scenario scenario = ReadScenarioFile(path);
+  auto* detector = scenario.mutable_detector();
+  if (cli.speed_threshold_mps) detector->set_speed_threshold_mps(*cli.speed_threshold_mps);
+  if (cli.gating_distance_m) detector->set_gating_distance_m(*cli.gating_distance_m);
+  if (cli.track_lifetime) detector->set_track_lifetime_viewpoints(*cli.track_lifetime);
+  if (cli.min_sightings) detector->set_min_sightings(*cli.min_sightings);
+  CheckScenario(scenario, path + " (with command-line overrides)");
+  cli.node.scenario = std::move(scenario);
+}
+
+}  // namespace reloc::detector

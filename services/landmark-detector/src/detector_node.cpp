@@ -1,0 +1,241 @@
+#include "reloc/detector/detector_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "AckPubSubTypes.h"
+#include "FeaturesPubSubTypes.h"
+#include "OdometryPubSubTypes.h"
+#include "RunInfoPubSubTypes.h"
+#include "ScanPubSubTypes.h"
+#include "reloc/common/viewpoint_pairer.h"
+#include "reloc/detector/detector.h"
+#include "reloc/node/convert.h"
+#include "reloc/node/endpoints.h"
+#include "reloc/node/shutdown.h"
+#include "reloc/node/topics.h"
+
+namespace reloc::detector {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct NodeCounters {
+  std::uint64_t other_run = 0;
+  std::uint64_t duplicates = 0;
+  std::uint64_t stale = 0;
+  std::uint64_t reordered = 0;
+  std::uint64_t scans_without_odometry = 0;
+  std::uint64_t odometry_without_scan = 0;
+  std::uint64_t published = 0;
+};
+
+const char* VerdictName(ViewpointPairer::Verdict verdict) {
+  switch (verdict) {
+    case ViewpointPairer::Verdict::kDuplicate:
+      return "duplicate";
+    case ViewpointPairer::Verdict::kStale:
+      return "stale (already processed)";
+    case ViewpointPairer::Verdict::kReordered:
+      return "out of order (reordered)";
+    case ViewpointPairer::Verdict::kAccepted:
+      break;
+  }
+  return "accepted";
+}
+
+class DetectorNode {
+ public:
+  explicit DetectorNode(const DetectorNodeOptions& options)
+      : options_(options),
+        participant_(options.name,
+                     options.common.domain,
+                     dds::ResolveProfilePath(options.common.dds_profile)),
+        run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched, &wakeup_),
+        odometry_(participant_, topics::kOdometry, dds::QosPreset::kStream, &wakeup_),
+        scan_(participant_, topics::kScan, dds::QosPreset::kStream, &wakeup_),
+        features_(participant_, topics::kFeatures, dds::QosPreset::kStream),
+        acks_(participant_, topics::kAck, dds::QosPreset::kStream),
+        detector_(options.scenario.detector(), options.scenario.laser()),
+        pairer_(options.pair_timeout_s),
+        on_shutdown_([this] { wakeup_.Notify(); }) {}
+
+  int Run() {
+    spdlog::info(
+        "landmark-detector '{}': min_sightings {}, speed threshold {} m/s, gating {} m, "
+        "track lifetime {} viewpoints",
+        options_.name,
+        options_.scenario.detector().min_sightings(),
+        options_.scenario.detector().speed_threshold_mps(),
+        options_.scenario.detector().gating_distance_m(),
+        options_.scenario.detector().track_lifetime_viewpoints());
+    while (!ShutdownRequested()) {
+      Poll();
+      if (options_.exit_when_done && Done()) {
+        LogStats("done");
+        acks_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
+        features_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
+        return 0;
+      }
+      wakeup_.WaitFor(std::chrono::milliseconds(100));
+    }
+    LogStats("stopped");
+    return 0;
+  }
+
+ private:
+  double Now() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+  bool Done() const {
+    return run_id_ && viewpoint_count_ > 0 && pairer_.last_released() >= viewpoint_count_;
+  }
+
+  void Poll() {
+    std::vector<msg::RunInfo> infos;
+    run_info_.Take(&infos);
+    for (const auto& info : infos) OnRunInfo(info);
+    if (!run_id_) return;  // samples wait in the readers until the run is known
+
+    std::vector<msg::Odometry> odometry;
+    odometry_.Take(&odometry);
+    for (const auto& o : odometry) {
+      if (!OfThisRun(o.header(), "odometry")) continue;
+      Count(pairer_.AddOdometry(FromIdl(o), Now()), "odometry", o.header().seq());
+    }
+    std::vector<msg::Scan> scans;
+    scan_.Take(&scans);
+    for (const auto& s : scans) {
+      if (!OfThisRun(s.header(), "scan")) continue;
+      Count(pairer_.AddScan(FromIdl(s), Now()), "scan", s.header().seq());
+    }
+    for (const auto& viewpoint : pairer_.Release(Now())) Handle(viewpoint);
+  }
+
+  void OnRunInfo(const msg::RunInfo& info) {
+    if (run_id_ && *run_id_ == info.header().run_id()) return;
+    if (run_id_) {
+      spdlog::warn(
+          "new run {:016x} replaces run {:016x}: tracks reset", info.header().run_id(), *run_id_);
+      detector_.Reset();
+      pairer_.Reset();
+    }
+    run_id_ = info.header().run_id();
+    viewpoint_count_ = info.viewpoint_count();
+    spdlog::info("run {:016x}: {} viewpoints", *run_id_, viewpoint_count_);
+    SendAck(0);
+  }
+
+  bool OfThisRun(const msg::Header& header, const char* stream) {
+    if (header.run_id() == *run_id_) return true;
+    if (counters_.other_run++ == 0) {
+      spdlog::warn("{} seq {} of another run {:016x} rejected (further ones counted)",
+                   stream,
+                   header.seq(),
+                   header.run_id());
+    }
+    return false;
+  }
+
+  void Count(ViewpointPairer::Verdict verdict, const char* stream, std::uint64_t seq) {
+    if (verdict == ViewpointPairer::Verdict::kAccepted) return;
+    spdlog::warn("{} seq {}: {}", stream, seq, VerdictName(verdict));
+    if (verdict == ViewpointPairer::Verdict::kDuplicate) ++counters_.duplicates;
+    if (verdict == ViewpointPairer::Verdict::kStale) ++counters_.stale;
+    if (verdict == ViewpointPairer::Verdict::kReordered) ++counters_.reordered;
+  }
+
+  void Handle(const PairedViewpoint& viewpoint) {
+    if (viewpoint.complete()) {
+      const Detection detection = detector_.Process(*viewpoint.odometry, *viewpoint.scan);
+      if (detection.rejected > 0) {
+        spdlog::warn("scan seq {}: {} invalid return(s) rejected (NaN, infinite or out of range)",
+                     viewpoint.seq,
+                     detection.rejected);
+      }
+      Features features;
+      features.stamp = viewpoint.scan->stamp;
+      features.max_range_m = viewpoint.scan->max_range_m;
+      for (const std::size_t i : detection.static_indices) {
+        features.returns.push_back(viewpoint.scan->returns[i]);
+        features.scan_indices.push_back(static_cast<std::uint32_t>(i));
+      }
+      features_.Write(ToIdl(features), [] { return !ShutdownRequested(); });
+      ++counters_.published;
+      spdlog::debug("viewpoint {}: {} static, {} moving, {} held",
+                    viewpoint.seq,
+                    detection.static_indices.size(),
+                    detection.moving,
+                    detection.held);
+      if (viewpoint.seq % 100 == 0) LogStats("progress");
+    } else if (viewpoint.odometry) {
+      ++counters_.odometry_without_scan;
+      spdlog::warn("viewpoint {}: scan never arrived; tracks moved by its odometry only",
+                   viewpoint.seq);
+      detector_.Coast(*viewpoint.odometry);
+    } else {
+      ++counters_.scans_without_odometry;
+      spdlog::warn("viewpoint {}: odometry never arrived; scan dropped and tracks reset",
+                   viewpoint.seq);
+      detector_.Reset();
+    }
+    SendAck(viewpoint.seq);
+  }
+
+  void SendAck(std::uint64_t seq) {
+    msg::Ack ack;
+    ack.consumer(options_.name);
+    ack.header().run_id(*run_id_);
+    ack.header().seq(seq);
+    acks_.Write(ack, [] { return !ShutdownRequested(); });
+  }
+
+  void LogStats(const char* when) const {
+    const auto& s = detector_.stats();
+    spdlog::info(
+        "{}: {} viewpoints published; returns {} -> static {}, moving {}, held {}; "
+        "rejected: {} non-finite, {} out of range, {} empty scans, {} other-run samples, "
+        "{} duplicates, {} stale, {} reordered, {} scans without odometry, {} odometry "
+        "without scan",
+        when,
+        counters_.published,
+        s.returns,
+        s.emitted,
+        s.moving,
+        s.held,
+        s.rejected_nonfinite,
+        s.rejected_range,
+        s.empty_scans,
+        counters_.other_run,
+        counters_.duplicates,
+        counters_.stale,
+        counters_.reordered,
+        counters_.scans_without_odometry,
+        counters_.odometry_without_scan);
+  }
+
+  const DetectorNodeOptions& options_;
+  const Clock::time_point start_ = Clock::now();
+  dds::Wakeup wakeup_;
+  dds::Participant participant_;
+  dds::Reader<msg::RunInfoPubSubType> run_info_;
+  dds::Reader<msg::OdometryPubSubType> odometry_;
+  dds::Reader<msg::ScanPubSubType> scan_;
+  dds::Writer<msg::FeaturesPubSubType> features_;
+  dds::Writer<msg::AckPubSubType> acks_;
+  LandmarkDetector detector_;
+  ViewpointPairer pairer_;
+  ShutdownCallback on_shutdown_;
+  std::optional<std::uint64_t> run_id_;
+  std::uint32_t viewpoint_count_ = 0;
+  NodeCounters counters_;
+};
+
+}  // namespace
+
+int RunDetectorNode(const DetectorNodeOptions& options) {
+  DetectorNode node(options);
+  return node.Run();
+}
+
+}  // namespace reloc::detector
