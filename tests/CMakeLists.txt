@@ -19,11 +19,16 @@ endfunction()
 
 reloc_unit_test(common_test
   SOURCES unit/se2_test.cpp unit/rng_test.cpp unit/sequence_test.cpp unit/lockstep_test.cpp
-          unit/point_index_test.cpp unit/scenario_test.cpp)
+          unit/point_index_test.cpp unit/scenario_test.cpp unit/viewpoint_pairer_test.cpp)
 reloc_unit_test(node_test SOURCES unit/convert_test.cpp LIBS reloc::node)
+reloc_unit_test(detector_test SOURCES unit/detector_test.cpp
+  LIBS reloc::detector reloc::simulator)
 reloc_unit_test(simulator_test
   SOURCES unit/world_test.cpp unit/trajectory_test.cpp unit/simulator_test.cpp
   LIBS reloc::simulator)
+
+# reloc-inject: a scripted fake sensor source for the bad-input integration tests.
+reloc_executable(reloc_inject OUTPUT_NAME reloc-inject SOURCES tools/inject_main.cpp LIBS reloc::node)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 function(reloc_integration_test name script domain)
@@ -39,5 +44,7 @@ endfunction()
 reloc_integration_test(integration.simulator_lockstep test_simulator_lockstep 11)
 reloc_integration_test(integration.simulator_cli test_simulator_cli 12)
 reloc_integration_test(integration.shutdown test_shutdown 13)
+reloc_integration_test(integration.detector_pipeline test_detector_pipeline 14)
+reloc_integration_test(integration.detector_bad_input test_detector_bad_input 15)
 # The shutdown test counts shared-memory files; nothing else may create them meanwhile.
 set_tests_properties(integration.shutdown PROPERTIES RUN_SERIAL TRUE)

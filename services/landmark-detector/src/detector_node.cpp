@@ -96,6 +96,7 @@ class DetectorNode {
     run_info_.Take(&infos);
     for (const auto& info : infos) OnRunInfo(info);
     if (!run_id_) return;  // samples wait in the readers until the run is known
+    MaybeSendReady();
 
     std::vector<msg::Odometry> odometry;
     odometry_.Take(&odometry);
@@ -122,8 +123,16 @@ class DetectorNode {
     }
     run_id_ = info.header().run_id();
     viewpoint_count_ = info.viewpoint_count();
+    ready_sent_ = false;
     spdlog::info("run {:016x}: {} viewpoints", *run_id_, viewpoint_count_);
+  }
+
+  // Ready (ack 0) only once both inputs are matched: otherwise a lockstep source could start while
+  // one stream is still being discovered, and its first viewpoint would wait out pair_timeout_s.
+  void MaybeSendReady() {
+    if (ready_sent_ || odometry_.matched() == 0 || scan_.matched() == 0) return;
     SendAck(0);
+    ready_sent_ = true;
   }
 
   bool OfThisRun(const msg::Header& header, const char* stream) {
@@ -228,6 +237,7 @@ class DetectorNode {
   ShutdownCallback on_shutdown_;
   std::optional<std::uint64_t> run_id_;
   std::uint32_t viewpoint_count_ = 0;
+  bool ready_sent_ = false;
   NodeCounters counters_;
 };
 

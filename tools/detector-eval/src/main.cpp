@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   std::vector<double> speed_thresholds;
   std::optional<double> gating;
   std::optional<std::uint32_t> lifetime;
+  bool json = false;
   app.add_option("--scenario", scenario_path, "Scenario file (default scenarios/paper.textproto)");
   app.add_option("--seeds", seeds, "Seeds to aggregate over")->delimiter(',');
   app.add_option("--objects", object_counts, "Moving-object counts (default: the scenario's)")
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   app.add_option("--gating", gating, "detector.gating_distance_m");
   app.add_option("--lifetime", lifetime, "detector.track_lifetime_viewpoints");
+  app.add_flag("--json", json, "One JSON object per row instead of a table");
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
 
   try {
@@ -45,16 +47,17 @@ int main(int argc, char** argv) {
     if (min_sightings.empty()) min_sightings.push_back(base.detector().min_sightings());
     if (speed_thresholds.empty()) speed_thresholds.push_back(base.detector().speed_threshold_mps());
 
-    std::printf("%8s %11s %6s %6s %10s %9s %9s %10s %11s\n",
-                "objects",
-                "speed_mps",
-                "min_s",
-                "v_thr",
-                "precision",
-                "recall",
-                "leak",
-                "emitted",
-                "median_us");
+    if (!json)
+      std::printf("%8s %11s %6s %6s %10s %9s %9s %10s %11s\n",
+                  "objects",
+                  "speed_mps",
+                  "min_s",
+                  "v_thr",
+                  "precision",
+                  "recall",
+                  "leak",
+                  "emitted",
+                  "median_us");
     for (const auto count : object_counts) {
       for (const auto& speed : speeds) {
         const auto colon = speed.find(':');
@@ -76,6 +79,24 @@ int main(int argc, char** argv) {
               const auto run = reloc::eval::RunDetector(s);
               total.Merge(run.quality);
               costs.insert(costs.end(), run.cost_us.begin(), run.cost_us.end());
+            }
+            if (json) {
+              std::printf(
+                  "{\"objects\": %u, \"speed_mps\": \"%s\", \"min_sightings\": %u, "
+                  "\"speed_threshold_mps\": %g, \"precision\": %.9f, \"recall\": %.9f, "
+                  "\"moving_leak\": %.9f, \"emitted\": %llu, \"static_returns\": %llu, "
+                  "\"median_us\": %.2f}\n",
+                  count,
+                  speed.c_str(),
+                  sightings,
+                  threshold,
+                  total.precision(),
+                  total.recall(),
+                  total.moving_leak(),
+                  static_cast<unsigned long long>(total.emitted),
+                  static_cast<unsigned long long>(total.static_returns),
+                  reloc::eval::Median(costs));
+              continue;
             }
             std::printf("%8u %11s %6u %6.2f %10.5f %9.5f %9.4f %10llu %11.1f\n",
                         count,

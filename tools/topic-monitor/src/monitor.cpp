@@ -5,15 +5,19 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "AckPubSubTypes.h"
+#include "FeaturesPubSubTypes.h"
 #include "GlobalMapPubSubTypes.h"
 #include "GroundTruthPubSubTypes.h"
 #include "OdometryPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
 #include "ScanPubSubTypes.h"
 #include "reloc/common/sequence.h"
+#include "reloc/eval/detection_quality.h"
+#include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
@@ -74,6 +78,10 @@ class Monitor {
         scan_(participant_, topics::kScan, dds::QosPreset::kStream, &wakeup_),
         ground_truth_(participant_, topics::kGroundTruth, dds::QosPreset::kStream, &wakeup_),
         on_shutdown_([this] { wakeup_.Notify(); }) {
+    if (options.features) {
+      features_ = std::make_unique<dds::Reader<msg::FeaturesPubSubType>>(
+          participant_, topics::kFeatures, dds::QosPreset::kStream, &wakeup_);
+    }
     if (options.ack) {
       acks_ = std::make_unique<dds::Writer<msg::AckPubSubType>>(
           participant_, topics::kAck, dds::QosPreset::kStream);
@@ -101,7 +109,8 @@ class Monitor {
                     done_,
                     expected_viewpoints_);
     }
-    const bool clean = odometry_book_.clean() && scan_book_.clean() && truth_book_.clean();
+    const bool clean = odometry_book_.clean() && scan_book_.clean() && truth_book_.clean() &&
+                       (!features_ || features_book_.clean());
     if (acks_) acks_->WaitForAcknowledgments(std::chrono::milliseconds(2000));
     WriteSummary(complete, clean);
     if (complete && !options_.map_only) {
@@ -117,6 +126,16 @@ class Monitor {
               truth_book_.tracker.duplicates(),
           odometry_book_.tracker.stale() + scan_book_.tracker.stale() +
               truth_book_.tracker.stale());
+      if (features_) {
+        spdlog::info(
+            "features: precision {:.5f}, recall {:.5f}, {} of {} moving-object returns "
+            "passed (viewpoints 2..{})",
+            quality_.precision(),
+            quality_.recall(),
+            quality_.moving_emitted,
+            quality_.moving_returns,
+            done_);
+      }
     }
     return complete && clean ? 0 : 1;
   }
@@ -162,10 +181,13 @@ class Monitor {
       if (!truth_book_.Accept(*run_id_, t.header())) continue;
       for (const auto& r : t.returns()) moving_returns_ += r.object_id() >= 0 ? 1 : 0;
       last_truth_ = t;
+      if (features_) truths_by_seq_[t.header().seq()] = FromIdl(t);
     }
+    if (features_) TakeFeatures();
 
-    const std::uint64_t now_done =
+    std::uint64_t now_done =
         std::min({odometry_book_.last(), scan_book_.last(), truth_book_.last()});
+    if (features_) now_done = std::min(now_done, features_book_.last());
     if (now_done > done_) {
       done_ = now_done;
       if (acks_ && ready_sent_) SendAck(done_);
@@ -178,6 +200,26 @@ class Monitor {
                      pose.x_m(),
                      pose.y_m());
       }
+    }
+  }
+
+  // Scores each viewpoint's features once its ground truth is here (the streams are independent,
+  // so either may come first).
+  void TakeFeatures() {
+    std::vector<msg::Features> features;
+    features_->Take(&features);
+    for (const auto& f : features) {
+      if (features_book_.Accept(*run_id_, f.header())) pending_features_[f.header().seq()] = f;
+    }
+    for (auto it = pending_features_.begin(); it != pending_features_.end();) {
+      const auto truth = truths_by_seq_.find(it->first);
+      if (truth == truths_by_seq_.end()) break;
+      if (it->first > 1) {
+        const auto& indices = it->second.scan_indices();
+        quality_.Add(truth->second, std::vector<std::size_t>(indices.begin(), indices.end()));
+      }
+      truths_by_seq_.erase(truths_by_seq_.begin(), std::next(truth));
+      it = pending_features_.erase(it);
     }
   }
 
@@ -218,8 +260,18 @@ class Monitor {
         << ", \"global_map_landmarks\": " << (map_size_ ? static_cast<long long>(*map_size_) : -1)
         << ", \"returns\": " << returns_ << ", \"moving_returns\": " << moving_returns_
         << ", \"elapsed_s\": " << elapsed_s_ << ", \"odometry\": " << odometry_book_.Json()
-        << ", \"scan\": " << scan_book_.Json() << ", \"ground_truth\": " << truth_book_.Json()
-        << "}\n";
+        << ", \"scan\": " << scan_book_.Json() << ", \"ground_truth\": " << truth_book_.Json();
+    if (features_) {
+      out << ", \"features\": " << features_book_.Json()
+          << ", \"detector\": {\"precision\": " << quality_.precision()
+          << ", \"recall\": " << quality_.recall()
+          << ", \"moving_leak\": " << quality_.moving_leak()
+          << ", \"emitted\": " << quality_.emitted
+          << ", \"static_returns\": " << quality_.static_returns
+          << ", \"moving_returns\": " << quality_.moving_returns
+          << ", \"viewpoints_scored\": " << quality_.viewpoints << "}";
+    }
+    out << "}\n";
   }
 
   const MonitorOptions& options_;
@@ -230,6 +282,7 @@ class Monitor {
   dds::Reader<msg::OdometryPubSubType> odometry_;
   dds::Reader<msg::ScanPubSubType> scan_;
   dds::Reader<msg::GroundTruthPubSubType> ground_truth_;
+  std::unique_ptr<dds::Reader<msg::FeaturesPubSubType>> features_;
   std::unique_ptr<dds::Writer<msg::AckPubSubType>> acks_;
   ShutdownCallback on_shutdown_;
 
@@ -245,6 +298,10 @@ class Monitor {
   StreamBook odometry_book_{"odometry", SequenceTracker(1)};
   StreamBook scan_book_{"scan", SequenceTracker(1)};
   StreamBook truth_book_{"ground_truth", SequenceTracker(1)};
+  StreamBook features_book_{"features", SequenceTracker(1)};
+  std::map<std::uint64_t, GroundTruth> truths_by_seq_;
+  std::map<std::uint64_t, msg::Features> pending_features_;
+  eval::DetectionQuality quality_;
 };
 
 }  // namespace
@@ -253,6 +310,8 @@ void AddMonitorOptions(CLI::App& app, MonitorOptions& options) {
   app.add_option("--name", options.name, "Consumer name (in lockstep acknowledgements)")
       ->capture_default_str();
   app.add_flag("--ack", options.ack, "Acknowledge each complete viewpoint (lockstep consumer)");
+  app.add_flag(
+      "--features", options.features, "Also wait for features and score them against ground truth");
   app.add_flag("--map-only", options.map_only, "Exit once the global map has arrived");
   app.add_option(
       "--viewpoints", options.viewpoints, "Viewpoints to wait for (default: run_info's count)");

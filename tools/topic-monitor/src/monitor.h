@@ -15,7 +15,10 @@ struct MonitorOptions {
   CommonOptions common;
   std::string name = "topic-monitor";  // consumer name in acknowledgements
   bool ack = false;
-  bool map_only = false;                    // exit once the global map has arrived
+  bool map_only = false;  // exit once the global map has arrived
+  // Also wait for `features` of every viewpoint and measure the detector's precision and recall
+  // against ground truth (viewpoints 2..n).
+  bool features = false;
   std::optional<std::uint32_t> viewpoints;  // default: run_info's viewpoint_count
   double timeout_s = 600.0;
   std::uint32_t progress_every = 50;

@@ -3,9 +3,12 @@
 // a stage that needs both. The streams are reliable and ordered, but a stage must survive bad
 // input without losing a valid viewpoint:
 // - a part whose seq was already received (duplicate) or already released (stale) is rejected;
-// - parts that arrive out of order are put back in seq order (counted as reordered);
-// - a viewpoint whose other part never arrives is released incomplete, as soon as a later
-//   viewpoint is complete or once it has waited timeout_s.
+// - parts that arrive out of order on their stream are put back in seq order (reordered): after a
+// gap
+//   in seq, the next viewpoint is held until the missing ones arrive or it has waited timeout_s;
+// - a viewpoint whose other part never arrives is released incomplete once it has waited
+//   timeout_s; later viewpoints wait behind it, so that nothing is released out of order. (A later
+//   complete viewpoint proves nothing: with reordering, the missing part may still be on its way.)
 // Time is passed in by the caller (seconds on any monotonic clock), so this is deterministic.
 
 #include <cstdint>
@@ -47,13 +50,16 @@ class ViewpointPairer {
     PairedViewpoint viewpoint;
     double first_seen_s = 0.0;
   };
-  Verdict Classify(std::uint64_t seq, bool duplicate_part) const;
+  Verdict Classify(std::uint64_t seq, bool duplicate_part, std::uint64_t highest_of_stream) const;
   Entry& EntryFor(std::uint64_t seq, double now_s);
 
   double timeout_s_;
   std::map<std::uint64_t, Entry> pending_;
   std::uint64_t last_released_ = 0;
-  std::uint64_t highest_seen_ = 0;
+  // Highest seq seen per stream: order is defined within a stream, not across the two.
+  std::uint64_t highest_odometry_ = 0;
+  std::uint64_t highest_scan_ = 0;
+  bool released_any_ = false;  // the first viewpoint of a stream may have any seq
 };
 
 }  // namespace reloc

@@ -1,12 +1,13 @@
 #pragma once
 // The landmark-detector node: pairs odometry and scan by viewpoint, runs LandmarkDetector, and
 // publishes the static returns on `features` with the scan's seq, then acknowledges the viewpoint.
+// It acknowledges seq 0 (ready) once run_info is known and both its input streams are matched.
 //
 // Bad input never stops it and never costs a valid viewpoint: samples of another run, duplicated
 // or stale seqs are rejected (counted, logged); out-of-order samples are put back in order; a scan
-// whose odometry never arrives (within pair_timeout_s, or overtaken by a complete viewpoint) is
-// dropped and the tracks are reset (the motion between them is unknown); odometry without its
-// scan only moves the tracks. Invalid returns inside a scan are dropped by the core.
+// whose odometry never arrives within pair_timeout_s is dropped and the tracks are reset (the
+// motion between them is unknown); odometry without its scan only moves the tracks. Invalid returns
+// inside a scan are dropped by the core.
 
 #include <string>
 

@@ -1,0 +1,44 @@
+"""sensor-simulator -> landmark-detector -> consumer, three processes in lockstep: every
+viewpoint's features arrive, the detector meets its targets against ground truth, and the
+multi-process result equals the in-process one (detector-eval, same cores, same seed)."""
+
+import json
+import unittest
+
+from harness import PipelineTestCase
+
+
+class DetectorPipelineTest(PipelineTestCase):
+
+    def test_features_of_every_viewpoint_reach_a_consumer_and_meet_the_targets(self):
+        sim = self.start("sensor-simulator", "--expect", "landmark-detector", "--expect", "mon")
+        det = self.start("landmark-detector", "--exit-when-done")
+        summary = self.tmp / "mon.json"
+        mon = self.start("topic-monitor", "--name", "mon", "--ack", "--features", "--timeout-s",
+                         "150", "--summary", summary)
+        self.assertEqual(mon.wait(180), 0, mon.output())
+        self.assertEqual(sim.wait(30), 0, sim.output())
+        self.assertEqual(det.wait(30), 0, det.output())
+        s = self.read_json(summary)
+        self.assertEqual(s["viewpoints_complete"], 400)
+        self.assertEqual(s["features"]["accepted"], 400)
+        self.assertEqual(s["features"]["missing"], 0)
+        self.assertTrue(s["clean"])
+        quality = s["detector"]
+        self.assertEqual(quality["viewpoints_scored"], 399)
+        self.assertGreaterEqual(quality["precision"], 0.99)
+        self.assertGreaterEqual(quality["recall"], 0.95)
+        self.assertIn("0 non-finite", det.output())
+
+        # The same cores in one process give the very same features.
+        code, out = self.run_tool("detector-eval", "--seeds", "1", "--json")
+        self.assertEqual(code, 0, out)
+        in_process = json.loads(out.splitlines()[0])
+        self.assertEqual(quality["emitted"], in_process["emitted"])
+        self.assertEqual(quality["static_returns"], in_process["static_returns"])
+        self.assertAlmostEqual(quality["precision"], in_process["precision"], places=6)
+        self.assertAlmostEqual(quality["recall"], in_process["recall"], places=6)
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,143 @@
+#include "reloc/common/viewpoint_pairer.h"
+
+#include <gtest/gtest.h>
+
+namespace reloc {
+namespace {
+
+using Verdict = ViewpointPairer::Verdict;
+
+OdometryStep Odo(std::uint64_t seq) {
+  OdometryStep o;
+  o.stamp.seq = seq;
+  return o;
+}
+
+Scan ScanOf(std::uint64_t seq) {
+  Scan s;
+  s.stamp.seq = seq;
+  return s;
+}
+
+TEST(ViewpointPairer, ReleasesAViewpointOnceBothPartsArrived) {
+  ViewpointPairer pairer(1.0);
+  EXPECT_EQ(pairer.AddOdometry(Odo(1), 0.0), Verdict::kAccepted);
+  EXPECT_TRUE(pairer.Release(0.0).empty());
+  EXPECT_EQ(pairer.AddScan(ScanOf(1), 0.0), Verdict::kAccepted);
+  const auto released = pairer.Release(0.0);
+  ASSERT_EQ(released.size(), 1u);
+  EXPECT_TRUE(released[0].complete());
+  EXPECT_EQ(pairer.last_released(), 1u);
+}
+
+TEST(ViewpointPairer, RejectsDuplicatesAndStaleParts) {
+  ViewpointPairer pairer(1.0);
+  pairer.AddOdometry(Odo(1), 0.0);
+  EXPECT_EQ(pairer.AddOdometry(Odo(1), 0.0), Verdict::kDuplicate);
+  pairer.AddScan(ScanOf(1), 0.0);
+  pairer.Release(0.0);
+  EXPECT_EQ(pairer.AddScan(ScanOf(1), 0.0), Verdict::kStale);
+  EXPECT_EQ(pairer.AddOdometry(Odo(1), 0.0), Verdict::kStale);
+}
+
+TEST(ViewpointPairer, PutsOutOfOrderPartsBackInOrder) {
+  ViewpointPairer pairer(1.0);
+  pairer.AddOdometry(Odo(2), 0.0);
+  pairer.AddScan(ScanOf(2), 0.0);
+  EXPECT_EQ(pairer.AddOdometry(Odo(1), 0.0), Verdict::kReordered);
+  EXPECT_EQ(pairer.AddScan(ScanOf(1), 0.0), Verdict::kReordered);
+  const auto released = pairer.Release(0.0);
+  ASSERT_EQ(released.size(), 2u);
+  EXPECT_EQ(released[0].seq, 1u);
+  EXPECT_EQ(released[1].seq, 2u);
+}
+
+TEST(ViewpointPairer, HoldsAViewpointAfterAGapSoThatALateOneIsNotLost) {
+  ViewpointPairer pairer(2.0);
+  pairer.AddOdometry(Odo(1), 0.0);
+  pairer.AddScan(ScanOf(1), 0.0);
+  ASSERT_EQ(pairer.Release(0.0).size(), 1u);
+  pairer.AddOdometry(Odo(3), 0.5);
+  pairer.AddScan(ScanOf(3), 0.5);
+  EXPECT_TRUE(pairer.Release(0.6).empty()) << "2 may still come";
+  EXPECT_EQ(pairer.AddScan(ScanOf(2), 0.7), Verdict::kReordered);
+  EXPECT_EQ(pairer.AddOdometry(Odo(2), 0.8), Verdict::kReordered);
+  const auto released = pairer.Release(0.8);
+  ASSERT_EQ(released.size(), 2u);
+  EXPECT_EQ(released[0].seq, 2u);
+  EXPECT_EQ(released[1].seq, 3u);
+}
+
+TEST(ViewpointPairer, GivesUpOnAGapAfterTheTimeout) {
+  ViewpointPairer pairer(2.0);
+  pairer.AddOdometry(Odo(1), 0.0);
+  pairer.AddScan(ScanOf(1), 0.0);
+  pairer.Release(0.0);
+  pairer.AddOdometry(Odo(3), 1.0);
+  pairer.AddScan(ScanOf(3), 1.0);
+  EXPECT_TRUE(pairer.Release(2.9).empty());
+  const auto released = pairer.Release(3.0);
+  ASSERT_EQ(released.size(), 1u);
+  EXPECT_EQ(released[0].seq, 3u);
+}
+
+TEST(ViewpointPairer, TheFirstViewpointMayHaveAnySeq) {
+  ViewpointPairer pairer(2.0);
+  pairer.AddOdometry(Odo(500), 0.0);
+  pairer.AddScan(ScanOf(500), 0.0);
+  EXPECT_EQ(pairer.Release(0.0).size(), 1u);
+}
+
+TEST(ViewpointPairer, HoldsLaterViewpointsBehindAnIncompleteOneUntilItsTimeout) {
+  ViewpointPairer pairer(2.0);
+  pairer.AddScan(ScanOf(1), 0.0);  // its odometry never comes
+  pairer.AddOdometry(Odo(2), 0.5);
+  pairer.AddScan(ScanOf(2), 0.5);
+  EXPECT_TRUE(pairer.Release(1.0).empty());
+  const auto released = pairer.Release(2.0);
+  ASSERT_EQ(released.size(), 2u);
+  EXPECT_FALSE(released[0].odometry.has_value());
+  EXPECT_TRUE(released[0].scan.has_value());
+  EXPECT_TRUE(released[1].complete());
+}
+
+TEST(ViewpointPairer, ALatePartCompletesItsViewpointEvenAfterALaterOneCompleted) {
+  ViewpointPairer pairer(2.0);
+  pairer.AddOdometry(Odo(1), 0.0);
+  pairer.AddOdometry(Odo(2), 0.0);
+  pairer.AddScan(ScanOf(2), 0.0);
+  EXPECT_TRUE(pairer.Release(0.1).empty());
+  EXPECT_EQ(pairer.AddScan(ScanOf(1), 0.2), Verdict::kReordered);
+  const auto released = pairer.Release(0.2);
+  ASSERT_EQ(released.size(), 2u);
+  EXPECT_TRUE(released[0].complete());
+  EXPECT_TRUE(released[1].complete());
+}
+
+TEST(ViewpointPairer, ReleasesAnIncompleteViewpointAfterTheTimeout) {
+  ViewpointPairer pairer(2.0);
+  pairer.AddOdometry(Odo(1), 10.0);
+  EXPECT_TRUE(pairer.Release(11.9).empty());
+  const auto released = pairer.Release(12.0);
+  ASSERT_EQ(released.size(), 1u);
+  EXPECT_FALSE(released[0].scan.has_value());
+}
+
+TEST(ViewpointPairer, OrderIsJudgedWithinAStreamNotAcrossTheTwo) {
+  ViewpointPairer pairer(2.0);
+  EXPECT_EQ(pairer.AddOdometry(Odo(7), 0.0), Verdict::kAccepted);
+  EXPECT_EQ(pairer.AddScan(ScanOf(6), 0.0), Verdict::kAccepted);
+  EXPECT_EQ(pairer.AddScan(ScanOf(7), 0.0), Verdict::kAccepted);
+}
+
+TEST(ViewpointPairer, ResetForgetsTheRun) {
+  ViewpointPairer pairer(1.0);
+  pairer.AddOdometry(Odo(5), 0.0);
+  pairer.AddScan(ScanOf(5), 0.0);
+  pairer.Release(0.0);
+  pairer.Reset();
+  EXPECT_EQ(pairer.AddOdometry(Odo(1), 0.0), Verdict::kAccepted);
+}
+
+}  // namespace
+}  // namespace reloc
