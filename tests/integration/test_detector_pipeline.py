@@ -5,7 +5,7 @@ multi-process result equals the in-process one (detector-eval, same cores, same 
 import json
 import unittest
 
-from harness import PipelineTestCase
+from harness import SOURCE_DIR, PipelineTestCase
 
 
 class DetectorPipelineTest(PipelineTestCase):
@@ -38,6 +38,28 @@ class DetectorPipelineTest(PipelineTestCase):
         self.assertEqual(quality["static_returns"], in_process["static_returns"])
         self.assertAlmostEqual(quality["precision"], in_process["precision"], places=6)
         self.assertAlmostEqual(quality["recall"], in_process["recall"], places=6)
+
+    def test_free_mode_over_udp_loses_no_viewpoint(self):
+        # Regression: with bounded keep-all readers, samples that arrived before run_info (so
+        # before the detector could take them) filled its odometry reader and Fast DDS 2.9 never
+        # recovered the stream: 246 of 400 viewpoints lost over UDP. Readers are now unbounded.
+        profile = SOURCE_DIR / "common" / "profiles" / "localhost-udp.xml"
+        det = self.start("landmark-detector", "--exit-when-done", "--dds-profile", profile)
+        summary = self.tmp / "free.json"
+        mon = self.start("topic-monitor", "--name", "free", "--features", "--timeout-s", "150",
+                         "--summary", summary, "--dds-profile", profile)
+        sim = self.start("sensor-simulator", "--mode", "free", "--wait-readers", "2",
+                         "--wait-truth-readers", "1", "--dds-profile", profile)
+        self.assertEqual(mon.wait(180), 0, mon.output())
+        self.assertEqual(sim.wait(60), 0, sim.output())
+        self.assertEqual(det.wait(30), 0, det.output())
+        self.assertNotIn("did not acknowledge", sim.output())
+        final = det.wait_for_line("done:", 5)
+        self.assertIn("400 viewpoints published", final)
+        self.assertIn("0 scans without odometry", final)
+        s = self.read_json(summary)
+        self.assertEqual(s["features"]["accepted"], 400)
+        self.assertTrue(s["clean"])
 
 
 if __name__ == "__main__":

@@ -68,7 +68,7 @@ class SimulatorLockstepTest(PipelineTestCase):
     def test_free_mode_loses_nothing_either(self):
         summary = self.tmp / "free.json"
         mon = self.start("topic-monitor", "--name", "free", "--timeout-s", "120", "--summary", summary)
-        sim = self.start("sensor-simulator", "--mode", "free", "--wait-readers", "1")
+        sim = self.start("sensor-simulator", "--mode", "free", "--wait-readers", "1", "--wait-truth-readers", "1")
         self.assertEqual(mon.wait(150), 0, mon.output())
         self.assertEqual(sim.wait(60), 0, sim.output())
         s = self.read_json(summary)
@@ -102,7 +102,7 @@ class SimulatorLockstepTest(PipelineTestCase):
         summary = self.tmp / "rt.json"
         mon = self.start("topic-monitor", "--name", "rt", "--timeout-s", "120", "--summary", summary)
         sim = self.start("sensor-simulator", "--mode", "realtime", "--rate", "400",
-                         "--wait-readers", "1")
+                         "--wait-readers", "1", "--wait-truth-readers", "1")
         self.assertEqual(mon.wait(150), 0, mon.output())
         self.assertEqual(sim.wait(60), 0, sim.output())
         s = self.read_json(summary)

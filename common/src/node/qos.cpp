@@ -6,15 +6,15 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 
 template <class Qos>
-void ApplyPreset(QosPreset preset, Qos& qos) {
+void ApplyPreset(QosPreset preset, int stream_limit, Qos& qos) {
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   if (preset == QosPreset::kStream) {
     qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     qos.history().depth = kStreamHistoryDepth;
-    qos.resource_limits().max_samples_per_instance = kStreamHistoryDepth;
+    qos.resource_limits().max_samples_per_instance = stream_limit;
     qos.resource_limits().max_instances = 64;
-    qos.resource_limits().max_samples = kStreamHistoryDepth * 64;
+    qos.resource_limits().max_samples = stream_limit * 64;
   } else {
     qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     qos.history().depth = kLatchedHistoryDepth;
@@ -25,7 +25,7 @@ void ApplyPreset(QosPreset preset, Qos& qos) {
 
 fdds::DataWriterQos MakeWriterQos(QosPreset preset, const fdds::DataWriterQos& base) {
   fdds::DataWriterQos qos = base;
-  ApplyPreset(preset, qos);
+  ApplyPreset(preset, kStreamHistoryDepth, qos);
   // A 100 ms heartbeat instead of 3 s: a lost fragment is repaired in tens of milliseconds.
   qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
   // Large samples (a global map) are sent by the middleware's own thread, fragmented as needed.
@@ -37,7 +37,7 @@ fdds::DataWriterQos MakeWriterQos(QosPreset preset, const fdds::DataWriterQos& b
 
 fdds::DataReaderQos MakeReaderQos(QosPreset preset, const fdds::DataReaderQos& base) {
   fdds::DataReaderQos qos = base;
-  ApplyPreset(preset, qos);
+  ApplyPreset(preset, kStreamReaderLimit, qos);
   return qos;
 }
 

@@ -17,7 +17,11 @@ void AddSimulatorOptions(CLI::App& app, SimulatorCli& cli) {
                  "Lockstep consumer to wait for (repeatable); replaces timing.lockstep_consumers");
   app.add_option("--wait-readers",
                  cli.node.wait_readers,
-                 "Realtime/free: wait for this many matched readers on every stream first")
+                 "Realtime/free: first wait for this many matched readers of odometry and scan")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--wait-truth-readers",
+                 cli.node.wait_truth_readers,
+                 "Realtime/free: first wait for this many matched readers of ground_truth")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--describe", cli.describe, "Print the world the scenario makes as JSON and exit");
   AddCommonOptions(app, cli.node.common);

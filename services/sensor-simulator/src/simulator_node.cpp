@@ -79,7 +79,7 @@ class SimulatorNode {
     if (lockstep) {
       spdlog::info("lockstep: waiting for consumers: {}", Join(book_.expected()));
       if (!AwaitAcknowledgements(0)) return Stopped();
-    } else if (options_.wait_readers > 0 && !AwaitReaders(options_.wait_readers)) {
+    } else if (!AwaitReaders(options_.wait_readers, options_.wait_truth_readers)) {
       return Stopped();
     }
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
@@ -121,11 +121,14 @@ class SimulatorNode {
     return 1;
   }
 
-  // Waits until every stream writer has at least `count` matched readers; false on shutdown.
-  bool AwaitReaders(int count) {
-    spdlog::info("waiting for {} matched reader(s) on every stream", count);
-    while (odometry_.matched() < count || scan_.matched() < count ||
-           ground_truth_.matched() < count) {
+  // Waits for the matched readers wait_readers asks for; false on shutdown.
+  bool AwaitReaders(int sensor_readers, int truth_readers) {
+    if (sensor_readers == 0 && truth_readers == 0) return true;
+    spdlog::info("waiting for {} reader(s) of odometry and scan, {} of ground_truth",
+                 sensor_readers,
+                 truth_readers);
+    while (odometry_.matched() < sensor_readers || scan_.matched() < sensor_readers ||
+           ground_truth_.matched() < truth_readers) {
       if (ShutdownRequested()) return false;
       wakeup_.WaitFor(std::chrono::milliseconds(50));
     }

@@ -2,9 +2,10 @@
 // Named QoS presets. Both sides of a topic use the same preset; readers default to best-effort
 // and volatile in Fast DDS, so every field that matters is set explicitly.
 //
-// kStream: reliable, keep-all, transient-local with a bounded history. No sample is lost between
-//   matched endpoints, and a reader that matches a moment after a write (lockstep start-up) still
-//   receives it. A writer whose history is full blocks until the oldest sample is acknowledged.
+// kStream: reliable, keep-all, transient-local; the writer's history is bounded. No sample is lost
+//   between matched endpoints, and a reader that matches a moment after a write (lockstep
+//   start-up) still receives it. A writer whose history is full blocks until the oldest sample is
+//   acknowledged; a reader's history is not bounded (see kStreamReaderLimit).
 // kLatched: reliable, transient-local, keep-last of a few: the last value of state (the global
 //   map, run info) for late joiners. Depth > 1: with depth 1 a first sample was seen lost.
 
@@ -22,6 +23,10 @@ eprosima::fastdds::dds::DataReaderQos MakeReaderQos(
 
 // History bound of the stream preset (samples per instance).
 inline constexpr int kStreamHistoryDepth = 64;
+// Readers of streams keep everything until the node takes it. A bounded keep-all reader that
+// fills up (e.g. samples arriving before run_info lets the node take them) was seen to stall
+// the stream for good on Fast DDS 2.9, so the bound that backpressures is the writer's.
+inline constexpr int kStreamReaderLimit = 1000000;
 inline constexpr int kLatchedHistoryDepth = 4;
 
 }  // namespace reloc::dds

@@ -20,9 +20,11 @@ struct SimulatorNodeOptions {
   CommonOptions common;
   config::Scenario scenario;
   std::vector<std::string> lockstep_consumers;  // from the scenario, or --expect
-  // Realtime and free modes: before the first viewpoint, wait until every stream writer has at
-  // least this many matched readers (lockstep needs no such wait: the acks gate it).
+  // Realtime and free modes: before the first viewpoint, wait until odometry and scan have at
+  // least wait_readers matched readers and ground_truth wait_truth_readers (lockstep needs no
+  // such wait: the acks gate it). Only evaluators read ground truth, so the counts differ.
   int wait_readers = 0;
+  int wait_truth_readers = 0;
 };
 
 // Runs the whole simulation; returns the process exit status (0: every viewpoint published, and in
