@@ -4,13 +4,13 @@
 
 #include <chrono>
 
-#include "AckPubSubTypes.h"
 #include "FeaturesPubSubTypes.h"
 #include "OdometryPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
 #include "ScanPubSubTypes.h"
 #include "reloc/common/viewpoint_pairer.h"
 #include "reloc/detector/detector.h"
+#include "reloc/node/ack_sender.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
 #include "reloc/node/shutdown.h"
@@ -56,7 +56,7 @@ class DetectorNode {
         odometry_(participant_, topics::kOdometry, dds::QosPreset::kStream, &wakeup_),
         scan_(participant_, topics::kScan, dds::QosPreset::kStream, &wakeup_),
         features_(participant_, topics::kFeatures, dds::QosPreset::kStream),
-        acks_(participant_, topics::kAck, dds::QosPreset::kStream),
+        acks_(participant_, options.name),
         detector_(options.scenario.detector(), options.scenario.laser()),
         pairer_(options.pair_timeout_s),
         on_shutdown_([this] { wakeup_.Notify(); }) {}
@@ -191,13 +191,7 @@ class DetectorNode {
     SendAck(viewpoint.seq);
   }
 
-  void SendAck(std::uint64_t seq) {
-    msg::Ack ack;
-    ack.consumer(options_.name);
-    ack.header().run_id(*run_id_);
-    ack.header().seq(seq);
-    acks_.Write(ack, [] { return !ShutdownRequested(); });
-  }
+  void SendAck(std::uint64_t seq) { acks_.Send(*run_id_, seq); }
 
   void LogStats(const char* when) const {
     const auto& s = detector_.stats();
@@ -231,7 +225,7 @@ class DetectorNode {
   dds::Reader<msg::OdometryPubSubType> odometry_;
   dds::Reader<msg::ScanPubSubType> scan_;
   dds::Writer<msg::FeaturesPubSubType> features_;
-  dds::Writer<msg::AckPubSubType> acks_;
+  dds::AckSender acks_;
   LandmarkDetector detector_;
   ViewpointPairer pairer_;
   ShutdownCallback on_shutdown_;

@@ -80,6 +80,8 @@ int main(int argc, char** argv) {
               total.Merge(run.quality);
               costs.insert(costs.end(), run.cost_us.begin(), run.cost_us.end());
             }
+            const double median_us = reloc::eval::Median(costs);
+            const auto emitted = static_cast<unsigned long long>(total.emitted);
             if (json) {
               std::printf(
                   "{\"objects\": %u, \"speed_mps\": \"%s\", \"min_sightings\": %u, "
@@ -93,21 +95,21 @@ int main(int argc, char** argv) {
                   total.precision(),
                   total.recall(),
                   total.moving_leak(),
-                  static_cast<unsigned long long>(total.emitted),
+                  emitted,
                   static_cast<unsigned long long>(total.static_returns),
-                  reloc::eval::Median(costs));
-              continue;
+                  median_us);
+            } else {
+              std::printf("%8u %11s %6u %6.2f %10.5f %9.5f %9.4f %10llu %11.1f\n",
+                          count,
+                          speed.c_str(),
+                          sightings,
+                          threshold,
+                          total.precision(),
+                          total.recall(),
+                          total.moving_leak(),
+                          emitted,
+                          median_us);
             }
-            std::printf("%8u %11s %6u %6.2f %10.5f %9.5f %9.4f %10llu %11.1f\n",
-                        count,
-                        speed.c_str(),
-                        sightings,
-                        threshold,
-                        total.precision(),
-                        total.recall(),
-                        total.moving_leak(),
-                        static_cast<unsigned long long>(total.emitted),
-                        reloc::eval::Median(costs));
           }
         }
       }

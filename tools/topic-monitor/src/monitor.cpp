@@ -8,7 +8,6 @@
 #include <map>
 #include <sstream>
 
-#include "AckPubSubTypes.h"
 #include "FeaturesPubSubTypes.h"
 #include "GlobalMapPubSubTypes.h"
 #include "GroundTruthPubSubTypes.h"
@@ -17,6 +16,7 @@
 #include "ScanPubSubTypes.h"
 #include "reloc/common/sequence.h"
 #include "reloc/eval/detection_quality.h"
+#include "reloc/node/ack_sender.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
 #include "reloc/node/shutdown.h"
@@ -83,8 +83,7 @@ class Monitor {
           participant_, topics::kFeatures, dds::QosPreset::kStream, &wakeup_);
     }
     if (options.ack) {
-      acks_ = std::make_unique<dds::Writer<msg::AckPubSubType>>(
-          participant_, topics::kAck, dds::QosPreset::kStream);
+      acks_ = std::make_unique<dds::AckSender>(participant_, options.name);
     }
   }
 
@@ -242,13 +241,7 @@ class Monitor {
     return run_id_ && expected_viewpoints_ > 0 && done_ >= expected_viewpoints_;
   }
 
-  void SendAck(std::uint64_t seq) {
-    msg::Ack ack;
-    ack.consumer(options_.name);
-    ack.header().run_id(*run_id_);
-    ack.header().seq(seq);
-    acks_->Write(ack, [] { return !ShutdownRequested(); });
-  }
+  void SendAck(std::uint64_t seq) { acks_->Send(*run_id_, seq); }
 
   void WriteSummary(bool complete, bool clean) const {
     if (options_.summary_path.empty()) return;
@@ -283,7 +276,7 @@ class Monitor {
   dds::Reader<msg::ScanPubSubType> scan_;
   dds::Reader<msg::GroundTruthPubSubType> ground_truth_;
   std::unique_ptr<dds::Reader<msg::FeaturesPubSubType>> features_;
-  std::unique_ptr<dds::Writer<msg::AckPubSubType>> acks_;
+  std::unique_ptr<dds::AckSender> acks_;
   ShutdownCallback on_shutdown_;
 
   std::optional<std::uint64_t> run_id_;
