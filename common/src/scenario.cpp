@@ -152,12 +152,23 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
   }
   p.Positive(path.step_m(), "path.step_m");
   p.Positive(path.speed_mps(), "path.speed_mps");
+  // The time between viewpoints: stamps must advance, and a tracker predicts across it.
+  const double interval_s = path.step_m() / path.speed_mps();
+  if (path.step_m() > 0.0 && path.speed_mps() > 0.0) {
+    p.InRange(interval_s,
+              1e-3,
+              10.0,
+              false,
+              "path.step_m / path.speed_mps",
+              "[0.001, 10] s between viewpoints");
+  }
   if (path.step_m() > 0.0 && std::isfinite(path.step_m())) {
     const double length = PathLength(path);
     p.Require(std::isfinite(length) && length >= path.step_m(),
               "path",
               "must be at least one path.step_m long");
     p.Require(!(length / path.step_m() > 1e7), "path", "has more than 10^7 viewpoints");
+    p.Require(!(length / path.speed_mps() > 1e9), "path", "takes more than 10^9 s");
   }
 
   p.Positive(s.laser().max_range_m(), "laser.max_range_m");
@@ -175,8 +186,8 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
   p.Require(objects.count() <= 1000000,
             "moving_objects.count",
             "is " + std::to_string(objects.count()) + ", allowed [0, 1000000]");
-  p.NonNegative(objects.min_speed_mps(), "moving_objects.min_speed_mps");
-  p.NonNegative(objects.max_speed_mps(), "moving_objects.max_speed_mps");
+  p.InRange(objects.min_speed_mps(), 0.0, 100.0, false, "moving_objects.min_speed_mps", "[0, 100]");
+  p.InRange(objects.max_speed_mps(), 0.0, 100.0, false, "moving_objects.max_speed_mps", "[0, 100]");
   p.Require(objects.min_speed_mps() <= objects.max_speed_mps(),
             "moving_objects",
             "min_speed_mps must not exceed max_speed_mps");
@@ -197,7 +208,8 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
   p.InRange(detector.min_sightings(), 1, 100, false, "detector.min_sightings", "[1, 100]");
   p.Positive(detector.initial_speed_sigma_mps(), "detector.initial_speed_sigma_mps");
   p.NonNegative(detector.accel_sigma_mps2(), "detector.accel_sigma_mps2");
-  p.NonNegative(detector.position_floor_sigma_m(), "detector.position_floor_sigma_m");
+  // Positive: with zero noise everywhere the trackers' covariances become singular.
+  p.Positive(detector.position_floor_sigma_m(), "detector.position_floor_sigma_m");
 
   const auto& timing = s.timing();
   if (timing.mode() == config::Timing::REALTIME) p.Positive(timing.rate_hz(), "timing.rate_hz");

@@ -48,12 +48,11 @@ std::vector<PairedViewpoint> ViewpointPairer::Release(double now_s) {
   while (!pending_.empty()) {
     auto front = pending_.begin();
     // Viewpoints before this one never arrived (yet): wait for them up to the timeout.
-    const bool gap = released_any_ && front->first > last_released_ + 1;
+    const bool gap = front->first > last_released_ + 1;
     const bool complete = front->second.viewpoint.complete();
     const bool expired = now_s - front->second.first_seen_s >= timeout_s_;
     if (!expired && (gap || !complete)) break;
     last_released_ = front->first;
-    released_any_ = true;
     out.push_back(std::move(front->second.viewpoint));
     pending_.erase(front);
   }
@@ -65,7 +64,6 @@ void ViewpointPairer::Reset() {
   last_released_ = 0;
   highest_odometry_ = 0;
   highest_scan_ = 0;
-  released_any_ = false;
 }
 
 }  // namespace reloc

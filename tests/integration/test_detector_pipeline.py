@@ -3,6 +3,7 @@ viewpoint's features arrive, the detector meets its targets against ground truth
 multi-process result equals the in-process one (detector-eval, same cores, same seed)."""
 
 import json
+import signal
 import unittest
 
 from harness import SOURCE_DIR, PipelineTestCase
@@ -38,6 +39,32 @@ class DetectorPipelineTest(PipelineTestCase):
         self.assertEqual(quality["static_returns"], in_process["static_returns"])
         self.assertAlmostEqual(quality["precision"], in_process["precision"], places=6)
         self.assertAlmostEqual(quality["recall"], in_process["recall"], places=6)
+
+    def test_a_restarted_simulator_is_followed_by_detector_and_monitor(self):
+        # Run 1 stalls before its first viewpoint (a consumer that never comes), is stopped,
+        # and run 2 starts: the long-lived detector and monitor must drop run 1 and finish run 2.
+        first = self.start("sensor-simulator", "--expect", "landmark-detector", "--expect", "mon",
+                           "--expect", "never-comes", name="simulator-1")
+        det = self.start("landmark-detector", "--exit-when-done")
+        summary = self.tmp / "mon.json"
+        mon = self.start("topic-monitor", "--name", "mon", "--ack", "--features", "--timeout-s",
+                         "150", "--summary", summary)
+        mon.wait_for_line("global map:", 60)
+        det.wait_for_line("run ", 60)
+        first.signal(signal.SIGINT)
+        self.assertEqual(first.wait(20), 1, first.output())
+        second = self.start("sensor-simulator", "--expect", "landmark-detector", "--expect", "mon",
+                            "--seed", "2", name="simulator-2")
+        self.assertEqual(mon.wait(180), 0, mon.output())
+        self.assertEqual(second.wait(30), 0, second.output())
+        self.assertEqual(det.wait(30), 0, det.output())
+        self.assertIn("replaces run", mon.output())
+        self.assertIn("replaces run", det.output())
+        s = self.read_json(summary)
+        self.assertEqual(s["viewpoints_complete"], 400)
+        self.assertEqual(s["features"]["accepted"], 400)
+        self.assertTrue(s["clean"])
+        self.assertGreaterEqual(s["detector"]["precision"], 0.99)
 
     def test_free_mode_over_udp_loses_no_viewpoint(self):
         # Regression: with bounded keep-all readers, samples that arrived before run_info (so

@@ -224,6 +224,50 @@ TEST(LandmarkDetector, ATimeJumpResetsTheTracksInsteadOfPredictingAcrossIt) {
   EXPECT_EQ(detector.stats().resets, 1u);
 }
 
+TEST(LandmarkDetector, NonFiniteOdometryResetsTheTracksAndDoesNotPoisonLaterViewpoints) {
+  Scene scene;
+  AddLandmarkGrid(scene);
+  LandmarkDetector detector(scene.options_, scene.laser_);
+  for (int k = 0; k < 3; ++k) scene.Next(detector);
+  OdometryStep bad;
+  bad.stamp = {0, 4, 2000000000};
+  bad.prev_from_current = Pose2(NAN, 0.0, 0.0);
+  detector.Coast(bad);
+  EXPECT_EQ(detector.stats().rejected_odometry, 1u);
+  EXPECT_TRUE(detector.tracks().empty());
+  EXPECT_TRUE(std::isfinite(detector.odom_from_robot().x()));
+  // A mover is still rejected after the reset: nothing downstream is NaN.
+  Scene fresh;
+  AddLandmarkGrid(fresh);
+  const int object = static_cast<int>(fresh.AddObject(4.0, 2.0, -0.6, 0.8));
+  int leaks = 0;
+  for (int k = 1; k <= 12; ++k) {
+    const auto step = fresh.Next(detector);
+    if (k >= 4) leaks += Scene::EmittedObject(step, object) ? 1 : 0;
+    for (const auto& t : detector.tracks()) ASSERT_TRUE(std::isfinite(t.position().x()));
+  }
+  EXPECT_EQ(leaks, 0);
+}
+
+TEST(LandmarkDetector, ASkippedViewpointResetsTheTracks) {
+  Scene scene;
+  AddLandmarkGrid(scene);
+  LandmarkDetector detector(scene.options_, scene.laser_);
+  scene.Next(detector);
+  scene.Next(detector);
+  const auto resets = detector.stats().resets;
+  OdometryStep odometry;
+  odometry.stamp = {0, 5, 2500000000};  // 3 and 4 never came
+  odometry.prev_from_current = Pose2(0.5, 0.0, 0.0);
+  Scan scan;
+  scan.stamp = odometry.stamp;
+  scan.max_range_m = 10.0;
+  scan.returns = {{4.0, 0.3}};
+  detector.Process(odometry, scan);
+  EXPECT_EQ(detector.stats().resets, resets + 1);
+  EXPECT_EQ(detector.tracks().size(), 1u);
+}
+
 TEST(LandmarkDetector, MeetsItsTargetsOnThePapersScenarioWithItsOdometryNoise) {
   // The simulator's own noise: laser at the paper's sigmas, odometry 1 % plus heading drift,
   // 1000 moving objects at 0.5 to 1.5 m/s. Targets: precision >= 0.99, recall >= 0.95.

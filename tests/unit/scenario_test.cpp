@@ -104,6 +104,15 @@ TEST(Scenario, MissingRequiredSectionsAreNamed) {
   EXPECT_THAT(all, HasSubstr("path.start: required"));
 }
 
+TEST(Scenario, TheTimeBetweenViewpointsAndObjectSpeedsAreBounded) {
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_path()->set_speed_mps(0.01); }),
+              HasSubstr("path.step_m / path.speed_mps: is 50, allowed [0.001, 10] s"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_moving_objects()->set_max_speed_mps(1e12); }),
+              HasSubstr("moving_objects.max_speed_mps"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_detector()->set_position_floor_sigma_m(0.0); }),
+              HasSubstr("detector.position_floor_sigma_m: is 0, allowed (0, inf)"));
+}
+
 TEST(Scenario, CheckScenarioListsEveryProblem) {
   config::Scenario s = testing::PaperScenario();
   s.mutable_change()->set_ratio(2);

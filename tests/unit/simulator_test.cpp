@@ -102,6 +102,19 @@ TEST(Simulator, MovingObjectsAppearInScansAndStayInTheWorld) {
   EXPECT_LT(moving_returns, 1200);
 }
 
+TEST(Simulator, FastObjectsBounceOffTheBoundsAndStayInTheWorld) {
+  config::Scenario scenario = testing::SmallScenario();
+  scenario.mutable_moving_objects()->set_min_speed_mps(90);
+  scenario.mutable_moving_objects()->set_max_speed_mps(100);  // 50 m a viewpoint, 100 m world
+  Simulator simulator(scenario, 1);
+  while (!simulator.done()) {
+    simulator.Next();
+    for (const auto& o : simulator.objects()) {
+      ASSERT_TRUE(simulator.world().bounds.Contains(o.position_m));
+    }
+  }
+}
+
 TEST(Simulator, OdometryNoiseMatchesTheScenario) {
   const config::Scenario scenario = testing::PaperScenario();
   Simulator simulator(scenario, 1);

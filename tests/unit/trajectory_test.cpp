@@ -39,5 +39,20 @@ TEST(TruePoses, WaypointsTurnTheRobotAtTheCorner) {
   EXPECT_NEAR(poses[8].y(), 2.0, 1e-12);
 }
 
+TEST(TruePoses, ARepeatedStartPointDoesNotTurnTheStartPose) {
+  config::Path path;
+  path.mutable_start()->set_x_m(0);
+  path.mutable_start()->set_y_m(0);
+  auto* same = path.add_waypoints();
+  same->set_x_m(0);
+  same->set_y_m(0);
+  path.mutable_goal()->set_x_m(0);
+  path.mutable_goal()->set_y_m(2);
+  path.set_step_m(0.5);
+  const auto poses = TruePoses(path);
+  ASSERT_EQ(poses.size(), 5u);
+  for (const auto& pose : poses) EXPECT_NEAR(pose.theta(), M_PI / 2, 1e-12);
+}
+
 }  // namespace
 }  // namespace reloc::sim

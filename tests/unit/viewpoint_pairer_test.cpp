@@ -81,11 +81,27 @@ TEST(ViewpointPairer, GivesUpOnAGapAfterTheTimeout) {
   EXPECT_EQ(released[0].seq, 3u);
 }
 
-TEST(ViewpointPairer, TheFirstViewpointMayHaveAnySeq) {
+TEST(ViewpointPairer, ALateViewpointOneIsNotLostBehindAnEarlyViewpointTwo) {
+  ViewpointPairer pairer(2.0);
+  pairer.AddOdometry(Odo(2), 0.0);
+  pairer.AddScan(ScanOf(2), 0.0);
+  EXPECT_TRUE(pairer.Release(0.1).empty());
+  pairer.AddOdometry(Odo(1), 0.2);
+  pairer.AddScan(ScanOf(1), 0.2);
+  const auto released = pairer.Release(0.2);
+  ASSERT_EQ(released.size(), 2u);
+  EXPECT_EQ(released[0].seq, 1u);
+}
+
+TEST(ViewpointPairer, AConsumerJoiningMidRunWaitsTheTimeoutOnce) {
   ViewpointPairer pairer(2.0);
   pairer.AddOdometry(Odo(500), 0.0);
   pairer.AddScan(ScanOf(500), 0.0);
-  EXPECT_EQ(pairer.Release(0.0).size(), 1u);
+  EXPECT_TRUE(pairer.Release(1.0).empty());
+  EXPECT_EQ(pairer.Release(2.0).size(), 1u);
+  pairer.AddOdometry(Odo(501), 2.1);
+  pairer.AddScan(ScanOf(501), 2.1);
+  EXPECT_EQ(pairer.Release(2.1).size(), 1u);
 }
 
 TEST(ViewpointPairer, HoldsLaterViewpointsBehindAnIncompleteOneUntilItsTimeout) {

@@ -1,5 +1,7 @@
 #include "reloc/node/endpoints.h"
 
+#include <spdlog/spdlog.h>
+
 #include <fastdds/dds/core/status/StatusMask.hpp>
 
 namespace reloc::dds::internal {
@@ -34,11 +36,20 @@ fdds::DataReader* CreateReader(Participant& participant,
 bool WriteBlocking(fdds::DataWriter* writer,
                    void* sample,
                    const std::function<bool()>& keep_trying) {
-  // write() returns false when the keep-all history stayed full for max_blocking_time.
-  while (!writer->write(sample)) {
+  using eprosima::fastrtps::types::ReturnCode_t;
+  while (true) {
+    const ReturnCode_t result = writer->write(sample, fdds::HANDLE_NIL);
+    if (result == ReturnCode_t::RETCODE_OK) return true;
+    // A timeout means the keep-all history stayed full for max_blocking_time: try again. Any other
+    // failure would fail again: give up at once.
+    if (result != ReturnCode_t::RETCODE_TIMEOUT) {
+      spdlog::error("write on topic {} failed with DDS return code {}",
+                    writer->get_topic()->get_name(),
+                    result());
+      return false;
+    }
     if (!keep_trying()) return false;
   }
-  return true;
 }
 
 }  // namespace reloc::dds::internal

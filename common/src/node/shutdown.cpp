@@ -12,15 +12,25 @@ namespace reloc {
 namespace {
 
 std::atomic<bool> g_requested{false};
-std::mutex g_mutex;
-std::map<std::uint64_t, std::function<void()>> g_callbacks;
-std::uint64_t g_next_id = 0;
+
+// Never destroyed: the detached signal thread may use it while static destruction runs.
+struct Registry {
+  std::mutex mutex;
+  std::map<std::uint64_t, std::function<void()>> callbacks;
+  std::uint64_t next_id = 0;
+};
+Registry& registry() {
+  static Registry* const instance = new Registry();
+  return *instance;
+}
 
 void RunCallbacks() {
   g_requested = true;
-  // Under the lock, so that a ShutdownCallback cannot be destroyed while its callback runs.
-  std::lock_guard<std::mutex> lock(g_mutex);
-  for (const auto& [id, callback] : g_callbacks) callback();
+  // Under the lock, so that a ShutdownCallback cannot be destroyed while its callback runs (so a
+  // callback must not create or destroy a ShutdownCallback, nor call RequestShutdown).
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  for (const auto& [id, callback] : r.callbacks) callback();
 }
 
 }  // namespace
@@ -42,14 +52,16 @@ void InstallShutdownHandler() {
 }
 
 ShutdownCallback::ShutdownCallback(std::function<void()> callback) {
-  std::lock_guard<std::mutex> lock(g_mutex);
-  id_ = g_next_id++;
-  g_callbacks.emplace(id_, std::move(callback));
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  id_ = r.next_id++;
+  r.callbacks.emplace(id_, std::move(callback));
 }
 
 ShutdownCallback::~ShutdownCallback() {
-  std::lock_guard<std::mutex> lock(g_mutex);
-  g_callbacks.erase(id_);
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  r.callbacks.erase(id_);
 }
 
 bool ShutdownRequested() { return g_requested; }

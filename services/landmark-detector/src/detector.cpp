@@ -25,24 +25,34 @@ LandmarkDetector::LandmarkDetector(const config::Detector& options, const config
 
 void LandmarkDetector::Reset() {
   tracks_.clear();
-  has_last_stamp_ = false;
+  odom_from_robot_ = Pose2();
+  has_last_ = false;
   ++stats_.resets;
 }
 
 void LandmarkDetector::Advance(const OdometryStep& odometry) {
-  odom_from_robot_ = odom_from_robot_ * odometry.prev_from_current;
+  const Pose2& step = odometry.prev_from_current;
+  if (!std::isfinite(step.x()) || !std::isfinite(step.y()) || !std::isfinite(step.theta())) {
+    // The motion is unknown: predicting through it would poison every track.
+    ++stats_.rejected_odometry;
+    Reset();
+    return;
+  }
   const std::int64_t stamp_ns = odometry.stamp.stamp_ns;
-  if (has_last_stamp_) {
+  const std::uint64_t seq = odometry.stamp.seq;
+  if (has_last_) {
     const double dt_s = static_cast<double>(stamp_ns - last_stamp_ns_) * 1e-9;
-    if (dt_s <= 0.0 || dt_s > kMaxPredictionGapS) {
-      tracks_.clear();
-      ++stats_.resets;
+    // A skipped viewpoint means this odometry is relative to a pose the tracks never saw.
+    if (seq != last_seq_ + 1 || !(dt_s > 0.0 && dt_s <= kMaxPredictionGapS)) {
+      Reset();
     } else {
       for (auto& track : tracks_) track.Predict(dt_s, options_.accel_sigma_mps2());
     }
   }
+  odom_from_robot_ = odom_from_robot_ * step;
   last_stamp_ns_ = stamp_ns;
-  has_last_stamp_ = true;
+  last_seq_ = seq;
+  has_last_ = true;
 }
 
 void LandmarkDetector::Coast(const OdometryStep& odometry) {
@@ -100,11 +110,14 @@ Detection LandmarkDetector::Process(const OdometryStep& odometry, const Scan& sc
   const double gate = options_.gating_distance_m();
   for (std::size_t i = 0; i < points.size(); ++i) {
     for (std::size_t j = 0; j < tracks_.size(); ++j) {
+      // Written as !(inside) so that a NaN distance is outside, never inside.
       const Eigen::Vector2d delta = points[i] - tracks_[j].position();
-      if (std::abs(delta.x()) > gate || std::abs(delta.y()) > gate) continue;
+      if (!(std::abs(delta.x()) <= gate && std::abs(delta.y()) <= gate)) continue;
       const double distance = delta.norm();
-      if (distance > gate) continue;
-      if (tracks_[j].MahalanobisSquared(points[i], covariances[i]) > options_.gate_chi2()) continue;
+      if (!(distance <= gate)) continue;
+      if (!(tracks_[j].MahalanobisSquared(points[i], covariances[i]) <= options_.gate_chi2())) {
+        continue;
+      }
       candidates.push_back(Candidate{distance, i, j});
     }
   }

@@ -197,7 +197,8 @@ class DetectorNode {
     const auto& s = detector_.stats();
     spdlog::info(
         "{}: {} viewpoints published; returns {} -> static {}, moving {}, held {}; "
-        "rejected: {} non-finite, {} out of range, {} empty scans, {} other-run samples, "
+        "rejected: {} non-finite, {} out of range, {} bad odometry, {} empty scans, {} other-run "
+        "samples, "
         "{} duplicates, {} stale, {} reordered, {} scans without odometry, {} odometry "
         "without scan",
         when,
@@ -208,6 +209,7 @@ class DetectorNode {
         s.held,
         s.rejected_nonfinite,
         s.rejected_range,
+        s.rejected_odometry,
         s.empty_scans,
         counters_.other_run,
         counters_.duplicates,

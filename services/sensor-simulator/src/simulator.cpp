@@ -19,15 +19,18 @@ std::vector<Eigen::Vector2d> Positions(const std::vector<WorldLandmark>& landmar
   return out;
 }
 
-// Reflects a coordinate into [lo, hi], flipping the velocity component's sign when it bounced.
-double Reflect(double value, double lo, double hi, bool* bounced) {
-  *bounced = false;
-  if (hi <= lo) return lo;
-  while (value < lo || value > hi) {
-    value = value < lo ? 2.0 * lo - value : 2.0 * hi - value;
-    *bounced = !*bounced;
-  }
-  return value;
+// Reflects a coordinate into [lo, hi] in constant time, however many bounces: the reflected
+// position is a triangle wave of period 2 (hi - lo); in its second half the motion along this
+// axis is reversed (an odd number of bounces), which *reversed tells.
+double Reflect(double value, double lo, double hi, bool* reversed) {
+  *reversed = false;
+  if (!(hi > lo) || !std::isfinite(value)) return lo;
+  const double width = hi - lo;
+  double folded = std::fmod(value - lo, 2.0 * width);
+  if (folded < 0.0) folded += 2.0 * width;
+  if (folded <= width) return lo + folded;
+  *reversed = true;
+  return hi - (folded - width);
 }
 
 }  // namespace

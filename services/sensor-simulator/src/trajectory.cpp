@@ -17,7 +17,15 @@ std::vector<Pose2> TruePoses(const config::Path& path) {
   poses.reserve(n + 1);
   std::size_t segment = 0;
   double segment_start_s = 0.0;  // arc length at corners[segment]
+  // The start heading is that of the first segment with a length (waypoints may repeat).
   double heading = 0.0;
+  for (std::size_t i = 0; i + 1 < corners.size(); ++i) {
+    const Eigen::Vector2d d = corners[i + 1] - corners[i];
+    if (d.norm() > 0.0) {
+      heading = std::atan2(d.y(), d.x());
+      break;
+    }
+  }
   for (std::uint32_t k = 0; k <= n; ++k) {
     const double s = k * path.step_m();
     // Advance to the segment containing s; zero-length segments are skipped.

@@ -148,17 +148,20 @@ class Monitor {
 
     std::vector<msg::GlobalMap> maps;
     global_map_.Take(&maps);
+    // A new run's map may come before its run_info: keep the latest map size of every run.
     for (const auto& map : maps) {
-      if (map.header().run_id() != *run_id_) continue;
-      if (!map_size_) {
-        spdlog::info("global map: {} landmarks in [{}, {}] x [{}, {}]",
-                     map.landmarks().size(),
-                     map.mapped_area().min_x_m(),
-                     map.mapped_area().max_x_m(),
-                     map.mapped_area().min_y_m(),
-                     map.mapped_area().max_y_m());
-      }
-      map_size_ = map.landmarks().size();
+      if (map_sizes_by_run_.size() > 8) map_sizes_by_run_.erase(map_sizes_by_run_.begin());
+      map_sizes_by_run_[map.header().run_id()] = map.landmarks().size();
+      if (map.header().run_id() != *run_id_ || map_size_) continue;
+      spdlog::info("global map: {} landmarks in [{}, {}] x [{}, {}]",
+                   map.landmarks().size(),
+                   map.mapped_area().min_x_m(),
+                   map.mapped_area().max_x_m(),
+                   map.mapped_area().min_y_m(),
+                   map.mapped_area().max_y_m());
+    }
+    if (const auto it = map_sizes_by_run_.find(*run_id_); it != map_sizes_by_run_.end()) {
+      map_size_ = it->second;
     }
     if (options_.map_only) return;
     if (acks_ && !ready_sent_ && map_size_) {
@@ -224,8 +227,12 @@ class Monitor {
 
   void OnRunInfo(const msg::RunInfo& info) {
     if (run_id_ && *run_id_ == info.header().run_id()) return;  // the same run, e.g. finished
-    if (run_id_)
-      spdlog::warn("a new run {:016x} replaces run {:016x}", info.header().run_id(), *run_id_);
+    if (run_id_) {
+      spdlog::warn("a new run {:016x} replaces run {:016x}: counting starts again",
+                   info.header().run_id(),
+                   *run_id_);
+      ResetRunState();
+    }
     run_id_ = info.header().run_id();
     expected_viewpoints_ = options_.viewpoints.value_or(info.viewpoint_count());
     spdlog::info("run {:016x}: scenario '{}', seed {}, change ratio {}, {} viewpoints ({})",
@@ -279,6 +286,22 @@ class Monitor {
   std::unique_ptr<dds::AckSender> acks_;
   ShutdownCallback on_shutdown_;
 
+  // Everything below run_id_ belongs to one run (ResetRunState).
+  void ResetRunState() {
+    map_size_.reset();
+    ready_sent_ = false;
+    done_ = returns_ = moving_returns_ = 0;
+    last_truth_ = msg::GroundTruth();
+    odometry_book_ = StreamBook{"odometry", SequenceTracker(1)};
+    scan_book_ = StreamBook{"scan", SequenceTracker(1)};
+    truth_book_ = StreamBook{"ground_truth", SequenceTracker(1)};
+    features_book_ = StreamBook{"features", SequenceTracker(1)};
+    truths_by_seq_.clear();
+    pending_features_.clear();
+    quality_ = eval::DetectionQuality();
+  }
+
+  std::map<std::uint64_t, std::size_t> map_sizes_by_run_;
   std::optional<std::uint64_t> run_id_;
   std::optional<std::size_t> map_size_;
   std::uint32_t expected_viewpoints_ = 0;

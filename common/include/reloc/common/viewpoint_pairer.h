@@ -5,7 +5,8 @@
 // - a part whose seq was already received (duplicate) or already released (stale) is rejected;
 // - parts that arrive out of order on their stream are put back in seq order (reordered): after a
 // gap
-//   in seq, the next viewpoint is held until the missing ones arrive or it has waited timeout_s;
+//   in seq, the next viewpoint is held until the missing ones arrive or it has waited timeout_s
+//   (seq counts from 1, so a consumer that joins mid-run waits the timeout once);
 // - a viewpoint whose other part never arrives is released incomplete once it has waited
 //   timeout_s; later viewpoints wait behind it, so that nothing is released out of order. (A later
 //   complete viewpoint proves nothing: with reordering, the missing part may still be on its way.)
@@ -59,7 +60,6 @@ class ViewpointPairer {
   // Highest seq seen per stream: order is defined within a stream, not across the two.
   std::uint64_t highest_odometry_ = 0;
   std::uint64_t highest_scan_ = 0;
-  bool released_any_ = false;  // the first viewpoint of a stream may have any seq
 };
 
 }  // namespace reloc

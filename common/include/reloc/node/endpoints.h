@@ -68,7 +68,8 @@ eprosima::fastdds::dds::DataReader* CreateReader(
     QosPreset preset,
     eprosima::fastdds::dds::DataReaderListener* listener);
 
-// Writes, retrying while a full keep-all history blocks, until written or `keep_trying` is false.
+// Writes, retrying while a full keep-all history blocks, until written or `keep_trying` is false;
+// any other DDS failure is logged and returns false at once.
 bool WriteBlocking(eprosima::fastdds::dds::DataWriter* writer,
                    void* sample,
                    const std::function<bool()>& keep_trying);

@@ -7,7 +7,8 @@
 //  1. invalid returns (NaN or infinite range or bearing, range <= 0 or beyond max range) are
 //     rejected and counted;
 //  2. the robot's pose in the detector's odometry frame advances by the measured odometry, and
-//     every track is predicted over the time since the last viewpoint;
+//     every track is predicted over the time since the last viewpoint; non-finite odometry, a
+//     skipped viewpoint (seq not the last + 1) or a time step <= 0 or > 10 s resets the tracks;
 //  3. each return becomes a point in the odometry frame with the covariance of its range and
 //     bearing noise (plus a floor for odometry error); returns and tracks are matched greedily,
 //     nearest first, one to one, within gating_distance_m and gate_chi2 of the prediction;
@@ -35,7 +36,8 @@ struct DetectorStats {
   std::uint64_t rejected_nonfinite = 0;
   std::uint64_t rejected_range = 0;  // range <= 0 or beyond max range
   std::uint64_t empty_scans = 0;
-  std::uint64_t resets = 0;  // motion chain broken (odometry missing)
+  std::uint64_t rejected_odometry = 0;  // non-finite odometry: tracks reset
+  std::uint64_t resets = 0;  // tracks forgotten: odometry missing, skipped or bad, time jump
 };
 
 struct Detection {
@@ -72,7 +74,8 @@ class LandmarkDetector {
   double bearing_sigma_rad_;
   Pose2 odom_from_robot_;
   std::int64_t last_stamp_ns_ = 0;
-  bool has_last_stamp_ = false;
+  std::uint64_t last_seq_ = 0;
+  bool has_last_ = false;  // a previous viewpoint to predict from
   std::vector<Track> tracks_;
   std::uint32_t next_track_id_ = 0;
   DetectorStats stats_;

@@ -31,8 +31,9 @@ class Track {
   // v^T P_vv^-1 v: how significantly the velocity differs from zero.
   double SpeedSignificance() const;
 
+  // A NaN speed or significance counts as moving: never pass what cannot be judged.
   bool IsMoving(double speed_threshold_mps, double chi2) const {
-    return speed() > speed_threshold_mps && SpeedSignificance() > chi2;
+    return !(speed() <= speed_threshold_mps) && !(SpeedSignificance() <= chi2);
   }
 
   std::uint32_t id() const { return id_; }
