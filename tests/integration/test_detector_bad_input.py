@@ -20,6 +20,7 @@ def returns(seq):
 
 
 SCRIPT = f"""
+run 66 9
 run 77 9
 # the detector says it is ready once it knows the run and both its inputs are matched
 wait-ack landmark-detector 0
@@ -29,11 +30,11 @@ wait-ack landmark-detector 1
 odometry 2 0.5 0 0
 scan 2 {returns(2)} nan:0.2 5:inf -1:0.1 inf:-inf
 wait-ack landmark-detector 2
-# viewpoint 2 replayed and odometry 1 again (both stale: already processed), viewpoint 3 from
-# another run, then scan 3 twice before its odometry (a duplicate)
+# viewpoint 2 replayed and odometry 1 again (both stale: already processed), viewpoint 3 of the
+# earlier run 66, then scan 3 twice before its odometry (a duplicate)
 scan 2 {returns(2)}
 odometry 1 0.5 0 0
-scan 3 run=99 {returns(3)}
+scan 3 run=66 {returns(3)}
 scan 3 {returns(3)}
 scan 3 {returns(3)}
 odometry 3 0.5 0 0
@@ -95,6 +96,38 @@ class DetectorBadInputTest(PipelineTestCase):
         self.assertIn("odometry never arrived; scan dropped and tracks reset", out)
         self.assertIn("duplicate", out)
         self.assertIn("out of order", out)
+
+    def test_a_new_runs_samples_that_come_before_its_run_info_are_kept(self):
+        script = self.tmp / "early.script"
+        script.write_text(f"""
+run 77 3
+wait-ack landmark-detector 0
+odometry 1 0.5 0 0
+scan 1 {returns(1)}
+wait-ack landmark-detector 1
+# run 88 begins; its first viewpoint is sent before its run_info
+odometry 1 0.5 0 0 run=88
+scan 1 run=88 {returns(1)}
+run 88 3
+odometry 2 0.5 0 0
+scan 2 {returns(2)}
+odometry 3 0.5 0 0
+scan 3 {returns(3)}
+wait-ack landmark-detector 3
+wait-features 3
+""")
+        det = self.start("landmark-detector", "--exit-when-done")
+        summary = self.tmp / "early.json"
+        inject = self.start("reloc-inject", "--script", script, "--summary", summary,
+                            "--timeout-s", "60")
+        self.assertEqual(inject.wait(120), 0, inject.output() + "\n--- detector:\n" + det.output())
+        self.assertEqual(det.wait(30), 0, det.output())
+        s = self.read_json(summary)
+        self.assertEqual(sorted(int(k) for k in s["features"]), [1, 2, 3])  # of run 88
+        self.assertEqual(s["features"]["3"], 3)
+        final = det.wait_for_line("done:", 5)
+        self.assertIn("0 other-run samples", final)
+        self.assertIn("0 samples of an unannounced run waiting", final)
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@
 // summary of the features and acks it received.
 //
 // Script, one command per line ('#' comments):
-//   run RUN_ID VIEWPOINTS                      publish run_info (latched)
+//   run RUN_ID VIEWPOINTS                      publish run_info (latched); later lines use RUN_ID
 //   odometry SEQ DX DY DTHETA [run=ID]         stamp = SEQ * 0.5 s
 //   scan SEQ [run=ID] [R:B ...]                R and B may be nan, inf, -inf or negative
 //   wait-ack NAME SEQ                          until NAME acknowledged SEQ (or later)
@@ -55,6 +55,8 @@ class Injector {
     if (!(in >> command) || command[0] == '#') return true;
     if (command == "run") {
       in >> run_id_ >> viewpoints_;
+      acked_.clear();  // waits and the summary are about the newest run
+      features_seen_.clear();
       msg::RunInfo info;
       info.header().run_id(run_id_);
       info.scenario_name("injected");

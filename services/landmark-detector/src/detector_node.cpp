@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <set>
 
 #include "FeaturesPubSubTypes.h"
 #include "OdometryPubSubTypes.h"
@@ -20,6 +21,8 @@ namespace reloc::detector {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+// Samples of a not-yet-announced run kept per stream (a writer's history is 64 deep).
+constexpr std::size_t kMaxEarlySamples = 256;
 
 struct NodeCounters {
   std::uint64_t other_run = 0;
@@ -101,14 +104,12 @@ class DetectorNode {
     std::vector<msg::Odometry> odometry;
     odometry_.Take(&odometry);
     for (const auto& o : odometry) {
-      if (!OfThisRun(o.header(), "odometry")) continue;
-      Count(pairer_.AddOdometry(FromIdl(o), Now()), "odometry", o.header().seq());
+      if (Admit(o, &early_odometry_, "odometry")) AddOdometry(o);
     }
     std::vector<msg::Scan> scans;
     scan_.Take(&scans);
     for (const auto& s : scans) {
-      if (!OfThisRun(s.header(), "scan")) continue;
-      Count(pairer_.AddScan(FromIdl(s), Now()), "scan", s.header().seq());
+      if (Admit(s, &early_scans_, "scan")) AddScan(s);
     }
     for (const auto& viewpoint : pairer_.Release(Now())) Handle(viewpoint);
   }
@@ -122,9 +123,47 @@ class DetectorNode {
       pairer_.Reset();
     }
     run_id_ = info.header().run_id();
+    known_runs_.insert(*run_id_);
     viewpoint_count_ = info.viewpoint_count();
     ready_sent_ = false;
     spdlog::info("run {:016x}: {} viewpoints", *run_id_, viewpoint_count_);
+    Replay(&early_odometry_, [this](const msg::Odometry& o) { AddOdometry(o); });
+    Replay(&early_scans_, [this](const msg::Scan& s) { AddScan(s); });
+  }
+
+  void AddOdometry(const msg::Odometry& o) {
+    Count(pairer_.AddOdometry(FromIdl(o), Now()), "odometry", o.header().seq());
+  }
+  void AddScan(const msg::Scan& s) {
+    Count(pairer_.AddScan(FromIdl(s), Now()), "scan", s.header().seq());
+  }
+
+  // True for a sample of the current run. A sample of a run not announced yet (its run_info may
+  // come after its first samples, on another topic) is kept, up to kMaxEarlySamples, and replayed
+  // when that run is announced; a sample of an earlier run is rejected and counted.
+  template <class Sample>
+  bool Admit(const Sample& sample, std::vector<Sample>* early, const char* stream) {
+    const auto run = sample.header().run_id();
+    if (run == *run_id_) return true;
+    if (known_runs_.count(run) == 0 && early->size() < kMaxEarlySamples) {
+      early->push_back(sample);
+      return false;
+    }
+    RejectOtherRun(sample.header(), stream);
+    return false;
+  }
+
+  template <class Sample, class Add>
+  void Replay(std::vector<Sample>* early, const Add& add) {
+    std::vector<Sample> kept;
+    kept.swap(*early);
+    for (const auto& sample : kept) {
+      if (sample.header().run_id() == *run_id_) {
+        add(sample);
+      } else {
+        RejectOtherRun(sample.header(), "early");
+      }
+    }
   }
 
   // Ready (ack 0) only once both inputs are matched: otherwise a lockstep source could start while
@@ -135,15 +174,13 @@ class DetectorNode {
     ready_sent_ = true;
   }
 
-  bool OfThisRun(const msg::Header& header, const char* stream) {
-    if (header.run_id() == *run_id_) return true;
+  void RejectOtherRun(const msg::Header& header, const char* stream) {
     if (counters_.other_run++ == 0) {
       spdlog::warn("{} seq {} of another run {:016x} rejected (further ones counted)",
                    stream,
                    header.seq(),
                    header.run_id());
     }
-    return false;
   }
 
   void Count(ViewpointPairer::Verdict verdict, const char* stream, std::uint64_t seq) {
@@ -200,7 +237,7 @@ class DetectorNode {
         "rejected: {} non-finite, {} out of range, {} bad odometry, {} empty scans, {} other-run "
         "samples, "
         "{} duplicates, {} stale, {} reordered, {} scans without odometry, {} odometry "
-        "without scan",
+        "without scan; {} samples of an unannounced run waiting",
         when,
         counters_.published,
         s.returns,
@@ -216,7 +253,8 @@ class DetectorNode {
         counters_.stale,
         counters_.reordered,
         counters_.scans_without_odometry,
-        counters_.odometry_without_scan);
+        counters_.odometry_without_scan,
+        early_odometry_.size() + early_scans_.size());
   }
 
   const DetectorNodeOptions& options_;
@@ -234,6 +272,9 @@ class DetectorNode {
   std::optional<std::uint64_t> run_id_;
   std::uint32_t viewpoint_count_ = 0;
   bool ready_sent_ = false;
+  std::set<std::uint64_t> known_runs_;
+  std::vector<msg::Odometry> early_odometry_;
+  std::vector<msg::Scan> early_scans_;
   NodeCounters counters_;
 };
 

@@ -3,11 +3,12 @@
 // publishes the static returns on `features` with the scan's seq, then acknowledges the viewpoint.
 // It acknowledges seq 0 (ready) once run_info is known and both its input streams are matched.
 //
-// Bad input never stops it and never costs a valid viewpoint: samples of another run, duplicated
-// or stale seqs are rejected (counted, logged); out-of-order samples are put back in order; a scan
-// whose odometry never arrives within pair_timeout_s is dropped and the tracks are reset (the
-// motion between them is unknown); odometry without its scan only moves the tracks. Invalid returns
-// inside a scan are dropped by the core.
+// Bad input never stops it and never costs a valid viewpoint: samples of an earlier run,
+// duplicated or stale seqs are rejected (counted, logged); samples of a run whose run_info has
+// not arrived yet are kept (up to 256 per stream) and replayed when it does; out-of-order samples
+// are put back in order; a scan whose odometry never arrives within pair_timeout_s is dropped and
+// the tracks are reset (the motion between them is unknown); odometry without its scan only moves
+// the tracks. Invalid returns inside a scan are dropped by the core.
 
 #include <string>
 
