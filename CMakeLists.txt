@@ -28,6 +28,7 @@ add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(services/sensor-simulator)
 add_subdirectory(services/landmark-detector)
+add_subdirectory(services/seif)
 add_subdirectory(tools/topic-monitor)
 add_subdirectory(tools/detector-eval)
 

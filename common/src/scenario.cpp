@@ -211,6 +211,20 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
   // Positive: with zero noise everywhere the trackers' covariances become singular.
   p.Positive(detector.position_floor_sigma_m(), "detector.position_floor_sigma_m");
 
+  const auto& seif = s.seif();
+  p.InRange(
+      seif.max_active_landmarks(), 1, 10000, false, "seif.max_active_landmarks", "[1, 10000]");
+  p.InRange(seif.recovery_landmarks_per_step(),
+            0,
+            1000000,
+            false,
+            "seif.recovery_landmarks_per_step",
+            "[0, 1000000]");
+  p.InRange(seif.recovery_sweeps(), 1, 100, false, "seif.recovery_sweeps", "[1, 100]");
+  p.Positive(seif.min_translation_sigma_m(), "seif.min_translation_sigma_m");
+  p.Positive(seif.min_rotation_sigma_rad(), "seif.min_rotation_sigma_rad");
+  p.Positive(seif.start_pose_sigma(), "seif.start_pose_sigma");
+
   const auto& timing = s.timing();
   if (timing.mode() == config::Timing::REALTIME) p.Positive(timing.rate_hz(), "timing.rate_hz");
   p.Positive(timing.lockstep_warn_after_s(), "timing.lockstep_warn_after_s");
