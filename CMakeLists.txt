@@ -31,6 +31,7 @@ add_subdirectory(services/landmark-detector)
 add_subdirectory(services/seif)
 add_subdirectory(tools/topic-monitor)
 add_subdirectory(tools/detector-eval)
+add_subdirectory(tools/seif-eval)
 
 if(RELOC_BUILD_TESTS)
   enable_testing()

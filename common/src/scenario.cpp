@@ -224,6 +224,15 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
   p.Positive(seif.min_translation_sigma_m(), "seif.min_translation_sigma_m");
   p.Positive(seif.min_rotation_sigma_rad(), "seif.min_rotation_sigma_rad");
   p.Positive(seif.start_pose_sigma(), "seif.start_pose_sigma");
+  p.Positive(seif.association_chi2(), "seif.association_chi2");
+  p.InRange(seif.association_window_viewpoints(),
+            1,
+            1000,
+            false,
+            "seif.association_window_viewpoints",
+            "[1, 1000]");
+  p.InRange(seif.provisional_sightings(), 1, 100, false, "seif.provisional_sightings", "[1, 100]");
+  p.Positive(seif.provisional_distance_m(), "seif.provisional_distance_m");
 
   const auto& timing = s.timing();
   if (timing.mode() == config::Timing::REALTIME) p.Positive(timing.rate_hz(), "timing.rate_hz");

@@ -1,0 +1,184 @@
+#include "reloc/seif/local_mapper.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+namespace reloc::seif {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+// Before the Mahalanobis test, a landmark farther than this from a return's point is no candidate.
+constexpr double kCandidateRadiusM = 2.0;
+
+struct Pair {
+  double d2;
+  std::size_t return_index;
+  int landmark;
+};
+
+bool Finite(const Pose2& p) {
+  return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.theta());
+}
+
+}  // namespace
+
+LocalMapper::LocalMapper(const config::Seif& options, const config::Laser& laser)
+    : options_(options), seif_(options) {
+  const double sb = laser.bearing_sigma_deg() * kDegToRad;
+  q_ << laser.range_sigma_m() * laser.range_sigma_m(), 0.0, 0.0, sb * sb;
+}
+
+bool LocalMapper::Move(const OdometryStep& odometry) {
+  if (!Finite(odometry.prev_from_current)) {
+    ++stats_.rejected_odometry;
+    return false;
+  }
+  seif_.Predict(odometry);
+  return true;
+}
+
+void LocalMapper::Coast(const OdometryStep& odometry) {
+  if (Move(odometry)) seif_.Recover();
+}
+
+LocalMapUpdate LocalMapper::Process(const OdometryStep& odometry, const Features& features) {
+  ++stats_.viewpoints;
+  const std::uint64_t seq = features.stamp.seq;
+  LocalMapUpdate update;
+  update.return_landmarks.assign(features.returns.size(), -1);
+  if (!Move(odometry)) {
+    // Where the robot is now is unknown: these returns cannot be placed. Skip them.
+    LocalMapUpdate skipped = Snapshot(features.stamp);
+    skipped.return_landmarks = std::move(update.return_landmarks);
+    return skipped;
+  }
+  const Pose2 robot = seif_.robot();
+  const Eigen::Matrix3d robot_cov = seif_.information().row(0).at(0).inverse();
+
+  // Candidates: landmarks observed in the last viewpoints, and the active ones.
+  std::vector<int> candidates = seif_.ActiveLandmarks();
+  for (const auto& viewpoint : recent_)
+    candidates.insert(candidates.end(), viewpoint.begin(), viewpoint.end());
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+
+  std::vector<Pair> pairs;
+  std::vector<bool> valid(features.returns.size(), false);
+  for (std::size_t i = 0; i < features.returns.size(); ++i) {
+    const RangeBearing& z = features.returns[i];
+    if (!std::isfinite(z.range_m) || !std::isfinite(z.bearing_rad) || !(z.range_m > 0.0)) {
+      ++stats_.rejected_returns;
+      continue;
+    }
+    valid[i] = true;
+    const Eigen::Vector2d point = ReturnToPoint(robot, z);
+    for (const int k : candidates) {
+      const Eigen::Vector2d m = seif_.landmark(k);
+      if ((m - point).squaredNorm() > kCandidateRadiusM * kCandidateRadiusM) continue;
+      const Eigen::Vector2d d = m - robot.translation();
+      const double q2 = d.squaredNorm();
+      if (!(q2 > 1e-12)) continue;
+      const double r = std::sqrt(q2);
+      Eigen::Matrix<double, 2, 3> hx;
+      hx << -d.x() / r, -d.y() / r, 0.0, d.y() / q2, -d.x() / q2, -1.0;
+      Eigen::Matrix2d hm;
+      hm << d.x() / r, d.y() / r, -d.y() / q2, d.x() / q2;
+      const auto& row = seif_.information().row(k + 1);
+      const Eigen::Matrix2d landmark_cov = row.at(k + 1).topLeftCorner<2, 2>().inverse();
+      const Eigen::Matrix2d s =
+          hx * robot_cov * hx.transpose() + hm * landmark_cov * hm.transpose() + q_;
+      const Eigen::Vector2d innovation(
+          z.range_m - r,
+          NormalizeAngle(z.bearing_rad - (std::atan2(d.y(), d.x()) - robot.theta())));
+      const double d2 = innovation.dot(s.inverse() * innovation);
+      if (d2 <= options_.association_chi2()) pairs.push_back(Pair{d2, i, k});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+    return a.d2 < b.d2 ||
+           (a.d2 == b.d2 && (a.return_index < b.return_index ||
+                             (a.return_index == b.return_index && a.landmark < b.landmark)));
+  });
+  std::vector<int> observed;
+  std::vector<bool> landmark_taken(static_cast<std::size_t>(seif_.landmark_count()), false);
+  for (const Pair& p : pairs) {
+    if (update.return_landmarks[p.return_index] >= 0 || landmark_taken[p.landmark]) continue;
+    update.return_landmarks[p.return_index] = p.landmark;
+    landmark_taken[p.landmark] = true;
+  }
+
+  // Matched returns update their landmarks; the others go through the provisional list.
+  for (std::size_t i = 0; i < features.returns.size(); ++i) {
+    if (!valid[i]) continue;
+    const RangeBearing& z = features.returns[i];
+    int k = update.return_landmarks[i];
+    if (k >= 0) {
+      ++stats_.associations;
+    } else {
+      const Eigen::Vector2d point = ReturnToPoint(robot, z);
+      Provisional* match = nullptr;
+      double best = options_.provisional_distance_m() * options_.provisional_distance_m();
+      for (auto& candidate : provisional_) {
+        const double d2 = (candidate.position_m - point).squaredNorm();
+        if (candidate.last_seq + 1 == seq && d2 <= best) {
+          best = d2;
+          match = &candidate;
+        }
+      }
+      if (match == nullptr) {
+        provisional_.push_back(Provisional{point, 1, seq});
+        match = &provisional_.back();
+      } else {
+        ++match->sightings;
+        match->last_seq = seq;
+        match->position_m = point;
+      }
+      if (match->sightings < options_.provisional_sightings()) continue;
+      k = seif_.AddLandmark(point);
+      match->last_seq = 0;  // promoted: dropped below without counting
+      match->sightings = 0;
+      first_seq_.push_back(seq);
+      last_seen_.push_back(seq);
+      ++stats_.landmarks_created;
+      update.return_landmarks[i] = k;
+    }
+    seif_.Observe(k, z, q_);
+    last_seen_[k] = seq;
+    observed.push_back(k);
+  }
+  // Provisional entries not seen now are dropped (a landmark must be seen in consecutive views).
+  provisional_.erase(std::remove_if(provisional_.begin(),
+                                    provisional_.end(),
+                                    [&](const Provisional& p) {
+                                      if (p.last_seq == seq) return false;
+                                      if (p.sightings > 0) ++stats_.provisional_dropped;
+                                      return true;
+                                    }),
+                     provisional_.end());
+
+  seif_.Sparsify(observed);
+  seif_.Recover();
+  recent_.push_back(observed);
+  if (recent_.size() > options_.association_window_viewpoints()) recent_.erase(recent_.begin());
+
+  LocalMapUpdate out = Snapshot(features.stamp);
+  out.observed_ids.assign(observed.begin(), observed.end());
+  std::sort(out.observed_ids.begin(), out.observed_ids.end());
+  out.return_landmarks = std::move(update.return_landmarks);
+  return out;
+}
+
+LocalMapUpdate LocalMapper::Snapshot(const StampedSeq& stamp) const {
+  LocalMapUpdate out;
+  out.stamp = stamp;
+  out.robot_in_local = seif_.robot();
+  out.features.reserve(static_cast<std::size_t>(seif_.landmark_count()));
+  for (int k = 0; k < seif_.landmark_count(); ++k) {
+    out.features.push_back(
+        MappedFeature{static_cast<std::uint32_t>(k), seif_.landmark(k), first_seq_[k]});
+  }
+  return out;
+}
+
+}  // namespace reloc::seif

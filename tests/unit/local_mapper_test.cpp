@@ -1,0 +1,89 @@
+#include "reloc/seif/local_mapper.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "reloc/detector/detector.h"
+#include "reloc/simulator/simulator.h"
+#include "reloc/testing/test_support.h"
+
+namespace reloc::seif {
+namespace {
+
+Features StaticFeatures(const sim::Viewpoint& v, const detector::Detection& detection) {
+  Features f;
+  f.stamp = v.scan.stamp;
+  f.max_range_m = v.scan.max_range_m;
+  for (const auto i : detection.static_indices) {
+    f.returns.push_back(v.scan.returns[i]);
+    f.scan_indices.push_back(static_cast<std::uint32_t>(i));
+  }
+  return f;
+}
+
+TEST(LocalMapper, AssociatesReturnsWithTheRightLandmarksAtTheScenariosNoise) {
+  // The small world with the paper's sensors, through the real detector: every association is
+  // checked against the landmark id of the return that created the landmark.
+  const config::Scenario scenario = testing::SmallScenario();
+  sim::Simulator simulator(scenario, 1);
+  detector::LandmarkDetector detector(scenario.detector(), scenario.laser());
+  LocalMapper mapper(scenario.seif(), scenario.laser());
+  std::map<int, int> owner;
+  int associations = 0, wrong = 0;
+  while (!simulator.done()) {
+    const sim::Viewpoint v = simulator.Next();
+    const Features f = StaticFeatures(v, detector.Process(v.odometry, v.scan));
+    const LocalMapUpdate update = mapper.Process(v.odometry, f);
+    ASSERT_EQ(update.return_landmarks.size(), f.returns.size());
+    for (std::size_t i = 0; i < f.returns.size(); ++i) {
+      const int k = update.return_landmarks[i];
+      if (k < 0) continue;
+      const int truth = v.truth.returns[f.scan_indices[i]].landmark_id;
+      if (owner.emplace(k, truth).second) continue;  // created by this return
+      ++associations;
+      wrong += owner[k] != truth ? 1 : 0;
+    }
+    EXPECT_EQ(update.features.size(), static_cast<std::size_t>(mapper.filter().landmark_count()));
+  }
+  EXPECT_GT(associations, 2000);
+  EXPECT_LE(static_cast<double>(wrong) / associations, 0.005);
+}
+
+TEST(LocalMapper, ASingleStrayReturnNeverEntersTheMap) {
+  const config::Scenario scenario = testing::SmallScenario();
+  auto run = [&](bool stray) {
+    sim::Simulator simulator(scenario, 1);
+    detector::LandmarkDetector detector(scenario.detector(), scenario.laser());
+    LocalMapper mapper(scenario.seif(), scenario.laser());
+    while (!simulator.done()) {
+      const sim::Viewpoint v = simulator.Next();
+      Features f = StaticFeatures(v, detector.Process(v.odometry, v.scan));
+      if (stray && v.scan.stamp.seq == 20) f.returns.push_back(RangeBearing{7.3, 2.2});
+      mapper.Process(v.odometry, f);
+    }
+    return mapper.filter().landmark_count();
+  };
+  EXPECT_EQ(run(true), run(false));
+}
+
+TEST(LocalMapper, RejectsNonFiniteReturnsAndOdometryAndKeepsRunning) {
+  const config::Scenario scenario = testing::SmallScenario();
+  sim::Simulator simulator(scenario, 1);
+  detector::LandmarkDetector detector(scenario.detector(), scenario.laser());
+  LocalMapper mapper(scenario.seif(), scenario.laser());
+  while (!simulator.done()) {
+    sim::Viewpoint v = simulator.Next();
+    Features f = StaticFeatures(v, detector.Process(v.odometry, v.scan));
+    if (v.scan.stamp.seq == 10) f.returns.push_back(RangeBearing{NAN, 0.1});
+    if (v.scan.stamp.seq == 11) v.odometry.prev_from_current = Pose2(NAN, 0.0, 0.0);
+    const LocalMapUpdate update = mapper.Process(v.odometry, f);
+    EXPECT_TRUE(std::isfinite(update.robot_in_local.x()));
+  }
+  EXPECT_EQ(mapper.stats().rejected_returns, 1u);
+  EXPECT_EQ(mapper.stats().rejected_odometry, 1u);
+  EXPECT_GT(mapper.filter().landmark_count(), 100);
+}
+
+}  // namespace
+}  // namespace reloc::seif

@@ -1,0 +1,168 @@
+// seif-eval: SEIF local-map accuracy against ground truth on a scenario, over seeds.
+//   seif-eval [--scenario F] [--seeds 1,2,3] [--json]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+
+#include "reloc/common/scenario.h"
+#include "reloc/detector/detector.h"
+#include "reloc/node/cli.h"
+#include "reloc/seif/local_mapper.h"
+#include "reloc/simulator/simulator.h"
+
+namespace {
+
+struct Result {
+  std::uint64_t associations = 0, wrong_associations = 0, landmarks = 0, spurious_landmarks = 0;
+  double landmark_rms_m = 0.0, dead_reckoning_landmark_rms_m = 0.0;
+  double goal_error_m = 0.0, dead_reckoning_goal_error_m = 0.0, goal_heading_error_rad = 0.0;
+  double median_us = 0.0, max_us = 0.0;
+  std::size_t map_size = 0;
+};
+
+Result Evaluate(const reloc::config::Scenario& scenario) {
+  using namespace reloc;
+  sim::Simulator simulator(scenario, 1);
+  detector::LandmarkDetector detector(scenario.detector(), scenario.laser());
+  seif::LocalMapper mapper(scenario.seif(), scenario.laser());
+  std::map<int, Eigen::Vector2d> world;  // landmark id -> world position
+  for (const auto& l : simulator.world().landmarks) world[l.id] = l.position_m;
+  const Pose2 local_from_world = simulator.true_poses().front().Inverse();
+
+  std::vector<int> owner;  // per SEIF landmark: the true landmark id that created it (-1: mover)
+  std::vector<Eigen::Vector2d> dead_reckoning_position;
+  Pose2 dead_reckoning;
+  Result result;
+  std::vector<double> costs;
+  while (!simulator.done()) {
+    const sim::Viewpoint v = simulator.Next();
+    dead_reckoning = dead_reckoning * v.odometry.prev_from_current;
+    const auto detection = detector.Process(v.odometry, v.scan);
+    Features features;
+    features.stamp = v.scan.stamp;
+    features.max_range_m = v.scan.max_range_m;
+    for (const auto i : detection.static_indices) {
+      features.returns.push_back(v.scan.returns[i]);
+      features.scan_indices.push_back(static_cast<std::uint32_t>(i));
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const auto update = mapper.Process(v.odometry, features);
+    costs.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+            .count());
+    for (std::size_t f = 0; f < features.returns.size(); ++f) {
+      const int k = update.return_landmarks[f];
+      if (k < 0) continue;
+      const int truth = v.truth.returns[features.scan_indices[f]].landmark_id;
+      if (k >= static_cast<int>(owner.size())) {  // created now
+        owner.resize(k + 1, -1);
+        dead_reckoning_position.resize(k + 1);
+        owner[k] = truth;
+        dead_reckoning_position[k] = ReturnToPoint(dead_reckoning, features.returns[f]);
+        continue;
+      }
+      ++result.associations;
+      if (truth != owner[k]) ++result.wrong_associations;
+    }
+  }
+  const auto& filter = mapper.filter();
+  double sum = 0.0, dr_sum = 0.0;
+  for (int k = 0; k < filter.landmark_count(); ++k) {
+    if (owner[k] < 0) {
+      ++result.spurious_landmarks;
+      continue;
+    }
+    const Eigen::Vector2d truth = local_from_world * world.at(owner[k]);
+    sum += (filter.landmark(k) - truth).squaredNorm();
+    dr_sum += (dead_reckoning_position[k] - truth).squaredNorm();
+    ++result.landmarks;
+  }
+  result.map_size = static_cast<std::size_t>(filter.landmark_count());
+  result.landmark_rms_m = std::sqrt(sum / std::max<std::uint64_t>(result.landmarks, 1));
+  result.dead_reckoning_landmark_rms_m =
+      std::sqrt(dr_sum / std::max<std::uint64_t>(result.landmarks, 1));
+  const Pose2 goal = local_from_world * simulator.true_poses().back();
+  result.goal_error_m = (filter.robot().translation() - goal.translation()).norm();
+  result.goal_heading_error_rad = std::abs(NormalizeAngle(filter.robot().theta() - goal.theta()));
+  result.dead_reckoning_goal_error_m = (dead_reckoning.translation() - goal.translation()).norm();
+  std::sort(costs.begin(), costs.end());
+  result.median_us = costs[costs.size() / 2];
+  result.max_us = costs.back();
+  return result;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"seif-eval: SEIF local-map accuracy against ground truth, in-process"};
+  std::string scenario_path;
+  std::vector<std::uint64_t> seeds{1, 2, 3};
+  bool json = false;
+  app.add_option("--scenario", scenario_path, "Scenario file (default scenarios/paper.textproto)");
+  app.add_option("--seeds", seeds, "Seeds")->delimiter(',');
+  app.add_flag("--json", json, "One JSON object per seed");
+  if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
+  try {
+    const std::string path = scenario_path.empty() ? reloc::DefaultScenarioPath() : scenario_path;
+    const reloc::config::Scenario base = reloc::LoadScenario(path);
+    if (!json) {
+      std::printf("%5s %9s %10s %9s %10s %9s %10s %9s %10s %9s\n",
+                  "seed",
+                  "assoc",
+                  "wrong_%",
+                  "map",
+                  "spurious",
+                  "rms_m",
+                  "dr_rms_m",
+                  "goal_m",
+                  "dr_goal_m",
+                  "med_us");
+    }
+    for (const auto seed : seeds) {
+      reloc::config::Scenario s = base;
+      s.set_seed(seed);
+      const Result r = Evaluate(s);
+      const double wrong =
+          100.0 * r.wrong_associations / std::max<std::uint64_t>(r.associations, 1);
+      if (json) {
+        std::printf(
+            "{\"seed\": %llu, \"associations\": %llu, \"wrong_associations\": %llu, "
+            "\"association_error\": %.6f, \"map_size\": %zu, \"spurious_landmarks\": %llu, "
+            "\"landmark_rms_m\": %.6f, \"dead_reckoning_landmark_rms_m\": %.6f, "
+            "\"goal_error_m\": %.6f, \"goal_heading_error_rad\": %.6f, "
+            "\"dead_reckoning_goal_error_m\": %.6f, \"median_us\": %.1f, \"max_us\": %.1f}\n",
+            static_cast<unsigned long long>(seed),
+            static_cast<unsigned long long>(r.associations),
+            static_cast<unsigned long long>(r.wrong_associations),
+            wrong / 100.0,
+            r.map_size,
+            static_cast<unsigned long long>(r.spurious_landmarks),
+            r.landmark_rms_m,
+            r.dead_reckoning_landmark_rms_m,
+            r.goal_error_m,
+            r.goal_heading_error_rad,
+            r.dead_reckoning_goal_error_m,
+            r.median_us,
+            r.max_us);
+      } else {
+        std::printf("%5llu %9llu %10.4f %9zu %10llu %9.4f %10.4f %9.4f %10.4f %9.1f\n",
+                    static_cast<unsigned long long>(seed),
+                    static_cast<unsigned long long>(r.associations),
+                    wrong,
+                    r.map_size,
+                    static_cast<unsigned long long>(r.spurious_landmarks),
+                    r.landmark_rms_m,
+                    r.dead_reckoning_landmark_rms_m,
+                    r.goal_error_m,
+                    r.dead_reckoning_goal_error_m,
+                    r.median_us);
+      }
+    }
+  } catch (const reloc::ConfigError& e) {
+    std::cerr << "seif-eval: " << e.what() << "\n";
+    return reloc::kConfigErrorExit;
+  }
+  return 0;
+}
