@@ -18,6 +18,7 @@ struct Result {
   std::uint64_t associations = 0, wrong_associations = 0, landmarks = 0, spurious_landmarks = 0;
   double landmark_rms_m = 0.0, dead_reckoning_landmark_rms_m = 0.0;
   double goal_error_m = 0.0, dead_reckoning_goal_error_m = 0.0, goal_heading_error_rad = 0.0;
+  double goal_error_along_m = 0.0, goal_error_lateral_m = 0.0;  // start frame: x ahead, y left
   double median_us = 0.0, max_us = 0.0;
   std::size_t map_size = 0;
 };
@@ -85,6 +86,8 @@ Result Evaluate(const reloc::config::Scenario& scenario) {
       std::sqrt(dr_sum / std::max<std::uint64_t>(result.landmarks, 1));
   const Pose2 goal = local_from_world * simulator.true_poses().back();
   result.goal_error_m = (filter.robot().translation() - goal.translation()).norm();
+  result.goal_error_along_m = filter.robot().x() - goal.x();
+  result.goal_error_lateral_m = filter.robot().y() - goal.y();
   result.goal_heading_error_rad = std::abs(NormalizeAngle(filter.robot().theta() - goal.theta()));
   result.dead_reckoning_goal_error_m = (dead_reckoning.translation() - goal.translation()).norm();
   std::sort(costs.begin(), costs.end());
@@ -131,7 +134,8 @@ int main(int argc, char** argv) {
             "{\"seed\": %llu, \"associations\": %llu, \"wrong_associations\": %llu, "
             "\"association_error\": %.6f, \"map_size\": %zu, \"spurious_landmarks\": %llu, "
             "\"landmark_rms_m\": %.6f, \"dead_reckoning_landmark_rms_m\": %.6f, "
-            "\"goal_error_m\": %.6f, \"goal_heading_error_rad\": %.6f, "
+            "\"goal_error_m\": %.6f, \"goal_error_along_m\": %.6f, \"goal_error_lateral_m\": %.6f, "
+            "\"goal_heading_error_rad\": %.6f, "
             "\"dead_reckoning_goal_error_m\": %.6f, \"median_us\": %.1f, \"max_us\": %.1f}\n",
             static_cast<unsigned long long>(seed),
             static_cast<unsigned long long>(r.associations),
@@ -142,6 +146,8 @@ int main(int argc, char** argv) {
             r.landmark_rms_m,
             r.dead_reckoning_landmark_rms_m,
             r.goal_error_m,
+            r.goal_error_along_m,
+            r.goal_error_lateral_m,
             r.goal_heading_error_rad,
             r.dead_reckoning_goal_error_m,
             r.median_us,
