@@ -50,6 +50,24 @@ TEST(LocalMapper, AssociatesReturnsWithTheRightLandmarksAtTheScenariosNoise) {
   EXPECT_LE(static_cast<double>(wrong) / associations, 0.005);
 }
 
+// A return, seen from the current pose estimate, at least `clearance` from every mapped landmark.
+RangeBearing StrayReturn(const LocalMapper& mapper, double clearance) {
+  const Pose2 robot = mapper.filter().robot();
+  for (double bearing = -3.0; bearing < 3.0; bearing += 0.05) {
+    for (double range = 2.0; range < 9.5; range += 0.25) {
+      const RangeBearing z{range, bearing};
+      const Eigen::Vector2d p = ReturnToPoint(robot, z);
+      bool clear = true;
+      for (int k = 0; k < mapper.filter().landmark_count() && clear; ++k) {
+        clear = (mapper.filter().landmark(k) - p).norm() >= clearance;
+      }
+      if (clear) return z;
+    }
+  }
+  ADD_FAILURE() << "no clear spot for a stray return";
+  return RangeBearing{5.0, 0.0};
+}
+
 TEST(LocalMapper, ASingleStrayReturnNeverEntersTheMap) {
   const config::Scenario scenario = testing::SmallScenario();
   auto run = [&](bool stray) {
@@ -59,8 +77,12 @@ TEST(LocalMapper, ASingleStrayReturnNeverEntersTheMap) {
     while (!simulator.done()) {
       const sim::Viewpoint v = simulator.Next();
       Features f = StaticFeatures(v, detector.Process(v.odometry, v.scan));
-      if (stray && v.scan.stamp.seq == 20) f.returns.push_back(RangeBearing{7.3, 2.2});
-      mapper.Process(v.odometry, f);
+      // A return 2 m from the nearest landmark: no association can take it.
+      if (stray && v.scan.stamp.seq == 20) f.returns.push_back(StrayReturn(mapper, 2.0));
+      const LocalMapUpdate update = mapper.Process(v.odometry, f);
+      if (stray && v.scan.stamp.seq == 20) {
+        EXPECT_EQ(update.return_landmarks.back(), -1) << "the stray must stay provisional";
+      }
     }
     return mapper.filter().landmark_count();
   };

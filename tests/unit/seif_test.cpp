@@ -194,11 +194,33 @@ TEST(Seif, WithoutSparsificationAndWithExactRecoveryItIsTheEkf) {
 
 TEST(Seif, SparsificationKeepsTheActiveSetBounded) {
   int largest = 0;
+  double worst_residual = 0.0;
   const Seif seif = RunScene(Options(false, 6), nullptr, 30, [&](const Seif& s) {
     largest = std::max<int>(largest, static_cast<int>(s.ActiveLandmarks().size()));
+    worst_residual = std::max(worst_residual, s.sparsification_residual());
   });
   EXPECT_LE(largest, 6);
   EXPECT_GT(seif.landmark_count(), 10);
+  // The formula itself removes the robot's links to the deactivated landmarks.
+  EXPECT_LT(worst_residual, 1e-9);
+}
+
+TEST(Seif, SparsificationKeepsTheExactMeanAndAPositiveDefiniteInformation) {
+  // Run without sparsifying (a large active limit), then sparsify once to a small one.
+  Seif seif = RunScene(Options(true, 100000), nullptr, 20);
+  ASSERT_GT(seif.ActiveLandmarks().size(), 6u);
+  Seif copy = seif;
+  copy.SetMaxActiveLandmarks(6);
+  copy.RecoverExactly();
+  const Eigen::Index n = copy.information().total_dim();
+  const Eigen::VectorXd before = copy.mean().head(n);
+  copy.Sparsify({});
+  EXPECT_LE(copy.ActiveLandmarks().size(), 6u);
+  copy.RecoverExactly();
+  EXPECT_LT((copy.mean().head(n) - before).cwiseAbs().maxCoeff(), 1e-8);
+  const Eigen::MatrixXd omega = copy.information().ToDense();
+  Eigen::LLT<Eigen::MatrixXd> llt(omega);
+  EXPECT_EQ(llt.info(), Eigen::Success);
 }
 
 TEST(Seif, SparsifiedEstimatesStayCloseToTheEkf) {
@@ -211,11 +233,14 @@ TEST(Seif, SparsifiedEstimatesStayCloseToTheEkf) {
   }
 }
 
-TEST(Seif, AmortizedRecoveryConvergesToTheExactSolution) {
-  Seif amortized = RunScene(Options(false, 6), nullptr, 30);
+TEST(Seif, AmortizedRecoveryWithASmallRoundRobinBudgetConvergesToTheExactSolution) {
+  config::Seif options = Options(false, 6);
+  options.set_recovery_landmarks_per_step(3);  // far fewer than the scene's landmarks
+  Seif amortized = RunScene(options, nullptr, 30);
   Seif exact = amortized;
   exact.RecoverExactly();
-  for (int i = 0; i < 200; ++i) amortized.Recover();
+  // Each landmark is refreshed every landmark_count / 3 calls: convergence takes many calls.
+  for (int i = 0; i < 3000; ++i) amortized.Recover();
   const Eigen::Index n = amortized.information().total_dim();
   EXPECT_LT((amortized.mean().head(n) - exact.mean().head(n)).cwiseAbs().maxCoeff(), 1e-6);
 }

@@ -67,7 +67,8 @@ LocalMapUpdate LocalMapper::Process(const OdometryStep& odometry, const Features
   std::vector<bool> valid(features.returns.size(), false);
   for (std::size_t i = 0; i < features.returns.size(); ++i) {
     const RangeBearing& z = features.returns[i];
-    if (!std::isfinite(z.range_m) || !std::isfinite(z.bearing_rad) || !(z.range_m > 0.0)) {
+    // Below a millimetre a return has no usable bearing (and a landmark there no Jacobian).
+    if (!std::isfinite(z.range_m) || !std::isfinite(z.bearing_rad) || !(z.range_m > 1e-3)) {
       ++stats_.rejected_returns;
       continue;
     }
@@ -85,7 +86,9 @@ LocalMapUpdate LocalMapper::Process(const OdometryStep& odometry, const Features
       Eigen::Matrix2d hm;
       hm << d.x() / r, d.y() / r, -d.y() / q2, d.x() / q2;
       const auto& row = seif_.information().row(k + 1);
-      const Eigen::Matrix2d landmark_cov = row.at(k + 1).topLeftCorner<2, 2>().inverse();
+      const auto self = row.find(k + 1);
+      if (self == row.end()) continue;  // no information yet
+      const Eigen::Matrix2d landmark_cov = self->second.topLeftCorner<2, 2>().inverse();
       const Eigen::Matrix2d s =
           hx * robot_cov * hx.transpose() + hm * landmark_cov * hm.transpose() + q_;
       const Eigen::Vector2d innovation(
@@ -101,11 +104,13 @@ LocalMapUpdate LocalMapper::Process(const OdometryStep& odometry, const Features
                              (a.return_index == b.return_index && a.landmark < b.landmark)));
   });
   std::vector<int> observed;
-  std::vector<bool> landmark_taken(static_cast<std::size_t>(seif_.landmark_count()), false);
+  std::vector<bool> landmark_taken(candidates.size(), false);  // by slot in `candidates`
   for (const Pair& p : pairs) {
-    if (update.return_landmarks[p.return_index] >= 0 || landmark_taken[p.landmark]) continue;
+    const auto slot = static_cast<std::size_t>(
+        std::lower_bound(candidates.begin(), candidates.end(), p.landmark) - candidates.begin());
+    if (update.return_landmarks[p.return_index] >= 0 || landmark_taken[slot]) continue;
     update.return_landmarks[p.return_index] = p.landmark;
-    landmark_taken[p.landmark] = true;
+    landmark_taken[slot] = true;
   }
 
   // Matched returns update their landmarks; the others go through the provisional list.
@@ -130,22 +135,19 @@ LocalMapUpdate LocalMapper::Process(const OdometryStep& odometry, const Features
         provisional_.push_back(Provisional{point, 1, seq});
         match = &provisional_.back();
       } else {
+        // Checked against the first position (kept): a drifting chain never gets promoted.
         ++match->sightings;
         match->last_seq = seq;
-        match->position_m = point;
       }
       if (match->sightings < options_.provisional_sightings()) continue;
       k = seif_.AddLandmark(point);
       match->last_seq = 0;  // promoted: dropped below without counting
       match->sightings = 0;
       first_seq_.push_back(seq);
-      last_seen_.push_back(seq);
       ++stats_.landmarks_created;
       update.return_landmarks[i] = k;
     }
-    seif_.Observe(k, z, q_);
-    last_seen_[k] = seq;
-    observed.push_back(k);
+    if (seif_.Observe(k, z, q_)) observed.push_back(k);
   }
   // Provisional entries not seen now are dropped (a landmark must be seen in consecutive views).
   provisional_.erase(std::remove_if(provisional_.begin(),

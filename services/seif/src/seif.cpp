@@ -108,13 +108,13 @@ void Seif::Predict(const OdometryStep& odometry) {
   mu_.head<3>() += delta;
 }
 
-void Seif::Observe(int landmark, const RangeBearing& z, const Eigen::Matrix2d& q) {
+bool Seif::Observe(int landmark, const RangeBearing& z, const Eigen::Matrix2d& q) {
   const int j = Var(landmark);
   const Eigen::Vector3d x = mu_.head<3>();
   const Eigen::Vector2d m = mu_.segment<2>(info_.offset(j));
   const Eigen::Vector2d d = m - x.head<2>();
   const double q2 = d.squaredNorm();
-  if (!(q2 > 1e-12)) return;  // a landmark on the robot: the bearing is undefined
+  if (!(q2 > 1e-12)) return false;  // a landmark on the robot: the bearing is undefined
   const double r = std::sqrt(q2);
   const Eigen::Vector2d predicted(r, std::atan2(d.y(), d.x()) - x(2));
   Eigen::Matrix<double, 2, 3> hx;
@@ -130,6 +130,7 @@ void Seif::Observe(int landmark, const RangeBearing& z, const Eigen::Matrix2d& q
   info_.AddBlock(j, j, hm.transpose() * q_inv * hm);
   xi_.head<3>() += hx.transpose() * q_inv * target;
   xi_.segment<2>(info_.offset(j)) += hm.transpose() * q_inv * target;
+  return true;
 }
 
 std::vector<int> Seif::ActiveLandmarks() const {
@@ -145,12 +146,16 @@ void Seif::Sparsify(const std::vector<int>& preferred) {
   const std::vector<int> active = ActiveLandmarks();
   const std::size_t limit = options_.max_active_landmarks();
   if (active.size() <= limit) return;
+  // Bookkeeping over the active set only (sorted), never over the whole map.
   std::vector<int> keep;
-  std::vector<bool> kept(static_cast<std::size_t>(landmark_count()), false);
+  std::vector<bool> kept(active.size(), false);
   auto try_keep = [&](int landmark) {
-    if (keep.size() >= limit || kept[landmark] || !info_.Linked(0, Var(landmark))) return;
+    const auto it = std::lower_bound(active.begin(), active.end(), landmark);
+    if (keep.size() >= limit || it == active.end() || *it != landmark) return;
+    const auto slot = static_cast<std::size_t>(it - active.begin());
+    if (kept[slot]) return;
     keep.push_back(landmark);
-    kept[landmark] = true;
+    kept[slot] = true;
   };
   for (const int landmark : preferred) try_keep(landmark);
   for (const int landmark : active) try_keep(landmark);
@@ -158,8 +163,8 @@ void Seif::Sparsify(const std::vector<int>& preferred) {
   // Variables: x, m+ (kept), m0 (deactivated); local index sets into the gathered matrix.
   std::vector<int> vars{0};
   for (const int landmark : keep) vars.push_back(Var(landmark));
-  for (const int landmark : active) {
-    if (!kept[landmark]) vars.push_back(Var(landmark));
+  for (std::size_t slot = 0; slot < active.size(); ++slot) {
+    if (!kept[slot]) vars.push_back(Var(active[slot]));
   }
   const Eigen::MatrixXd omega = info_.Gather(vars);
   const int n = static_cast<int>(omega.rows());
@@ -182,6 +187,8 @@ void Seif::Sparsify(const std::vector<int>& preferred) {
   Eigen::MatrixXd sparsified = omega - t1 + t2 - t3;
   sparsified = 0.5 * (sparsified + sparsified.transpose());
   // The robot-m0 links vanish in exact arithmetic; make them exactly zero so they are dropped.
+  sparsification_residual_ = sparsified.block(0, m0_begin, 3, n - m0_begin).cwiseAbs().maxCoeff() /
+                             sparsified.topLeftCorner<3, 3>().cwiseAbs().maxCoeff();
   sparsified.block(0, m0_begin, 3, n - m0_begin).setZero();
   sparsified.block(m0_begin, 0, n - m0_begin, 3).setZero();
 

@@ -71,7 +71,6 @@ class LocalMapper {
   Eigen::Matrix2d q_;
   Seif seif_;
   std::vector<std::uint64_t> first_seq_;  // per landmark
-  std::vector<std::uint64_t> last_seen_;  // per landmark
   std::vector<Provisional> provisional_;
   std::vector<std::vector<int>> recent_;  // landmarks observed in each of the last viewpoints
   MapperStats stats_;

@@ -40,11 +40,15 @@ class Seif {
   int AddLandmark(const Eigen::Vector2d& position);
 
   // Measurement update: landmark `landmark` seen as `z` with noise covariance `q` (range, bearing).
-  void Observe(int landmark, const RangeBearing& z, const Eigen::Matrix2d& q);
+  // False (and nothing changed) when the landmark's mean is on the robot: no bearing there.
+  bool Observe(int landmark, const RangeBearing& z, const Eigen::Matrix2d& q);
 
   // Keeps at most max_active_landmarks linked to the robot: those in `preferred` first (e.g. the
   // ones observed now, most informative first), then the others in index order.
   void Sparsify(const std::vector<int>& preferred);
+
+  // Changes the active-set limit (e.g. to sparsify a filter built without sparsification).
+  void SetMaxActiveLandmarks(std::uint32_t limit) { options_.set_max_active_landmarks(limit); }
 
   // Refreshes the mean: amortized (bounded) or exact, per the options.
   void Recover();
@@ -54,6 +58,10 @@ class Seif {
   Eigen::Vector2d landmark(int k) const;
   int landmark_count() const { return info_.size() - 1; }
   std::vector<int> ActiveLandmarks() const;  // linked to the robot, ascending
+
+  // Largest |robot-m0 entry| the last sparsification computed (zero in exact arithmetic; it is
+  // then cleared), relative to the largest robot-block entry: a check on the formula.
+  double sparsification_residual() const { return sparsification_residual_; }
 
   const InfoMatrix& information() const { return info_; }
   const Eigen::VectorXd& information_vector() const { return xi_; }
@@ -68,6 +76,7 @@ class Seif {
   Eigen::VectorXd xi_;
   Eigen::VectorXd mu_;
   int next_recovery_ = 0;  // round-robin cursor over landmarks
+  double sparsification_residual_ = 0.0;
 };
 
 }  // namespace reloc::seif
