@@ -5,8 +5,7 @@ add_library(reloc_common
     src/scenario.cpp
     src/sequence.cpp
     src/lockstep.cpp
-    src/point_index.cpp
-    src/viewpoint_pairer.cpp)
+    src/point_index.cpp)
 add_library(reloc::common ALIAS reloc_common)
 reloc_target_defaults(reloc_common)
 target_include_directories(reloc_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

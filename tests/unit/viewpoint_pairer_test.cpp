@@ -5,7 +5,8 @@
 namespace reloc {
 namespace {
 
-using Verdict = ViewpointPairer::Verdict;
+using Pairer = ViewpointPairer<Scan>;
+using Verdict = Pairer::Verdict;
 
 OdometryStep Odo(std::uint64_t seq) {
   OdometryStep o;
@@ -20,10 +21,10 @@ Scan ScanOf(std::uint64_t seq) {
 }
 
 TEST(ViewpointPairer, ReleasesAViewpointOnceBothPartsArrived) {
-  ViewpointPairer pairer(1.0);
+  Pairer pairer(1.0);
   EXPECT_EQ(pairer.AddOdometry(Odo(1), 0.0), Verdict::kAccepted);
   EXPECT_TRUE(pairer.Release(0.0).empty());
-  EXPECT_EQ(pairer.AddScan(ScanOf(1), 0.0), Verdict::kAccepted);
+  EXPECT_EQ(pairer.AddObservation(ScanOf(1), 0.0), Verdict::kAccepted);
   const auto released = pairer.Release(0.0);
   ASSERT_EQ(released.size(), 1u);
   EXPECT_TRUE(released[0].complete());
@@ -31,21 +32,21 @@ TEST(ViewpointPairer, ReleasesAViewpointOnceBothPartsArrived) {
 }
 
 TEST(ViewpointPairer, RejectsDuplicatesAndStaleParts) {
-  ViewpointPairer pairer(1.0);
+  Pairer pairer(1.0);
   pairer.AddOdometry(Odo(1), 0.0);
   EXPECT_EQ(pairer.AddOdometry(Odo(1), 0.0), Verdict::kDuplicate);
-  pairer.AddScan(ScanOf(1), 0.0);
+  pairer.AddObservation(ScanOf(1), 0.0);
   pairer.Release(0.0);
-  EXPECT_EQ(pairer.AddScan(ScanOf(1), 0.0), Verdict::kStale);
+  EXPECT_EQ(pairer.AddObservation(ScanOf(1), 0.0), Verdict::kStale);
   EXPECT_EQ(pairer.AddOdometry(Odo(1), 0.0), Verdict::kStale);
 }
 
 TEST(ViewpointPairer, PutsOutOfOrderPartsBackInOrder) {
-  ViewpointPairer pairer(1.0);
+  Pairer pairer(1.0);
   pairer.AddOdometry(Odo(2), 0.0);
-  pairer.AddScan(ScanOf(2), 0.0);
+  pairer.AddObservation(ScanOf(2), 0.0);
   EXPECT_EQ(pairer.AddOdometry(Odo(1), 0.0), Verdict::kReordered);
-  EXPECT_EQ(pairer.AddScan(ScanOf(1), 0.0), Verdict::kReordered);
+  EXPECT_EQ(pairer.AddObservation(ScanOf(1), 0.0), Verdict::kReordered);
   const auto released = pairer.Release(0.0);
   ASSERT_EQ(released.size(), 2u);
   EXPECT_EQ(released[0].seq, 1u);
@@ -53,14 +54,14 @@ TEST(ViewpointPairer, PutsOutOfOrderPartsBackInOrder) {
 }
 
 TEST(ViewpointPairer, HoldsAViewpointAfterAGapSoThatALateOneIsNotLost) {
-  ViewpointPairer pairer(2.0);
+  Pairer pairer(2.0);
   pairer.AddOdometry(Odo(1), 0.0);
-  pairer.AddScan(ScanOf(1), 0.0);
+  pairer.AddObservation(ScanOf(1), 0.0);
   ASSERT_EQ(pairer.Release(0.0).size(), 1u);
   pairer.AddOdometry(Odo(3), 0.5);
-  pairer.AddScan(ScanOf(3), 0.5);
+  pairer.AddObservation(ScanOf(3), 0.5);
   EXPECT_TRUE(pairer.Release(0.6).empty()) << "2 may still come";
-  EXPECT_EQ(pairer.AddScan(ScanOf(2), 0.7), Verdict::kReordered);
+  EXPECT_EQ(pairer.AddObservation(ScanOf(2), 0.7), Verdict::kReordered);
   EXPECT_EQ(pairer.AddOdometry(Odo(2), 0.8), Verdict::kReordered);
   const auto released = pairer.Release(0.8);
   ASSERT_EQ(released.size(), 2u);
@@ -69,12 +70,12 @@ TEST(ViewpointPairer, HoldsAViewpointAfterAGapSoThatALateOneIsNotLost) {
 }
 
 TEST(ViewpointPairer, GivesUpOnAGapAfterTheTimeout) {
-  ViewpointPairer pairer(2.0);
+  Pairer pairer(2.0);
   pairer.AddOdometry(Odo(1), 0.0);
-  pairer.AddScan(ScanOf(1), 0.0);
+  pairer.AddObservation(ScanOf(1), 0.0);
   pairer.Release(0.0);
   pairer.AddOdometry(Odo(3), 1.0);
-  pairer.AddScan(ScanOf(3), 1.0);
+  pairer.AddObservation(ScanOf(3), 1.0);
   EXPECT_TRUE(pairer.Release(2.9).empty());
   const auto released = pairer.Release(3.0);
   ASSERT_EQ(released.size(), 1u);
@@ -82,48 +83,48 @@ TEST(ViewpointPairer, GivesUpOnAGapAfterTheTimeout) {
 }
 
 TEST(ViewpointPairer, ALateViewpointOneIsNotLostBehindAnEarlyViewpointTwo) {
-  ViewpointPairer pairer(2.0);
+  Pairer pairer(2.0);
   pairer.AddOdometry(Odo(2), 0.0);
-  pairer.AddScan(ScanOf(2), 0.0);
+  pairer.AddObservation(ScanOf(2), 0.0);
   EXPECT_TRUE(pairer.Release(0.1).empty());
   pairer.AddOdometry(Odo(1), 0.2);
-  pairer.AddScan(ScanOf(1), 0.2);
+  pairer.AddObservation(ScanOf(1), 0.2);
   const auto released = pairer.Release(0.2);
   ASSERT_EQ(released.size(), 2u);
   EXPECT_EQ(released[0].seq, 1u);
 }
 
 TEST(ViewpointPairer, AConsumerJoiningMidRunWaitsTheTimeoutOnce) {
-  ViewpointPairer pairer(2.0);
+  Pairer pairer(2.0);
   pairer.AddOdometry(Odo(500), 0.0);
-  pairer.AddScan(ScanOf(500), 0.0);
+  pairer.AddObservation(ScanOf(500), 0.0);
   EXPECT_TRUE(pairer.Release(1.0).empty());
   EXPECT_EQ(pairer.Release(2.0).size(), 1u);
   pairer.AddOdometry(Odo(501), 2.1);
-  pairer.AddScan(ScanOf(501), 2.1);
+  pairer.AddObservation(ScanOf(501), 2.1);
   EXPECT_EQ(pairer.Release(2.1).size(), 1u);
 }
 
 TEST(ViewpointPairer, HoldsLaterViewpointsBehindAnIncompleteOneUntilItsTimeout) {
-  ViewpointPairer pairer(2.0);
-  pairer.AddScan(ScanOf(1), 0.0);  // its odometry never comes
+  Pairer pairer(2.0);
+  pairer.AddObservation(ScanOf(1), 0.0);  // its odometry never comes
   pairer.AddOdometry(Odo(2), 0.5);
-  pairer.AddScan(ScanOf(2), 0.5);
+  pairer.AddObservation(ScanOf(2), 0.5);
   EXPECT_TRUE(pairer.Release(1.0).empty());
   const auto released = pairer.Release(2.0);
   ASSERT_EQ(released.size(), 2u);
   EXPECT_FALSE(released[0].odometry.has_value());
-  EXPECT_TRUE(released[0].scan.has_value());
+  EXPECT_TRUE(released[0].observation.has_value());
   EXPECT_TRUE(released[1].complete());
 }
 
 TEST(ViewpointPairer, ALatePartCompletesItsViewpointEvenAfterALaterOneCompleted) {
-  ViewpointPairer pairer(2.0);
+  Pairer pairer(2.0);
   pairer.AddOdometry(Odo(1), 0.0);
   pairer.AddOdometry(Odo(2), 0.0);
-  pairer.AddScan(ScanOf(2), 0.0);
+  pairer.AddObservation(ScanOf(2), 0.0);
   EXPECT_TRUE(pairer.Release(0.1).empty());
-  EXPECT_EQ(pairer.AddScan(ScanOf(1), 0.2), Verdict::kReordered);
+  EXPECT_EQ(pairer.AddObservation(ScanOf(1), 0.2), Verdict::kReordered);
   const auto released = pairer.Release(0.2);
   ASSERT_EQ(released.size(), 2u);
   EXPECT_TRUE(released[0].complete());
@@ -131,25 +132,25 @@ TEST(ViewpointPairer, ALatePartCompletesItsViewpointEvenAfterALaterOneCompleted)
 }
 
 TEST(ViewpointPairer, ReleasesAnIncompleteViewpointAfterTheTimeout) {
-  ViewpointPairer pairer(2.0);
+  Pairer pairer(2.0);
   pairer.AddOdometry(Odo(1), 10.0);
   EXPECT_TRUE(pairer.Release(11.9).empty());
   const auto released = pairer.Release(12.0);
   ASSERT_EQ(released.size(), 1u);
-  EXPECT_FALSE(released[0].scan.has_value());
+  EXPECT_FALSE(released[0].observation.has_value());
 }
 
 TEST(ViewpointPairer, OrderIsJudgedWithinAStreamNotAcrossTheTwo) {
-  ViewpointPairer pairer(2.0);
+  Pairer pairer(2.0);
   EXPECT_EQ(pairer.AddOdometry(Odo(7), 0.0), Verdict::kAccepted);
-  EXPECT_EQ(pairer.AddScan(ScanOf(6), 0.0), Verdict::kAccepted);
-  EXPECT_EQ(pairer.AddScan(ScanOf(7), 0.0), Verdict::kAccepted);
+  EXPECT_EQ(pairer.AddObservation(ScanOf(6), 0.0), Verdict::kAccepted);
+  EXPECT_EQ(pairer.AddObservation(ScanOf(7), 0.0), Verdict::kAccepted);
 }
 
 TEST(ViewpointPairer, ResetForgetsTheRun) {
-  ViewpointPairer pairer(1.0);
+  Pairer pairer(1.0);
   pairer.AddOdometry(Odo(5), 0.0);
-  pairer.AddScan(ScanOf(5), 0.0);
+  pairer.AddObservation(ScanOf(5), 0.0);
   pairer.Release(0.0);
   pairer.Reset();
   EXPECT_EQ(pairer.AddOdometry(Odo(1), 0.0), Verdict::kAccepted);

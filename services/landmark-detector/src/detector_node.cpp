@@ -21,6 +21,7 @@ namespace reloc::detector {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using ScanPairer = ViewpointPairer<Scan>;
 // Samples of a not-yet-announced run kept per stream (a writer's history is 64 deep).
 constexpr std::size_t kMaxEarlySamples = 256;
 
@@ -34,15 +35,15 @@ struct NodeCounters {
   std::uint64_t published = 0;
 };
 
-const char* VerdictName(ViewpointPairer::Verdict verdict) {
+const char* VerdictName(ScanPairer::Verdict verdict) {
   switch (verdict) {
-    case ViewpointPairer::Verdict::kDuplicate:
+    case ScanPairer::Verdict::kDuplicate:
       return "duplicate";
-    case ViewpointPairer::Verdict::kStale:
+    case ScanPairer::Verdict::kStale:
       return "stale (already processed)";
-    case ViewpointPairer::Verdict::kReordered:
+    case ScanPairer::Verdict::kReordered:
       return "out of order (reordered)";
-    case ViewpointPairer::Verdict::kAccepted:
+    case ScanPairer::Verdict::kAccepted:
       break;
   }
   return "accepted";
@@ -135,7 +136,7 @@ class DetectorNode {
     Count(pairer_.AddOdometry(FromIdl(o), Now()), "odometry", o.header().seq());
   }
   void AddScan(const msg::Scan& s) {
-    Count(pairer_.AddScan(FromIdl(s), Now()), "scan", s.header().seq());
+    Count(pairer_.AddObservation(FromIdl(s), Now()), "scan", s.header().seq());
   }
 
   // True for a sample of the current run. A sample of a run not announced yet (its run_info may
@@ -183,27 +184,27 @@ class DetectorNode {
     }
   }
 
-  void Count(ViewpointPairer::Verdict verdict, const char* stream, std::uint64_t seq) {
-    if (verdict == ViewpointPairer::Verdict::kAccepted) return;
+  void Count(ScanPairer::Verdict verdict, const char* stream, std::uint64_t seq) {
+    if (verdict == ScanPairer::Verdict::kAccepted) return;
     spdlog::warn("{} seq {}: {}", stream, seq, VerdictName(verdict));
-    if (verdict == ViewpointPairer::Verdict::kDuplicate) ++counters_.duplicates;
-    if (verdict == ViewpointPairer::Verdict::kStale) ++counters_.stale;
-    if (verdict == ViewpointPairer::Verdict::kReordered) ++counters_.reordered;
+    if (verdict == ScanPairer::Verdict::kDuplicate) ++counters_.duplicates;
+    if (verdict == ScanPairer::Verdict::kStale) ++counters_.stale;
+    if (verdict == ScanPairer::Verdict::kReordered) ++counters_.reordered;
   }
 
-  void Handle(const PairedViewpoint& viewpoint) {
+  void Handle(const ScanPairer::Paired& viewpoint) {
     if (viewpoint.complete()) {
-      const Detection detection = detector_.Process(*viewpoint.odometry, *viewpoint.scan);
+      const Detection detection = detector_.Process(*viewpoint.odometry, *viewpoint.observation);
       if (detection.rejected > 0) {
         spdlog::warn("scan seq {}: {} invalid return(s) rejected (NaN, infinite or out of range)",
                      viewpoint.seq,
                      detection.rejected);
       }
       Features features;
-      features.stamp = viewpoint.scan->stamp;
-      features.max_range_m = viewpoint.scan->max_range_m;
+      features.stamp = viewpoint.observation->stamp;
+      features.max_range_m = viewpoint.observation->max_range_m;
       for (const std::size_t i : detection.static_indices) {
-        features.returns.push_back(viewpoint.scan->returns[i]);
+        features.returns.push_back(viewpoint.observation->returns[i]);
         features.scan_indices.push_back(static_cast<std::uint32_t>(i));
       }
       features_.Write(ToIdl(features), [] { return !ShutdownRequested(); });
@@ -267,7 +268,7 @@ class DetectorNode {
   dds::Writer<msg::FeaturesPubSubType> features_;
   dds::AckSender acks_;
   LandmarkDetector detector_;
-  ViewpointPairer pairer_;
+  ScanPairer pairer_;
   ShutdownCallback on_shutdown_;
   std::optional<std::uint64_t> run_id_;
   std::uint32_t viewpoint_count_ = 0;
