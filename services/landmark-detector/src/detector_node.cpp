@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
-#include <set>
 
 #include "FeaturesPubSubTypes.h"
 #include "OdometryPubSubTypes.h"
@@ -14,6 +13,7 @@
 #include "reloc/node/ack_sender.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
+#include "reloc/node/run_follower.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
 
@@ -22,11 +22,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using ScanPairer = ViewpointPairer<Scan>;
-// Samples of a not-yet-announced run kept per stream (a writer's history is 64 deep).
-constexpr std::size_t kMaxEarlySamples = 256;
 
 struct NodeCounters {
-  std::uint64_t other_run = 0;
   std::uint64_t duplicates = 0;
   std::uint64_t stale = 0;
   std::uint64_t reordered = 0;
@@ -92,44 +89,37 @@ class DetectorNode {
   double Now() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
   bool Done() const {
-    return run_id_ && viewpoint_count_ > 0 && pairer_.last_released() >= viewpoint_count_;
+    return run_.run_id() && run_.viewpoint_count() > 0 &&
+           pairer_.last_released() >= run_.viewpoint_count();
   }
 
   void Poll() {
     std::vector<msg::RunInfo> infos;
     run_info_.Take(&infos);
     for (const auto& info : infos) OnRunInfo(info);
-    if (!run_id_) return;  // samples wait in the readers until the run is known
+    if (!run_.run_id()) return;  // samples wait in the readers until the run is known
     MaybeSendReady();
 
     std::vector<msg::Odometry> odometry;
     odometry_.Take(&odometry);
     for (const auto& o : odometry) {
-      if (Admit(o, &early_odometry_, "odometry")) AddOdometry(o);
+      if (run_.Admit(o, &early_odometry_, "odometry")) AddOdometry(o);
     }
     std::vector<msg::Scan> scans;
     scan_.Take(&scans);
     for (const auto& s : scans) {
-      if (Admit(s, &early_scans_, "scan")) AddScan(s);
+      if (run_.Admit(s, &early_scans_, "scan")) AddScan(s);
     }
     for (const auto& viewpoint : pairer_.Release(Now())) Handle(viewpoint);
   }
 
   void OnRunInfo(const msg::RunInfo& info) {
-    if (run_id_ && *run_id_ == info.header().run_id()) return;
-    if (run_id_) {
-      spdlog::warn(
-          "new run {:016x} replaces run {:016x}: tracks reset", info.header().run_id(), *run_id_);
-      detector_.Reset();
-      pairer_.Reset();
-    }
-    run_id_ = info.header().run_id();
-    known_runs_.insert(*run_id_);
-    viewpoint_count_ = info.viewpoint_count();
+    if (!run_.OnRunInfo(info)) return;
+    detector_.Reset();
+    pairer_.Reset();
     ready_sent_ = false;
-    spdlog::info("run {:016x}: {} viewpoints", *run_id_, viewpoint_count_);
-    Replay(&early_odometry_, [this](const msg::Odometry& o) { AddOdometry(o); });
-    Replay(&early_scans_, [this](const msg::Scan& s) { AddScan(s); });
+    run_.Replay(&early_odometry_, [this](const msg::Odometry& o) { AddOdometry(o); });
+    run_.Replay(&early_scans_, [this](const msg::Scan& s) { AddScan(s); });
   }
 
   void AddOdometry(const msg::Odometry& o) {
@@ -139,49 +129,12 @@ class DetectorNode {
     Count(pairer_.AddObservation(FromIdl(s), Now()), "scan", s.header().seq());
   }
 
-  // True for a sample of the current run. A sample of a run not announced yet (its run_info may
-  // come after its first samples, on another topic) is kept, up to kMaxEarlySamples, and replayed
-  // when that run is announced; a sample of an earlier run is rejected and counted.
-  template <class Sample>
-  bool Admit(const Sample& sample, std::vector<Sample>* early, const char* stream) {
-    const auto run = sample.header().run_id();
-    if (run == *run_id_) return true;
-    if (known_runs_.count(run) == 0 && early->size() < kMaxEarlySamples) {
-      early->push_back(sample);
-      return false;
-    }
-    RejectOtherRun(sample.header(), stream);
-    return false;
-  }
-
-  template <class Sample, class Add>
-  void Replay(std::vector<Sample>* early, const Add& add) {
-    std::vector<Sample> kept;
-    kept.swap(*early);
-    for (const auto& sample : kept) {
-      if (sample.header().run_id() == *run_id_) {
-        add(sample);
-      } else {
-        RejectOtherRun(sample.header(), "early");
-      }
-    }
-  }
-
   // Ready (ack 0) only once both inputs are matched: otherwise a lockstep source could start while
   // one stream is still being discovered, and its first viewpoint would wait out pair_timeout_s.
   void MaybeSendReady() {
     if (ready_sent_ || odometry_.matched() == 0 || scan_.matched() == 0) return;
     SendAck(0);
     ready_sent_ = true;
-  }
-
-  void RejectOtherRun(const msg::Header& header, const char* stream) {
-    if (counters_.other_run++ == 0) {
-      spdlog::warn("{} seq {} of another run {:016x} rejected (further ones counted)",
-                   stream,
-                   header.seq(),
-                   header.run_id());
-    }
   }
 
   void Count(ScanPairer::Verdict verdict, const char* stream, std::uint64_t seq) {
@@ -229,7 +182,7 @@ class DetectorNode {
     SendAck(viewpoint.seq);
   }
 
-  void SendAck(std::uint64_t seq) { acks_.Send(*run_id_, seq); }
+  void SendAck(std::uint64_t seq) { acks_.Send(*run_.run_id(), seq); }
 
   void LogStats(const char* when) const {
     const auto& s = detector_.stats();
@@ -249,7 +202,7 @@ class DetectorNode {
         s.rejected_range,
         s.rejected_odometry,
         s.empty_scans,
-        counters_.other_run,
+        run_.rejected(),
         counters_.duplicates,
         counters_.stale,
         counters_.reordered,
@@ -270,10 +223,8 @@ class DetectorNode {
   LandmarkDetector detector_;
   ScanPairer pairer_;
   ShutdownCallback on_shutdown_;
-  std::optional<std::uint64_t> run_id_;
-  std::uint32_t viewpoint_count_ = 0;
+  dds::RunFollower run_;
   bool ready_sent_ = false;
-  std::set<std::uint64_t> known_runs_;
   std::vector<msg::Odometry> early_odometry_;
   std::vector<msg::Scan> early_scans_;
   NodeCounters counters_;

@@ -1,0 +1,82 @@
+#pragma once
+// Which run a stage follows: the newest run_info's. Samples of that run pass; samples of a run not
+// announced yet (its run_info may come after its first samples, on another topic) are kept, up to
+// kMaxEarlySamples per stream, and handed back once that run is announced; samples of an earlier
+// run are rejected and counted. Every stage that consumes a sensor source's streams uses one.
+
+#include <spdlog/spdlog.h>
+
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include "RunInfo.h"
+
+namespace reloc::dds {
+
+class RunFollower {
+ public:
+  static constexpr std::size_t kMaxEarlySamples = 256;  // a writer's history is 64 deep
+
+  // True when `info` starts a new run: the caller resets its per-run state, then Replays.
+  bool OnRunInfo(const msg::RunInfo& info) {
+    if (run_id_ && *run_id_ == info.header().run_id()) return false;
+    if (run_id_) {
+      spdlog::warn("new run {:016x} replaces run {:016x}", info.header().run_id(), *run_id_);
+    }
+    run_id_ = info.header().run_id();
+    known_runs_.insert(*run_id_);
+    viewpoint_count_ = info.viewpoint_count();
+    spdlog::info("run {:016x}: {} viewpoints", *run_id_, viewpoint_count_);
+    return true;
+  }
+
+  // True for a sample of the current run; otherwise it is kept in `early` or rejected.
+  template <class Sample>
+  bool Admit(const Sample& sample, std::vector<Sample>* early, const char* stream) {
+    const auto run = sample.header().run_id();
+    if (run_id_ && run == *run_id_) return true;
+    if (known_runs_.count(run) == 0 && early->size() < kMaxEarlySamples) {
+      early->push_back(sample);
+      return false;
+    }
+    Reject(sample.header(), stream);
+    return false;
+  }
+
+  // Hands the kept samples of the current run to `add`; rejects the others.
+  template <class Sample, class Add>
+  void Replay(std::vector<Sample>* early, const Add& add) {
+    std::vector<Sample> kept;
+    kept.swap(*early);
+    for (const auto& sample : kept) {
+      if (sample.header().run_id() == *run_id_) {
+        add(sample);
+      } else {
+        Reject(sample.header(), "early");
+      }
+    }
+  }
+
+  const std::optional<std::uint64_t>& run_id() const { return run_id_; }
+  std::uint32_t viewpoint_count() const { return viewpoint_count_; }
+  std::uint64_t rejected() const { return rejected_; }
+
+ private:
+  void Reject(const msg::Header& header, const char* stream) {
+    if (rejected_++ == 0) {
+      spdlog::warn("{} seq {} of another run {:016x} rejected (further ones counted)",
+                   stream,
+                   header.seq(),
+                   header.run_id());
+    }
+  }
+
+  std::optional<std::uint64_t> run_id_;
+  std::set<std::uint64_t> known_runs_;
+  std::uint32_t viewpoint_count_ = 0;
+  std::uint64_t rejected_ = 0;
+};
+
+}  // namespace reloc::dds
