@@ -66,6 +66,23 @@ TEST(Convert, GlobalMapRoundTripsWhole) {
   EXPECT_EQ(out.mapped_area.max_x_m, 400);
 }
 
+TEST(Convert, LocalMapRoundTrips) {
+  LocalMap in;
+  in.stamp = kStamp;
+  in.robot_in_local = Pose2(12.5, -0.3, 0.01);
+  in.features = {{0, Eigen::Vector2d(1.0, 2.0), 3}, {7, Eigen::Vector2d(-4.5, 8.25), 40}};
+  in.observed_ids = {7};
+  const LocalMap out = FromIdl(ToIdl(in));
+  ExpectSameStamp(out.stamp, in.stamp);
+  EXPECT_EQ(out.robot_in_local.x(), 12.5);
+  EXPECT_EQ(out.robot_in_local.theta(), in.robot_in_local.theta());
+  ASSERT_EQ(out.features.size(), 2u);
+  EXPECT_EQ(out.features[1].id, 7u);
+  EXPECT_EQ(out.features[1].position_m, in.features[1].position_m);
+  EXPECT_EQ(out.features[1].first_seq, 40u);
+  EXPECT_EQ(out.observed_ids, in.observed_ids);
+}
+
 TEST(Convert, RunInfoRoundTrips) {
   RunInfo in{kStamp, "paper", 7, 0.5, 400, "lockstep", true};
   const RunInfo out = FromIdl(ToIdl(in));

@@ -95,6 +95,35 @@ Features FromIdl(const msg::Features& features) {
                   features.scan_indices()};
 }
 
+msg::LocalMap ToIdl(const LocalMap& map) {
+  msg::LocalMap out;
+  out.header(ToIdl(map.stamp));
+  out.robot_in_local(ToIdl(map.robot_in_local));
+  out.features().resize(map.features.size());
+  for (std::size_t i = 0; i < map.features.size(); ++i) {
+    auto& f = out.features()[i];
+    f.id(map.features[i].id);
+    f.x_m(map.features[i].position_m.x());
+    f.y_m(map.features[i].position_m.y());
+    f.first_seq(map.features[i].first_seq);
+  }
+  out.observed_ids(map.observed_ids);
+  return out;
+}
+
+LocalMap FromIdl(const msg::LocalMap& map) {
+  LocalMap out;
+  out.stamp = FromIdl(map.header());
+  out.robot_in_local = FromIdl(map.robot_in_local());
+  out.features.reserve(map.features().size());
+  for (const auto& f : map.features()) {
+    out.features.push_back(
+        LocalMapFeature{f.id(), Eigen::Vector2d(f.x_m(), f.y_m()), f.first_seq()});
+  }
+  out.observed_ids = map.observed_ids();
+  return out;
+}
+
 msg::GroundTruth ToIdl(const GroundTruth& truth) {
   msg::GroundTruth out;
   out.header(ToIdl(truth.stamp));

@@ -19,6 +19,7 @@ struct Result {
   double landmark_rms_m = 0.0, dead_reckoning_landmark_rms_m = 0.0;
   double goal_error_m = 0.0, dead_reckoning_goal_error_m = 0.0, goal_heading_error_rad = 0.0;
   double goal_error_along_m = 0.0, goal_error_lateral_m = 0.0;  // start frame: x ahead, y left
+  reloc::Pose2 robot_in_local;                                  // the mapper's final estimate
   double median_us = 0.0, max_us = 0.0;
   std::size_t map_size = 0;
 };
@@ -86,6 +87,7 @@ Result Evaluate(const reloc::config::Scenario& scenario) {
       std::sqrt(dr_sum / std::max<std::uint64_t>(result.landmarks, 1));
   const Pose2 goal = local_from_world * simulator.true_poses().back();
   result.goal_error_m = (filter.robot().translation() - goal.translation()).norm();
+  result.robot_in_local = filter.robot();
   result.goal_error_along_m = filter.robot().x() - goal.x();
   result.goal_error_lateral_m = filter.robot().y() - goal.y();
   result.goal_heading_error_rad = std::abs(NormalizeAngle(filter.robot().theta() - goal.theta()));
@@ -136,7 +138,8 @@ int main(int argc, char** argv) {
             "\"landmark_rms_m\": %.6f, \"dead_reckoning_landmark_rms_m\": %.6f, "
             "\"goal_error_m\": %.6f, \"goal_error_along_m\": %.6f, \"goal_error_lateral_m\": %.6f, "
             "\"goal_heading_error_rad\": %.6f, "
-            "\"dead_reckoning_goal_error_m\": %.6f, \"median_us\": %.1f, \"max_us\": %.1f}\n",
+            "\"dead_reckoning_goal_error_m\": %.6f, \"median_us\": %.1f, \"max_us\": %.1f, "
+            "\"robot_x_m\": %.17g, \"robot_y_m\": %.17g, \"robot_theta_rad\": %.17g}\n",
             static_cast<unsigned long long>(seed),
             static_cast<unsigned long long>(r.associations),
             static_cast<unsigned long long>(r.wrong_associations),
@@ -151,7 +154,10 @@ int main(int argc, char** argv) {
             r.goal_heading_error_rad,
             r.dead_reckoning_goal_error_m,
             r.median_us,
-            r.max_us);
+            r.max_us,
+            r.robot_in_local.x(),
+            r.robot_in_local.y(),
+            r.robot_in_local.theta());
       } else {
         std::printf("%5llu %9llu %10.4f %9zu %10llu %9.4f %10.4f %9.4f %10.4f %9.1f\n",
                     static_cast<unsigned long long>(seed),

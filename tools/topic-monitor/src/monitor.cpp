@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <sstream>
 
 #include "FeaturesPubSubTypes.h"
 #include "GlobalMapPubSubTypes.h"
 #include "GroundTruthPubSubTypes.h"
+#include "LocalMapPubSubTypes.h"
 #include "OdometryPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
 #include "ScanPubSubTypes.h"
@@ -82,6 +84,10 @@ class Monitor {
       features_ = std::make_unique<dds::Reader<msg::FeaturesPubSubType>>(
           participant_, topics::kFeatures, dds::QosPreset::kStream, &wakeup_);
     }
+    if (options.local_map) {
+      local_map_ = std::make_unique<dds::Reader<msg::LocalMapPubSubType>>(
+          participant_, topics::kLocalMap, dds::QosPreset::kStream, &wakeup_);
+    }
     if (options.ack) {
       acks_ = std::make_unique<dds::AckSender>(participant_, options.name);
     }
@@ -109,7 +115,8 @@ class Monitor {
                     expected_viewpoints_);
     }
     const bool clean = odometry_book_.clean() && scan_book_.clean() && truth_book_.clean() &&
-                       (!features_ || features_book_.clean());
+                       (!features_ || features_book_.clean()) &&
+                       (!local_map_ || local_map_book_.clean());
     if (acks_) acks_->WaitForAcknowledgments(std::chrono::milliseconds(2000));
     WriteSummary(complete, clean);
     if (complete && !options_.map_only) {
@@ -190,6 +197,14 @@ class Monitor {
     std::uint64_t now_done =
         std::min({odometry_book_.last(), scan_book_.last(), truth_book_.last()});
     if (features_) now_done = std::min(now_done, features_book_.last());
+    if (local_map_) {
+      std::vector<msg::LocalMap> local_maps;
+      local_map_->Take(&local_maps);
+      for (auto& m : local_maps) {
+        if (local_map_book_.Accept(*run_id_, m.header())) last_local_map_ = std::move(m);
+      }
+      now_done = std::min(now_done, local_map_book_.last());
+    }
     if (now_done > done_) {
       done_ = now_done;
       if (acks_ && ready_sent_) SendAck(done_);
@@ -261,6 +276,16 @@ class Monitor {
         << ", \"returns\": " << returns_ << ", \"moving_returns\": " << moving_returns_
         << ", \"elapsed_s\": " << elapsed_s_ << ", \"odometry\": " << odometry_book_.Json()
         << ", \"scan\": " << scan_book_.Json() << ", \"ground_truth\": " << truth_book_.Json();
+    if (local_map_) {
+      const auto& robot = last_local_map_.robot_in_local();
+      out << ", \"local_map\": " << local_map_book_.Json()
+          << ", \"last_local_map\": {\"seq\": " << last_local_map_.header().seq()
+          << ", \"landmarks\": " << last_local_map_.features().size()
+          << ", \"observed\": " << last_local_map_.observed_ids().size()
+          << ", \"robot_x_m\": " << std::setprecision(17) << robot.x_m()
+          << ", \"robot_y_m\": " << robot.y_m() << ", \"robot_theta_rad\": " << robot.theta_rad()
+          << std::setprecision(6) << "}";
+    }
     if (features_) {
       out << ", \"features\": " << features_book_.Json()
           << ", \"detector\": {\"precision\": " << quality_.precision()
@@ -283,6 +308,7 @@ class Monitor {
   dds::Reader<msg::ScanPubSubType> scan_;
   dds::Reader<msg::GroundTruthPubSubType> ground_truth_;
   std::unique_ptr<dds::Reader<msg::FeaturesPubSubType>> features_;
+  std::unique_ptr<dds::Reader<msg::LocalMapPubSubType>> local_map_;
   std::unique_ptr<dds::AckSender> acks_;
   ShutdownCallback on_shutdown_;
 
@@ -296,6 +322,8 @@ class Monitor {
     scan_book_ = StreamBook{"scan", SequenceTracker(1)};
     truth_book_ = StreamBook{"ground_truth", SequenceTracker(1)};
     features_book_ = StreamBook{"features", SequenceTracker(1)};
+    local_map_book_ = StreamBook{"local_map", SequenceTracker(1)};
+    last_local_map_ = msg::LocalMap();
     truths_by_seq_.clear();
     pending_features_.clear();
     quality_ = eval::DetectionQuality();
@@ -315,6 +343,8 @@ class Monitor {
   StreamBook scan_book_{"scan", SequenceTracker(1)};
   StreamBook truth_book_{"ground_truth", SequenceTracker(1)};
   StreamBook features_book_{"features", SequenceTracker(1)};
+  StreamBook local_map_book_{"local_map", SequenceTracker(1)};
+  msg::LocalMap last_local_map_;
   std::map<std::uint64_t, GroundTruth> truths_by_seq_;
   std::map<std::uint64_t, msg::Features> pending_features_;
   eval::DetectionQuality quality_;
@@ -328,6 +358,9 @@ void AddMonitorOptions(CLI::App& app, MonitorOptions& options) {
   app.add_flag("--ack", options.ack, "Acknowledge each complete viewpoint (lockstep consumer)");
   app.add_flag(
       "--features", options.features, "Also wait for features and score them against ground truth");
+  app.add_flag("--local-map",
+               options.local_map,
+               "Also wait for local_map (SEIF) of every viewpoint and report the last one");
   app.add_flag("--map-only", options.map_only, "Exit once the global map has arrived");
   app.add_option(
       "--viewpoints", options.viewpoints, "Viewpoints to wait for (default: run_info's count)");

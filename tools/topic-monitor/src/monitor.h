@@ -19,6 +19,8 @@ struct MonitorOptions {
   // Also wait for `features` of every viewpoint and measure the detector's precision and recall
   // against ground truth (viewpoints 2..n).
   bool features = false;
+  // Also wait for `local_map` of every viewpoint (SEIF's output) and report the last one.
+  bool local_map = false;
   std::optional<std::uint32_t> viewpoints;  // default: run_info's viewpoint_count
   double timeout_s = 600.0;
   std::uint32_t progress_every = 50;

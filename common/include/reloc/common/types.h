@@ -46,6 +46,20 @@ struct Features {
   std::vector<std::uint32_t> scan_indices;
 };
 
+// SEIF's output at one viewpoint: the robot and the whole local map in the start frame.
+struct LocalMapFeature {
+  std::uint32_t id = 0;
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
+  std::uint64_t first_seq = 0;
+};
+
+struct LocalMap {
+  StampedSeq stamp;
+  Pose2 robot_in_local;
+  std::vector<LocalMapFeature> features;
+  std::vector<std::uint32_t> observed_ids;  // covisibility: observed at this viewpoint
+};
+
 struct TrueReturn {
   std::int32_t landmark_id = -1;
   std::int32_t map_index = -1;

@@ -5,6 +5,7 @@
 #include "Features.h"
 #include "GlobalMap.h"
 #include "GroundTruth.h"
+#include "LocalMap.h"
 #include "Odometry.h"
 #include "RunInfo.h"
 #include "Scan.h"
@@ -26,6 +27,9 @@ Scan FromIdl(const msg::Scan& scan);
 
 msg::Features ToIdl(const Features& features);
 Features FromIdl(const msg::Features& features);
+
+msg::LocalMap ToIdl(const LocalMap& map);
+LocalMap FromIdl(const msg::LocalMap& map);
 
 msg::GroundTruth ToIdl(const GroundTruth& truth);
 GroundTruth FromIdl(const msg::GroundTruth& truth);

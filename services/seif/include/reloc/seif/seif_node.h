@@ -1,0 +1,34 @@
+#pragma once
+// The seif node: pairs odometry with the detector's features by viewpoint, runs the LocalMapper,
+// publishes `local_map` (the robot and the whole map, so a relocator that starts late can resume
+// from any one sample) and acknowledges the viewpoint. It acks seq 0 (ready) once run_info is
+// known and both inputs are matched. Bad input is rejected and counted as in the detector: other
+// runs, duplicates, stale and reordered samples (pairer), features whose odometry never arrives
+// (dropped after pair_timeout_s), non-finite values (mapper).
+
+#include <string>
+
+#include "reloc/node/cli.h"
+#include "scenario.pb.h"
+
+namespace reloc::seif {
+
+struct SeifNodeOptions {
+  CommonOptions common;
+  config::Scenario scenario;  // seif and laser sections are used
+  std::string name = "seif";  // consumer name in lockstep acknowledgements
+  double pair_timeout_s = 2.0;
+  bool exit_when_done = false;
+};
+
+int RunSeifNode(const SeifNodeOptions& options);
+
+// The command line: --scenario, --name, --pair-timeout-s, --exit-when-done and the common ones.
+struct SeifCli {
+  SeifNodeOptions node;
+  std::string scenario_path;
+};
+void AddSeifOptions(CLI::App& app, SeifCli& cli);
+void ApplySeifOptions(SeifCli& cli);  // loads and validates; throws ConfigError
+
+}  // namespace reloc::seif

@@ -1,0 +1,217 @@
+#include "reloc/seif/seif_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "FeaturesPubSubTypes.h"
+#include "LocalMapPubSubTypes.h"
+#include "OdometryPubSubTypes.h"
+#include "RunInfoPubSubTypes.h"
+#include "reloc/common/scenario.h"
+#include "reloc/common/viewpoint_pairer.h"
+#include "reloc/node/ack_sender.h"
+#include "reloc/node/convert.h"
+#include "reloc/node/endpoints.h"
+#include "reloc/node/run_follower.h"
+#include "reloc/node/shutdown.h"
+#include "reloc/node/topics.h"
+#include "reloc/seif/local_mapper.h"
+
+namespace reloc::seif {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using FeaturePairer = ViewpointPairer<Features>;
+
+class SeifNode {
+ public:
+  explicit SeifNode(const SeifNodeOptions& options)
+      : options_(options),
+        participant_(options.name,
+                     options.common.domain,
+                     dds::ResolveProfilePath(options.common.dds_profile)),
+        run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched, &wakeup_),
+        odometry_(participant_, topics::kOdometry, dds::QosPreset::kStream, &wakeup_),
+        features_(participant_, topics::kFeatures, dds::QosPreset::kStream, &wakeup_),
+        local_map_(participant_, topics::kLocalMap, dds::QosPreset::kStream),
+        acks_(participant_, options.name),
+        mapper_(options.scenario.seif(), options.scenario.laser()),
+        pairer_(options.pair_timeout_s),
+        on_shutdown_([this] { wakeup_.Notify(); }) {}
+
+  int Run() {
+    spdlog::info("seif '{}': {} active landmarks at most, association gate {}",
+                 options_.name,
+                 options_.scenario.seif().max_active_landmarks(),
+                 options_.scenario.seif().association_chi2());
+    while (!ShutdownRequested()) {
+      Poll();
+      if (options_.exit_when_done && Done()) {
+        LogStats("done");
+        acks_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
+        local_map_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
+        return 0;
+      }
+      wakeup_.WaitFor(std::chrono::milliseconds(100));
+    }
+    LogStats("stopped");
+    return 0;
+  }
+
+ private:
+  double Now() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+  bool Done() const {
+    return run_.run_id() && run_.viewpoint_count() > 0 &&
+           pairer_.last_released() >= run_.viewpoint_count();
+  }
+
+  void Poll() {
+    std::vector<msg::RunInfo> infos;
+    run_info_.Take(&infos);
+    for (const auto& info : infos) OnRunInfo(info);
+    if (!run_.run_id()) return;  // samples wait in the readers until the run is known
+    if (!ready_sent_ && odometry_.matched() > 0 && features_.matched() > 0) {
+      acks_.Send(*run_.run_id(), 0);
+      ready_sent_ = true;
+    }
+    std::vector<msg::Odometry> odometry;
+    odometry_.Take(&odometry);
+    for (const auto& o : odometry) {
+      if (run_.Admit(o, &early_odometry_, "odometry")) AddOdometry(o);
+    }
+    std::vector<msg::Features> features;
+    features_.Take(&features);
+    for (const auto& f : features) {
+      if (run_.Admit(f, &early_features_, "features")) AddFeatures(f);
+    }
+    for (const auto& viewpoint : pairer_.Release(Now())) Handle(viewpoint);
+  }
+
+  void OnRunInfo(const msg::RunInfo& info) {
+    if (!run_.OnRunInfo(info)) return;
+    mapper_ = LocalMapper(options_.scenario.seif(), options_.scenario.laser());
+    pairer_.Reset();
+    ready_sent_ = false;
+    run_.Replay(&early_odometry_, [this](const msg::Odometry& o) { AddOdometry(o); });
+    run_.Replay(&early_features_, [this](const msg::Features& f) { AddFeatures(f); });
+  }
+
+  void AddOdometry(const msg::Odometry& o) {
+    Count(pairer_.AddOdometry(FromIdl(o), Now()), "odometry", o.header().seq());
+  }
+  void AddFeatures(const msg::Features& f) {
+    Count(pairer_.AddObservation(FromIdl(f), Now()), "features", f.header().seq());
+  }
+
+  void Count(FeaturePairer::Verdict verdict, const char* stream, std::uint64_t seq) {
+    if (verdict == FeaturePairer::Verdict::kAccepted) return;
+    ++rejected_or_reordered_;
+    spdlog::warn("{} seq {}: {}",
+                 stream,
+                 seq,
+                 verdict == FeaturePairer::Verdict::kDuplicate ? "duplicate"
+                 : verdict == FeaturePairer::Verdict::kStale   ? "stale (already processed)"
+                                                               : "out of order (reordered)");
+  }
+
+  void Handle(const FeaturePairer::Paired& viewpoint) {
+    if (viewpoint.complete()) {
+      const LocalMapUpdate update = mapper_.Process(*viewpoint.odometry, *viewpoint.observation);
+      LocalMap map;
+      map.stamp = update.stamp;
+      map.robot_in_local = update.robot_in_local;
+      map.features.reserve(update.features.size());
+      for (const auto& f : update.features) {
+        map.features.push_back(LocalMapFeature{f.id, f.position_m, f.first_seq});
+      }
+      map.observed_ids = update.observed_ids;
+      local_map_.Write(ToIdl(map), [] { return !ShutdownRequested(); });
+      ++published_;
+      if (viewpoint.seq % 100 == 0) LogStats("progress");
+    } else if (viewpoint.odometry) {
+      ++features_missing_;
+      spdlog::warn("viewpoint {}: features never arrived; the robot moved by odometry only",
+                   viewpoint.seq);
+      mapper_.Coast(*viewpoint.odometry);
+    } else {
+      ++odometry_missing_;
+      spdlog::warn("viewpoint {}: odometry never arrived; its features are dropped", viewpoint.seq);
+    }
+    acks_.Send(*run_.run_id(), viewpoint.seq);
+  }
+
+  void LogStats(const char* when) const {
+    const auto& s = mapper_.stats();
+    spdlog::info(
+        "{}: {} local maps published, {} landmarks; {} associations, {} landmarks created, {} "
+        "provisional dropped; rejected: {} returns, {} odometry, {} other-run samples, {} "
+        "duplicate/stale/reordered, {} features without odometry, {} odometry without features",
+        when,
+        published_,
+        mapper_.filter().landmark_count(),
+        s.associations,
+        s.landmarks_created,
+        s.provisional_dropped,
+        s.rejected_returns,
+        s.rejected_odometry,
+        run_.rejected(),
+        rejected_or_reordered_,
+        odometry_missing_,
+        features_missing_);
+  }
+
+  const SeifNodeOptions& options_;
+  const Clock::time_point start_ = Clock::now();
+  dds::Wakeup wakeup_;
+  dds::Participant participant_;
+  dds::Reader<msg::RunInfoPubSubType> run_info_;
+  dds::Reader<msg::OdometryPubSubType> odometry_;
+  dds::Reader<msg::FeaturesPubSubType> features_;
+  dds::Writer<msg::LocalMapPubSubType> local_map_;
+  dds::AckSender acks_;
+  LocalMapper mapper_;
+  FeaturePairer pairer_;
+  ShutdownCallback on_shutdown_;
+  dds::RunFollower run_;
+  bool ready_sent_ = false;
+  std::vector<msg::Odometry> early_odometry_;
+  std::vector<msg::Features> early_features_;
+  std::uint64_t published_ = 0;
+  std::uint64_t rejected_or_reordered_ = 0;
+  std::uint64_t odometry_missing_ = 0;
+  std::uint64_t features_missing_ = 0;
+};
+
+}  // namespace
+
+int RunSeifNode(const SeifNodeOptions& options) {
+  SeifNode node(options);
+  return node.Run();
+}
+
+void AddSeifOptions(CLI::App& app, SeifCli& cli) {
+  app.add_option(
+      "--scenario",
+      cli.scenario_path,
+      "Scenario file for the seif and laser sections (default: scenarios/paper.textproto)");
+  app.add_option("--name", cli.node.name, "Consumer name in lockstep acknowledgements")
+      ->capture_default_str();
+  app.add_option("--pair-timeout-s",
+                 cli.node.pair_timeout_s,
+                 "Give up waiting for a viewpoint's odometry or features after this long")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_flag("--exit-when-done",
+               cli.node.exit_when_done,
+               "Exit once the run's last viewpoint is processed");
+  AddCommonOptions(app, cli.node.common);
+}
+
+void ApplySeifOptions(SeifCli& cli) {
+  const std::string path = cli.scenario_path.empty() ? DefaultScenarioPath() : cli.scenario_path;
+  cli.node.scenario = LoadScenario(path);
+}
+
+}  // namespace reloc::seif

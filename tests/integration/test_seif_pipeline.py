@@ -1,0 +1,42 @@
+"""sensor-simulator -> landmark-detector -> seif -> consumer, four processes in lockstep: every
+viewpoint's local map reaches the consumer, and the last one is exactly what the same cores give
+in one process (seif-eval, same scenario and seed)."""
+
+import json
+import unittest
+
+from harness import PipelineTestCase
+
+
+class SeifPipelineTest(PipelineTestCase):
+
+    def test_every_local_map_arrives_and_equals_the_in_process_result(self):
+        sim = self.start("sensor-simulator", "--expect", "landmark-detector", "--expect", "seif",
+                         "--expect", "mon")
+        det = self.start("landmark-detector", "--exit-when-done")
+        seif = self.start("seif", "--exit-when-done")
+        summary = self.tmp / "mon.json"
+        mon = self.start("topic-monitor", "--name", "mon", "--ack", "--local-map", "--timeout-s",
+                         "150", "--summary", summary)
+        self.assertEqual(mon.wait(180), 0, mon.output())
+        for p in (sim, det, seif):
+            self.assertEqual(p.wait(30), 0, p.output())
+        s = self.read_json(summary)
+        self.assertTrue(s["clean"])
+        self.assertEqual(s["local_map"]["accepted"], 400)
+        self.assertEqual(s["local_map"]["missing"], 0)
+        last = s["last_local_map"]
+        self.assertEqual(last["seq"], 400)
+        self.assertGreater(last["observed"], 0)
+        self.assertIn("400 local maps published", seif.wait_for_line("done:", 5))
+
+        code, out = self.run_tool("seif-eval", "--seeds", "1", "--json")
+        self.assertEqual(code, 0, out)
+        in_process = json.loads(out.splitlines()[0])
+        self.assertEqual(last["landmarks"], in_process["map_size"])
+        for axis in ("robot_x_m", "robot_y_m", "robot_theta_rad"):
+            self.assertAlmostEqual(last[axis], in_process[axis], places=9, msg=axis)
+
+
+if __name__ == "__main__":
+    unittest.main()
