@@ -9,3 +9,9 @@ add_executable(detector_bench detector_bench.cpp)
 reloc_target_defaults(detector_bench)
 target_link_libraries(detector_bench PRIVATE reloc::detector reloc::simulator reloc::test_support
                                              benchmark::benchmark benchmark::benchmark_main)
+
+add_executable(seif_bench seif_bench.cpp)
+reloc_target_defaults(seif_bench)
+target_link_libraries(seif_bench PRIVATE reloc::seif reloc::detector reloc::simulator
+                                         reloc::test_support benchmark::benchmark
+                                         benchmark::benchmark_main)

@@ -26,6 +26,12 @@ class InfoMatrix {
 
   const Row& row(int v) const { return rows_[v]; }
   bool Linked(int i, int j) const { return rows_[i].count(j) > 0; }
+  // Stored blocks, both triangles and the diagonal (memory: each holds a 3x3 of doubles).
+  std::size_t block_count() const {
+    std::size_t count = 0;
+    for (const auto& r : rows_) count += r.size();
+    return count;
+  }
 
   // Gathers the dense symmetric sub-matrix over `vars` (in that order).
   Eigen::MatrixXd Gather(const std::vector<int>& vars) const;
