@@ -19,6 +19,7 @@ add_library(reloc_node
     src/node/endpoints.cpp
     src/node/convert.cpp
     src/node/ack_sender.cpp
+    src/node/pairing_counters.cpp
     src/node/shutdown.cpp
     src/node/logging.cpp
     src/node/cli.cpp)

@@ -18,6 +18,19 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options) {
                  "localhost-only profile)");
 }
 
+void AddStageOptions(CLI::App& app, StageOptions& options) {
+  app.add_option("--name", options.name, "Consumer name in lockstep acknowledgements")
+      ->capture_default_str();
+  app.add_option("--pair-timeout-s",
+                 options.pair_timeout_s,
+                 "Give up waiting for a viewpoint's odometry or other half after this long")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_flag("--exit-when-done",
+               options.exit_when_done,
+               "Exit once the run's last viewpoint is processed");
+}
+
 std::string DefaultScenarioPath() {
   return dds::FindProjectFile("scenarios/paper.textproto", "scenarios/paper.textproto");
 }

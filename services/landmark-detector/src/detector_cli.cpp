@@ -18,16 +18,7 @@ void AddDetectorOptions(CLI::App& app, DetectorCli& cli) {
   app.add_option("--min-sightings",
                  cli.min_sightings,
                  "Override detector.min_sightings (1: pass first sightings, 2: hold them)");
-  app.add_option("--name", cli.node.name, "Consumer name in lockstep acknowledgements")
-      ->capture_default_str();
-  app.add_option("--pair-timeout-s",
-                 cli.node.pair_timeout_s,
-                 "Give up waiting for a viewpoint's odometry or scan after this long")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_flag("--exit-when-done",
-               cli.node.exit_when_done,
-               "Exit once the run's last viewpoint is processed");
+  AddStageOptions(app, cli.node.stage);
   AddCommonOptions(app, cli.node.common);
 }
 

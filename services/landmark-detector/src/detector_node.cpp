@@ -13,6 +13,7 @@
 #include "reloc/node/ack_sender.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
+#include "reloc/node/pairing_counters.h"
 #include "reloc/node/run_follower.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
@@ -24,56 +25,39 @@ using Clock = std::chrono::steady_clock;
 using ScanPairer = ViewpointPairer<Scan>;
 
 struct NodeCounters {
-  std::uint64_t duplicates = 0;
-  std::uint64_t stale = 0;
-  std::uint64_t reordered = 0;
   std::uint64_t scans_without_odometry = 0;
   std::uint64_t odometry_without_scan = 0;
   std::uint64_t published = 0;
 };
 
-const char* VerdictName(ScanPairer::Verdict verdict) {
-  switch (verdict) {
-    case ScanPairer::Verdict::kDuplicate:
-      return "duplicate";
-    case ScanPairer::Verdict::kStale:
-      return "stale (already processed)";
-    case ScanPairer::Verdict::kReordered:
-      return "out of order (reordered)";
-    case ScanPairer::Verdict::kAccepted:
-      break;
-  }
-  return "accepted";
-}
-
 class DetectorNode {
  public:
   explicit DetectorNode(const DetectorNodeOptions& options)
       : options_(options),
-        participant_(options.name,
+        participant_(options.stage.name,
                      options.common.domain,
                      dds::ResolveProfilePath(options.common.dds_profile)),
         run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched, &wakeup_),
         odometry_(participant_, topics::kOdometry, dds::QosPreset::kStream, &wakeup_),
         scan_(participant_, topics::kScan, dds::QosPreset::kStream, &wakeup_),
         features_(participant_, topics::kFeatures, dds::QosPreset::kStream),
-        acks_(participant_, options.name),
+        acks_(participant_, options.stage.name),
         detector_(options.scenario.detector(), options.scenario.laser()),
-        pairer_(options.pair_timeout_s),
+        pairer_(options.stage.pair_timeout_s),
         on_shutdown_([this] { wakeup_.Notify(); }) {}
 
   int Run() {
     spdlog::info(
         "landmark-detector '{}': min_sightings {}, speed threshold {} m/s, gating {} m, "
         "track lifetime {} viewpoints",
-        options_.name,
+        options_.stage.name,
         options_.scenario.detector().min_sightings(),
         options_.scenario.detector().speed_threshold_mps(),
         options_.scenario.detector().gating_distance_m(),
         options_.scenario.detector().track_lifetime_viewpoints());
     while (!ShutdownRequested()) {
       Poll();
-      if (options_.exit_when_done && Done()) {
+      if (options_.stage.exit_when_done && Done()) {
         LogStats("done");
         acks_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
         features_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
@@ -123,10 +107,10 @@ class DetectorNode {
   }
 
   void AddOdometry(const msg::Odometry& o) {
-    Count(pairer_.AddOdometry(FromIdl(o), Now()), "odometry", o.header().seq());
+    pairing_.Count(pairer_.AddOdometry(FromIdl(o), Now()), "odometry", o.header().seq());
   }
   void AddScan(const msg::Scan& s) {
-    Count(pairer_.AddObservation(FromIdl(s), Now()), "scan", s.header().seq());
+    pairing_.Count(pairer_.AddObservation(FromIdl(s), Now()), "scan", s.header().seq());
   }
 
   // Ready (ack 0) only once both inputs are matched: otherwise a lockstep source could start while
@@ -135,14 +119,6 @@ class DetectorNode {
     if (ready_sent_ || odometry_.matched() == 0 || scan_.matched() == 0) return;
     SendAck(0);
     ready_sent_ = true;
-  }
-
-  void Count(ScanPairer::Verdict verdict, const char* stream, std::uint64_t seq) {
-    if (verdict == ScanPairer::Verdict::kAccepted) return;
-    spdlog::warn("{} seq {}: {}", stream, seq, VerdictName(verdict));
-    if (verdict == ScanPairer::Verdict::kDuplicate) ++counters_.duplicates;
-    if (verdict == ScanPairer::Verdict::kStale) ++counters_.stale;
-    if (verdict == ScanPairer::Verdict::kReordered) ++counters_.reordered;
   }
 
   void Handle(const ScanPairer::Paired& viewpoint) {
@@ -203,9 +179,9 @@ class DetectorNode {
         s.rejected_odometry,
         s.empty_scans,
         run_.rejected(),
-        counters_.duplicates,
-        counters_.stale,
-        counters_.reordered,
+        pairing_.duplicates,
+        pairing_.stale,
+        pairing_.reordered,
         counters_.scans_without_odometry,
         counters_.odometry_without_scan,
         early_odometry_.size() + early_scans_.size());
@@ -228,6 +204,7 @@ class DetectorNode {
   std::vector<msg::Odometry> early_odometry_;
   std::vector<msg::Scan> early_scans_;
   NodeCounters counters_;
+  PairingCounters pairing_;
 };
 
 }  // namespace

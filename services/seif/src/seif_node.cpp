@@ -13,6 +13,7 @@
 #include "reloc/node/ack_sender.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
+#include "reloc/node/pairing_counters.h"
 #include "reloc/node/run_follower.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
@@ -28,26 +29,26 @@ class SeifNode {
  public:
   explicit SeifNode(const SeifNodeOptions& options)
       : options_(options),
-        participant_(options.name,
+        participant_(options.stage.name,
                      options.common.domain,
                      dds::ResolveProfilePath(options.common.dds_profile)),
         run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched, &wakeup_),
         odometry_(participant_, topics::kOdometry, dds::QosPreset::kStream, &wakeup_),
         features_(participant_, topics::kFeatures, dds::QosPreset::kStream, &wakeup_),
         local_map_(participant_, topics::kLocalMap, dds::QosPreset::kStream),
-        acks_(participant_, options.name),
+        acks_(participant_, options.stage.name),
         mapper_(options.scenario.seif(), options.scenario.laser()),
-        pairer_(options.pair_timeout_s),
+        pairer_(options.stage.pair_timeout_s),
         on_shutdown_([this] { wakeup_.Notify(); }) {}
 
   int Run() {
     spdlog::info("seif '{}': {} active landmarks at most, association gate {}",
-                 options_.name,
+                 options_.stage.name,
                  options_.scenario.seif().max_active_landmarks(),
                  options_.scenario.seif().association_chi2());
     while (!ShutdownRequested()) {
       Poll();
-      if (options_.exit_when_done && Done()) {
+      if (options_.stage.exit_when_done && Done()) {
         LogStats("done");
         acks_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
         local_map_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
@@ -99,21 +100,10 @@ class SeifNode {
   }
 
   void AddOdometry(const msg::Odometry& o) {
-    Count(pairer_.AddOdometry(FromIdl(o), Now()), "odometry", o.header().seq());
+    pairing_.Count(pairer_.AddOdometry(FromIdl(o), Now()), "odometry", o.header().seq());
   }
   void AddFeatures(const msg::Features& f) {
-    Count(pairer_.AddObservation(FromIdl(f), Now()), "features", f.header().seq());
-  }
-
-  void Count(FeaturePairer::Verdict verdict, const char* stream, std::uint64_t seq) {
-    if (verdict == FeaturePairer::Verdict::kAccepted) return;
-    ++rejected_or_reordered_;
-    spdlog::warn("{} seq {}: {}",
-                 stream,
-                 seq,
-                 verdict == FeaturePairer::Verdict::kDuplicate ? "duplicate"
-                 : verdict == FeaturePairer::Verdict::kStale   ? "stale (already processed)"
-                                                               : "out of order (reordered)");
+    pairing_.Count(pairer_.AddObservation(FromIdl(f), Now()), "features", f.header().seq());
   }
 
   void Handle(const FeaturePairer::Paired& viewpoint) {
@@ -147,7 +137,8 @@ class SeifNode {
     spdlog::info(
         "{}: {} local maps published, {} landmarks; {} associations, {} landmarks created, {} "
         "provisional dropped; rejected: {} returns, {} odometry, {} other-run samples, {} "
-        "duplicate/stale/reordered, {} features without odometry, {} odometry without features",
+        "duplicates, {} stale, {} reordered, {} features without odometry, {} odometry without "
+        "features",
         when,
         published_,
         mapper_.filter().landmark_count(),
@@ -157,7 +148,9 @@ class SeifNode {
         s.rejected_returns,
         s.rejected_odometry,
         run_.rejected(),
-        rejected_or_reordered_,
+        pairing_.duplicates,
+        pairing_.stale,
+        pairing_.reordered,
         odometry_missing_,
         features_missing_);
   }
@@ -179,7 +172,7 @@ class SeifNode {
   std::vector<msg::Odometry> early_odometry_;
   std::vector<msg::Features> early_features_;
   std::uint64_t published_ = 0;
-  std::uint64_t rejected_or_reordered_ = 0;
+  PairingCounters pairing_;
   std::uint64_t odometry_missing_ = 0;
   std::uint64_t features_missing_ = 0;
 };
@@ -196,16 +189,7 @@ void AddSeifOptions(CLI::App& app, SeifCli& cli) {
       "--scenario",
       cli.scenario_path,
       "Scenario file for the seif and laser sections (default: scenarios/paper.textproto)");
-  app.add_option("--name", cli.node.name, "Consumer name in lockstep acknowledgements")
-      ->capture_default_str();
-  app.add_option("--pair-timeout-s",
-                 cli.node.pair_timeout_s,
-                 "Give up waiting for a viewpoint's odometry or features after this long")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_flag("--exit-when-done",
-               cli.node.exit_when_done,
-               "Exit once the run's last viewpoint is processed");
+  AddStageOptions(app, cli.node.stage);
   AddCommonOptions(app, cli.node.common);
 }
 

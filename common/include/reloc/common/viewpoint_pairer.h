@@ -22,6 +22,9 @@
 
 namespace reloc {
 
+// What a pairer said of one sample.
+enum class PairVerdict { kAccepted, kReordered, kDuplicate, kStale };
+
 template <class Observation>
 struct PairedViewpoint {
   std::uint64_t seq = 0;
@@ -33,7 +36,7 @@ struct PairedViewpoint {
 template <class Observation>
 class ViewpointPairer {
  public:
-  enum class Verdict { kAccepted, kReordered, kDuplicate, kStale };
+  using Verdict = PairVerdict;
   using Paired = PairedViewpoint<Observation>;
 
   explicit ViewpointPairer(double timeout_s) : timeout_s_(timeout_s) {}

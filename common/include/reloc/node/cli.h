@@ -15,6 +15,15 @@ struct CommonOptions {
 
 void AddCommonOptions(CLI::App& app, CommonOptions& options);
 
+// Options of a stage that pairs odometry with another stream and acknowledges viewpoints.
+struct StageOptions {
+  std::string name;             // consumer name in lockstep acknowledgements
+  double pair_timeout_s = 2.0;  // give up waiting for a viewpoint's other half after this long
+  bool exit_when_done = false;  // exit once the run's last viewpoint is processed
+};
+
+void AddStageOptions(CLI::App& app, StageOptions& options);
+
 // The default scenario of every service and tool: scenarios/paper.textproto (FindProjectFile).
 std::string DefaultScenarioPath();
 

@@ -19,10 +19,8 @@ namespace reloc::detector {
 
 struct DetectorNodeOptions {
   CommonOptions common;
-  config::Scenario scenario;               // detector and laser sections are used
-  std::string name = "landmark-detector";  // consumer name in lockstep acknowledgements
-  double pair_timeout_s = 2.0;
-  bool exit_when_done = false;  // exit once the run's last viewpoint is processed
+  config::Scenario scenario;  // detector and laser sections are used
+  StageOptions stage{"landmark-detector"};
 };
 
 // Returns 0 when stopped by a signal or done (exit_when_done). Throws on DDS set-up failure.

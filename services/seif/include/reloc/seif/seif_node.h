@@ -16,9 +16,7 @@ namespace reloc::seif {
 struct SeifNodeOptions {
   CommonOptions common;
   config::Scenario scenario;  // seif and laser sections are used
-  std::string name = "seif";  // consumer name in lockstep acknowledgements
-  double pair_timeout_s = 2.0;
-  bool exit_when_done = false;
+  StageOptions stage{"seif"};
 };
 
 int RunSeifNode(const SeifNodeOptions& options);
