@@ -49,5 +49,6 @@ reloc_integration_test(integration.shutdown test_shutdown 13)
 reloc_integration_test(integration.detector_pipeline test_detector_pipeline 14)
 reloc_integration_test(integration.detector_bad_input test_detector_bad_input 15)
 reloc_integration_test(integration.seif_pipeline test_seif_pipeline 16)
+reloc_integration_test(integration.seif_bad_input test_seif_bad_input 17)
 # The shutdown test counts shared-memory files; nothing else may create them meanwhile.
 set_tests_properties(integration.shutdown PROPERTIES RUN_SERIAL TRUE)

@@ -7,8 +7,10 @@
 //   run RUN_ID VIEWPOINTS                      publish run_info (latched); later lines use RUN_ID
 //   odometry SEQ DX DY DTHETA [run=ID]         stamp = SEQ * 0.5 s
 //   scan SEQ [run=ID] [R:B ...]                R and B may be nan, inf, -inf or negative
+//   features SEQ [run=ID] [R:B ...]            as the detector would publish them (for seif)
 //   wait-ack NAME SEQ                          until NAME acknowledged SEQ (or later)
 //   wait-features SEQ                          until features of SEQ arrived
+//   wait-local-map SEQ                         until a local map of SEQ arrived
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -17,6 +19,7 @@
 
 #include "AckPubSubTypes.h"
 #include "FeaturesPubSubTypes.h"
+#include "LocalMapPubSubTypes.h"
 #include "OdometryPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
 #include "ScanPubSubTypes.h"
@@ -43,6 +46,8 @@ class Injector {
         odometry_(participant_, topics::kOdometry, dds::QosPreset::kStream),
         scan_(participant_, topics::kScan, dds::QosPreset::kStream),
         features_(participant_, topics::kFeatures, dds::QosPreset::kStream, &wakeup_),
+        features_out_(participant_, topics::kFeatures, dds::QosPreset::kStream),
+        local_map_(participant_, topics::kLocalMap, dds::QosPreset::kStream, &wakeup_),
         acks_(participant_, topics::kAck, dds::QosPreset::kStream, &wakeup_),
         timeout_(
             std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s))) {
@@ -57,6 +62,7 @@ class Injector {
       in >> run_id_ >> viewpoints_;
       acked_.clear();  // waits and the summary are about the newest run
       features_seen_.clear();
+      local_maps_seen_.clear();
       msg::RunInfo info;
       info.header().run_id(run_id_);
       info.scenario_name("injected");
@@ -64,7 +70,7 @@ class Injector {
       info.mode("lockstep");
       return run_info_.Write(info);
     }
-    if (command == "odometry" || command == "scan") {
+    if (command == "odometry" || command == "scan" || command == "features") {
       std::uint64_t seq = 0;
       in >> seq;
       msg::Header header;
@@ -95,11 +101,25 @@ class Injector {
         o.dtheta_rad(numbers[2]);
         return odometry_.Write(o);
       }
+      if (command == "features") {
+        msg::Features f;
+        f.header(header);
+        f.max_range_m(10.0);
+        f.returns(returns);
+        for (std::uint32_t i = 0; i < returns.size(); ++i) f.scan_indices().push_back(i);
+        return features_out_.Write(f);
+      }
       msg::Scan s;
       s.header(header);
       s.max_range_m(10.0);
       s.returns(returns);
       return scan_.Write(s);
+    }
+    if (command == "wait-local-map") {
+      std::uint64_t seq = 0;
+      in >> seq;
+      return WaitFor([&] { return local_maps_seen_.count(seq) > 0; }) ||
+             Fail(number, "no local map for seq " + std::to_string(seq));
     }
     if (command == "wait-ack") {
       std::string name;
@@ -121,6 +141,12 @@ class Injector {
     out << "{\"features\": {";
     bool first = true;
     for (const auto& [seq, count] : features_seen_) {
+      out << (first ? "" : ", ") << "\"" << seq << "\": " << count;
+      first = false;
+    }
+    out << "}, \"local_maps\": {";
+    first = true;
+    for (const auto& [seq, count] : local_maps_seen_) {
       out << (first ? "" : ", ") << "\"" << seq << "\": " << count;
       first = false;
     }
@@ -154,6 +180,11 @@ class Injector {
       auto& last = acked_[a.consumer()];
       last = std::max(last, a.header().seq());
     }
+    std::vector<msg::LocalMap> maps;
+    local_map_.Take(&maps);
+    for (const auto& m : maps) {
+      if (m.header().run_id() == run_id_) local_maps_seen_[m.header().seq()] = m.features().size();
+    }
     std::vector<msg::Features> features;
     features_.Take(&features);
     for (const auto& f : features) {
@@ -172,12 +203,15 @@ class Injector {
   dds::Writer<msg::OdometryPubSubType> odometry_;
   dds::Writer<msg::ScanPubSubType> scan_;
   dds::Reader<msg::FeaturesPubSubType> features_;
+  dds::Writer<msg::FeaturesPubSubType> features_out_;
+  dds::Reader<msg::LocalMapPubSubType> local_map_;
   dds::Reader<msg::AckPubSubType> acks_;
   Clock::duration timeout_;
   std::uint64_t run_id_ = 0;
   std::uint32_t viewpoints_ = 0;
   std::map<std::string, std::uint64_t> acked_;
   std::map<std::uint64_t, std::size_t> features_seen_;
+  std::map<std::uint64_t, std::size_t> local_maps_seen_;
 };
 
 }  // namespace
