@@ -25,6 +25,8 @@ reloc_unit_test(detector_test SOURCES unit/detector_test.cpp
   LIBS reloc::detector reloc::simulator)
 reloc_unit_test(seif_test SOURCES unit/seif_test.cpp unit/local_mapper_test.cpp
   LIBS reloc::seif reloc::detector reloc::simulator)
+reloc_unit_test(batch_reference_test SOURCES unit/batch_reference_test.cpp
+  LIBS reloc::batch_reference)
 reloc_unit_test(simulator_test
   SOURCES unit/world_test.cpp unit/trajectory_test.cpp unit/simulator_test.cpp
   LIBS reloc::simulator)

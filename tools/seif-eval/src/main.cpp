@@ -6,6 +6,7 @@
 #include <iostream>
 #include <map>
 
+#include "batch_reference.h"
 #include "reloc/common/scenario.h"
 #include "reloc/detector/detector.h"
 #include "reloc/node/cli.h"
@@ -19,12 +20,18 @@ struct Result {
   double landmark_rms_m = 0.0, dead_reckoning_landmark_rms_m = 0.0;
   double goal_error_m = 0.0, dead_reckoning_goal_error_m = 0.0, goal_heading_error_rad = 0.0;
   double goal_error_along_m = 0.0, goal_error_lateral_m = 0.0;  // start frame: x ahead, y left
-  reloc::Pose2 robot_in_local;                                  // the mapper's final estimate
+  reloc::Pose2 robot_in_local;
+  // The batch least-squares reference on the same data and association (with --batch).
+  double batch_landmark_rms_m = -1.0, batch_goal_error_m = -1.0;
+  // The same with the true association (every static-landmark return of the features): the
+  // information the measurements hold, whatever the association.
+  double true_batch_landmark_rms_m = -1.0,
+         true_batch_goal_error_m = -1.0;  // the mapper's final estimate
   double median_us = 0.0, max_us = 0.0;
   std::size_t map_size = 0;
 };
 
-Result Evaluate(const reloc::config::Scenario& scenario) {
+Result Evaluate(const reloc::config::Scenario& scenario, bool batch) {
   using namespace reloc;
   sim::Simulator simulator(scenario, 1);
   detector::LandmarkDetector detector(scenario.detector(), scenario.laser());
@@ -38,6 +45,13 @@ Result Evaluate(const reloc::config::Scenario& scenario) {
   Pose2 dead_reckoning;
   Result result;
   std::vector<double> costs;
+  eval::BatchProblem problem;
+  eval::BatchProblem true_problem;
+  std::map<int, int> true_index;  // true landmark id -> landmark of true_problem
+  problem.range_sigma_m = scenario.laser().range_sigma_m();
+  problem.bearing_sigma_rad = scenario.laser().bearing_sigma_deg() * M_PI / 180.0;
+  problem.min_translation_sigma_m = scenario.seif().min_translation_sigma_m();
+  problem.min_rotation_sigma_rad = scenario.seif().min_rotation_sigma_rad();
   while (!simulator.done()) {
     const sim::Viewpoint v = simulator.Next();
     dead_reckoning = dead_reckoning * v.odometry.prev_from_current;
@@ -54,9 +68,24 @@ Result Evaluate(const reloc::config::Scenario& scenario) {
     costs.push_back(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
             .count());
+    problem.odometry.push_back(v.odometry);
+    if (problem.poses.empty()) problem.poses.push_back(Pose2());  // the start
+    problem.poses.push_back(update.robot_in_local);
+    for (std::size_t f = 0; f < features.returns.size(); ++f) {
+      const int id = v.truth.returns[features.scan_indices[f]].landmark_id;
+      if (id < 0) continue;  // a moving object's return
+      auto [it, added] = true_index.try_emplace(id, static_cast<int>(true_index.size()));
+      if (added) {
+        true_problem.landmarks.push_back(ReturnToPoint(update.robot_in_local, features.returns[f]));
+      }
+      true_problem.observations.push_back(eval::Observation{
+          static_cast<std::size_t>(v.scan.stamp.seq), it->second, features.returns[f]});
+    }
     for (std::size_t f = 0; f < features.returns.size(); ++f) {
       const int k = update.return_landmarks[f];
       if (k < 0) continue;
+      problem.observations.push_back(
+          eval::Observation{static_cast<std::size_t>(v.scan.stamp.seq), k, features.returns[f]});
       const int truth = v.truth.returns[features.scan_indices[f]].landmark_id;
       if (k >= static_cast<int>(owner.size())) {  // created now
         owner.resize(k + 1, -1);
@@ -92,6 +121,39 @@ Result Evaluate(const reloc::config::Scenario& scenario) {
   result.goal_error_lateral_m = filter.robot().y() - goal.y();
   result.goal_heading_error_rad = std::abs(NormalizeAngle(filter.robot().theta() - goal.theta()));
   result.dead_reckoning_goal_error_m = (dead_reckoning.translation() - goal.translation()).norm();
+  if (batch) {
+    for (int k = 0; k < filter.landmark_count(); ++k)
+      problem.landmarks.push_back(filter.landmark(k));
+    const eval::BatchSolution solution = eval::SolveBatch(problem);
+    if (!solution.converged) std::fprintf(stderr, "seif-eval: batch reference did not converge\n");
+    double batch_sum = 0.0;
+    for (int k = 0; k < filter.landmark_count(); ++k) {
+      if (owner[k] < 0) continue;
+      batch_sum += (solution.landmarks[k] - local_from_world * world.at(owner[k])).squaredNorm();
+    }
+    result.batch_landmark_rms_m =
+        std::sqrt(batch_sum / std::max<std::uint64_t>(result.landmarks, 1));
+    result.batch_goal_error_m = (solution.poses.back().translation() - goal.translation()).norm();
+
+    true_problem.odometry = problem.odometry;
+    true_problem.poses = problem.poses;
+    true_problem.range_sigma_m = problem.range_sigma_m;
+    true_problem.bearing_sigma_rad = problem.bearing_sigma_rad;
+    true_problem.min_translation_sigma_m = problem.min_translation_sigma_m;
+    true_problem.min_rotation_sigma_rad = problem.min_rotation_sigma_rad;
+    const eval::BatchSolution truth_solution = eval::SolveBatch(true_problem);
+    if (!truth_solution.converged) {
+      std::fprintf(stderr, "seif-eval: true-association batch reference did not converge\n");
+    }
+    double true_sum = 0.0;
+    for (const auto& [id, k] : true_index) {
+      true_sum += (truth_solution.landmarks[k] - local_from_world * world.at(id)).squaredNorm();
+    }
+    result.true_batch_landmark_rms_m =
+        std::sqrt(true_sum / std::max<std::size_t>(true_index.size(), 1));
+    result.true_batch_goal_error_m =
+        (truth_solution.poses.back().translation() - goal.translation()).norm();
+  }
   std::sort(costs.begin(), costs.end());
   result.median_us = costs[costs.size() / 2];
   result.max_us = costs.back();
@@ -108,6 +170,11 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_path, "Scenario file (default scenarios/paper.textproto)");
   app.add_option("--seeds", seeds, "Seeds")->delimiter(',');
   app.add_flag("--json", json, "One JSON object per seed");
+  bool batch = false;
+  app.add_flag("--batch",
+               batch,
+               "Also solve the batch least-squares reference (full SLAM, same data and "
+               "association): what a filter could at best reach");
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
   try {
     const std::string path = scenario_path.empty() ? reloc::DefaultScenarioPath() : scenario_path;
@@ -128,7 +195,7 @@ int main(int argc, char** argv) {
     for (const auto seed : seeds) {
       reloc::config::Scenario s = base;
       s.set_seed(seed);
-      const Result r = Evaluate(s);
+      const Result r = Evaluate(s, batch);
       const double wrong =
           100.0 * r.wrong_associations / std::max<std::uint64_t>(r.associations, 1);
       if (json) {
@@ -139,7 +206,9 @@ int main(int argc, char** argv) {
             "\"goal_error_m\": %.6f, \"goal_error_along_m\": %.6f, \"goal_error_lateral_m\": %.6f, "
             "\"goal_heading_error_rad\": %.6f, "
             "\"dead_reckoning_goal_error_m\": %.6f, \"median_us\": %.1f, \"max_us\": %.1f, "
-            "\"robot_x_m\": %.17g, \"robot_y_m\": %.17g, \"robot_theta_rad\": %.17g}\n",
+            "\"robot_x_m\": %.17g, \"robot_y_m\": %.17g, \"robot_theta_rad\": %.17g, "
+            "\"batch_landmark_rms_m\": %.6f, \"batch_goal_error_m\": %.6f, "
+            "\"true_batch_landmark_rms_m\": %.6f, \"true_batch_goal_error_m\": %.6f}\n",
             static_cast<unsigned long long>(seed),
             static_cast<unsigned long long>(r.associations),
             static_cast<unsigned long long>(r.wrong_associations),
@@ -157,7 +226,11 @@ int main(int argc, char** argv) {
             r.max_us,
             r.robot_in_local.x(),
             r.robot_in_local.y(),
-            r.robot_in_local.theta());
+            r.robot_in_local.theta(),
+            r.batch_landmark_rms_m,
+            r.batch_goal_error_m,
+            r.true_batch_landmark_rms_m,
+            r.true_batch_goal_error_m);
       } else {
         std::printf("%5llu %9llu %10.4f %9zu %10llu %9.4f %10.4f %9.4f %10.4f %9.1f\n",
                     static_cast<unsigned long long>(seed),
