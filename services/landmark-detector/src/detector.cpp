@@ -6,7 +6,6 @@
 namespace reloc::detector {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 // Longer than this between viewpoints, or backwards in time, and predictions mean nothing.
 constexpr double kMaxPredictionGapS = 10.0;
 

@@ -4,10 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "reloc/common/range_bearing.h"
+
 namespace reloc::seif {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 // Before the Mahalanobis test, a landmark farther than this from a return's point is no candidate.
 constexpr double kCandidateRadiusM = 2.0;
 
@@ -54,6 +55,7 @@ LocalMapUpdate LocalMapper::Process(const OdometryStep& odometry, const Features
     return skipped;
   }
   const Pose2 robot = seif_.robot();
+  const Eigen::Vector3d robot_state = seif_.mean().head<3>();
   const Eigen::Matrix3d robot_cov = seif_.information().row(0).at(0).inverse();
 
   // Candidates: landmarks observed in the last viewpoints, and the active ones.
@@ -77,23 +79,17 @@ LocalMapUpdate LocalMapper::Process(const OdometryStep& odometry, const Features
     for (const int k : candidates) {
       const Eigen::Vector2d m = seif_.landmark(k);
       if ((m - point).squaredNorm() > kCandidateRadiusM * kCandidateRadiusM) continue;
-      const Eigen::Vector2d d = m - robot.translation();
-      const double q2 = d.squaredNorm();
-      if (!(q2 > 1e-12)) continue;
-      const double r = std::sqrt(q2);
-      Eigen::Matrix<double, 2, 3> hx;
-      hx << -d.x() / r, -d.y() / r, 0.0, d.y() / q2, -d.x() / q2, -1.0;
-      Eigen::Matrix2d hm;
-      hm << d.x() / r, d.y() / r, -d.y() / q2, d.x() / q2;
+      RangeBearingModel model;
+      if (!LinearizeRangeBearing(robot_state, m, &model)) continue;
+      const auto& hx = model.h_robot;
+      const auto& hm = model.h_landmark;
       const auto& row = seif_.information().row(k + 1);
       const auto self = row.find(k + 1);
       if (self == row.end()) continue;  // no information yet
       const Eigen::Matrix2d landmark_cov = self->second.topLeftCorner<2, 2>().inverse();
       const Eigen::Matrix2d s =
           hx * robot_cov * hx.transpose() + hm * landmark_cov * hm.transpose() + q_;
-      const Eigen::Vector2d innovation(
-          z.range_m - r,
-          NormalizeAngle(z.bearing_rad - (std::atan2(d.y(), d.x()) - robot.theta())));
+      const Eigen::Vector2d innovation = RangeBearingInnovation(z, model);
       const double d2 = innovation.dot(s.inverse() * innovation);
       if (d2 <= options_.association_chi2()) pairs.push_back(Pair{d2, i, k});
     }

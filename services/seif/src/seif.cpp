@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "reloc/common/range_bearing.h"
+
 namespace reloc::seif {
 namespace {
 
@@ -112,18 +114,12 @@ bool Seif::Observe(int landmark, const RangeBearing& z, const Eigen::Matrix2d& q
   const int j = Var(landmark);
   const Eigen::Vector3d x = mu_.head<3>();
   const Eigen::Vector2d m = mu_.segment<2>(info_.offset(j));
-  const Eigen::Vector2d d = m - x.head<2>();
-  const double q2 = d.squaredNorm();
-  if (!(q2 > 1e-12)) return false;  // a landmark on the robot: the bearing is undefined
-  const double r = std::sqrt(q2);
-  const Eigen::Vector2d predicted(r, std::atan2(d.y(), d.x()) - x(2));
-  Eigen::Matrix<double, 2, 3> hx;
-  hx << -d.x() / r, -d.y() / r, 0.0, d.y() / q2, -d.x() / q2, -1.0;
-  Eigen::Matrix2d hm;
-  hm << d.x() / r, d.y() / r, -d.y() / q2, d.x() / q2;
+  RangeBearingModel model;
+  if (!LinearizeRangeBearing(x, m, &model)) return false;  // a landmark on the robot
+  const auto& hx = model.h_robot;
+  const auto& hm = model.h_landmark;
   const Eigen::Matrix2d q_inv = q.inverse();
-  const Eigen::Vector2d innovation(z.range_m - predicted(0),
-                                   NormalizeAngle(z.bearing_rad - predicted(1)));
+  const Eigen::Vector2d innovation = RangeBearingInnovation(z, model);
   const Eigen::Vector2d target = innovation + hx * x + hm * m;
   info_.AddBlock(0, 0, hx.transpose() * q_inv * hx);
   info_.AddBlock(0, j, hx.transpose() * q_inv * hm);

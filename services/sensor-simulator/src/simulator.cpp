@@ -10,8 +10,6 @@
 namespace reloc::sim {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
-
 std::vector<Eigen::Vector2d> Positions(const std::vector<WorldLandmark>& landmarks) {
   std::vector<Eigen::Vector2d> out;
   out.reserve(landmarks.size());

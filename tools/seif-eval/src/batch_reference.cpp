@@ -5,6 +5,8 @@
 #include <Eigen/SparseCholesky>
 #include <cmath>
 
+#include "reloc/common/range_bearing.h"
+
 namespace reloc::eval {
 namespace {
 
@@ -76,18 +78,17 @@ BatchSolution SolveBatch(const BatchProblem& p, int max_iterations) {
     }
     for (const auto& obs : p.observations) {  // range-bearing factors
       const Pose2& x = s.poses[obs.pose];
-      const Eigen::Vector2d d = s.landmarks[obs.landmark] - x.translation();
-      const double q2 = d.squaredNorm();
-      if (!(q2 > 1e-12)) continue;
-      const double range = std::sqrt(q2);
-      const Eigen::Vector2d r(
-          obs.z.range_m - range,
-          NormalizeAngle(obs.z.bearing_rad - (std::atan2(d.y(), d.x()) - x.theta())));
-      Eigen::MatrixXd hx(2, 3), hm(2, 2);
-      hx << -d.x() / range, -d.y() / range, 0, d.y() / q2, -d.x() / q2, -1;
-      hm << d.x() / range, d.y() / range, -d.y() / q2, d.x() / q2;
+      RangeBearingModel model;
+      if (!LinearizeRangeBearing(
+              Eigen::Vector3d(x.x(), x.y(), x.theta()), s.landmarks[obs.landmark], &model)) {
+        continue;
+      }
       Accumulate(
-          {{pose_offset(obs.pose), hx}, {pose_dim + 2 * obs.landmark, hm}}, q_inv, r, &h, &g);
+          {{pose_offset(obs.pose), model.h_robot}, {pose_dim + 2 * obs.landmark, model.h_landmark}},
+          q_inv,
+          RangeBearingInnovation(obs.z, model),
+          &h,
+          &g);
     }
     // A landmark without observations has no information: a tiny diagonal keeps the system
     // solvable without moving anything else measurably.

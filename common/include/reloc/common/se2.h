@@ -8,6 +8,8 @@
 
 namespace reloc {
 
+inline constexpr double kDegToRad = M_PI / 180.0;
+
 // Wraps an angle to [-pi, pi).
 inline double NormalizeAngle(double angle_rad) {
   constexpr double kTwoPi = 2.0 * M_PI;
