@@ -56,6 +56,9 @@ void BM_SeifViewpoint(benchmark::State& state) {
     }
   }
   state.counters["viewpoints"] = kWindow;
+  // Seconds per viewpoint (the iteration time covers the whole window).
+  state.counters["per_viewpoint"] = benchmark::Counter(
+      kWindow, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["landmarks"] = before.filter().landmark_count();
   // Memory: stored information blocks (3x3 doubles each, both triangles) plus the vectors.
   state.counters["omega_blocks"] = static_cast<double>(before.filter().information().block_count());

@@ -92,21 +92,28 @@ void Seif::Predict(const OdometryStep& odometry) {
   const Eigen::Matrix3d r =
       v * Eigen::Vector3d(sf * sf, sl * sl, st * st).asDiagonal() * v.transpose();
 
+  // Omega_bar = Phi - Phi_{:,x} K Phi_{x,:}, Phi = T^T Omega T, T = diag(G^-1, I): only the
+  // robot's rows and columns of Phi differ from Omega, and the correction has rank 3, so the
+  // update costs O(n^2) in the active-set size n, not a dense O(n^3) product.
   const std::vector<int> vars = RobotAndNeighbours(info_);
-  const Eigen::MatrixXd omega = info_.Gather(vars);
-  const Eigen::Index n = omega.rows();
-  Eigen::MatrixXd t = Eigen::MatrixXd::Identity(n, n);
-  t.topLeftCorner<3, 3>() = g.inverse();
-  const Eigen::MatrixXd phi = t.transpose() * omega * t;
-  const Eigen::Matrix3d k = (r.inverse() + phi.topLeftCorner<3, 3>()).inverse();
-  Eigen::MatrixXd omega_bar = phi - phi.leftCols<3>() * k * phi.topRows<3>();
+  InfoMatrix::BlockCache cache;
+  const Eigen::MatrixXd omega = info_.Gather(vars, &cache);
+  const Eigen::Matrix3d g_inv = g.inverse();
+  Eigen::MatrixXd omega_bar = omega;
+  omega_bar.topRows<3>() = g_inv.transpose() * omega.topRows<3>();
+  omega_bar.leftCols<3>() = omega_bar.leftCols<3>() * g_inv;
+  const Eigen::Matrix3d k = (r.inverse() + omega_bar.topLeftCorner<3, 3>()).inverse();
+  const Eigen::MatrixXd p = omega_bar.leftCols<3>();
+  omega_bar.noalias() -= p * (k * p.transpose());
   omega_bar = 0.5 * (omega_bar + omega_bar.transpose());
 
   const Eigen::VectorXd mu = GatherVector(info_, vars, mu_);
   Eigen::VectorXd xi = GatherVector(info_, vars, xi_);
-  xi += (omega_bar - omega) * mu + omega_bar.leftCols<3>() * delta;
+  xi.noalias() += omega_bar * mu;
+  xi.noalias() -= omega * mu;
+  xi.noalias() += omega_bar.leftCols<3>() * delta;
   ScatterVector(info_, vars, xi, &xi_);
-  info_.Scatter(vars, omega_bar, 0.0);
+  info_.Scatter(cache, omega_bar, 0.0);
   mu_.head<3>() += delta;
 }
 
@@ -162,7 +169,8 @@ void Seif::Sparsify(const std::vector<int>& preferred) {
   for (std::size_t slot = 0; slot < active.size(); ++slot) {
     if (!kept[slot]) vars.push_back(Var(active[slot]));
   }
-  const Eigen::MatrixXd omega = info_.Gather(vars);
+  InfoMatrix::BlockCache cache;
+  const Eigen::MatrixXd omega = info_.Gather(vars, &cache);
   const int n = static_cast<int>(omega.rows());
   const int m0_begin = 3 + 2 * static_cast<int>(keep.size());
   std::vector<int> m0, x_m0;
@@ -192,21 +200,32 @@ void Seif::Sparsify(const std::vector<int>& preferred) {
   Eigen::VectorXd xi = GatherVector(info_, vars, xi_);
   xi += (sparsified - omega) * mu;
   ScatterVector(info_, vars, xi, &xi_);
-  info_.Scatter(vars, sparsified, 0.0);
+  info_.Scatter(cache, sparsified, 0.0);
 }
 
 void Seif::GaussSeidel(int var) {
   const auto& row = info_.row(var);
   const auto self = row.find(var);
   if (self == row.end()) return;  // no information yet
+  // Fixed-size 3-vectors (a landmark uses the top two entries): no allocation per call.
   const int dim = info_.dim(var);
-  Eigen::VectorXd b = xi_.segment(info_.offset(var), dim);
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  b.head(dim) = xi_.segment(info_.offset(var), dim);
   for (const auto& [j, block] : row) {
     if (j == var) continue;
-    b -= block.topLeftCorner(dim, info_.dim(j)) * mu_.segment(info_.offset(j), info_.dim(j));
+    const int offset = info_.offset(j);
+    if (info_.dim(j) == 2) {
+      b -= block.leftCols<2>() * mu_.segment<2>(offset);
+    } else {
+      b -= block * mu_.segment<3>(offset);
+    }
   }
-  const Eigen::MatrixXd diagonal = self->second.topLeftCorner(dim, dim);
-  mu_.segment(info_.offset(var), dim) = diagonal.ldlt().solve(b);
+  if (dim == 2) {
+    mu_.segment<2>(info_.offset(var)) =
+        self->second.topLeftCorner<2, 2>().ldlt().solve(b.head<2>());
+  } else {
+    mu_.segment<3>(info_.offset(var)) = self->second.ldlt().solve(b);
+  }
 }
 
 void Seif::Recover() {

@@ -38,6 +38,17 @@ class InfoMatrix {
   // Replaces every block (i, j) with i, j in `vars` by the corresponding part of `dense`; blocks
   // whose largest entry is at most `drop_below` in magnitude are removed (off-diagonal only).
   void Scatter(const std::vector<int>& vars, const Eigen::MatrixXd& dense, double drop_below);
+
+  // The same pair for an update that rewrites the whole sub-matrix it read: Gather remembers where
+  // each block lives (unordered_map elements never move), so Scatter writes in place and hashes
+  // only for blocks that appear or vanish. Any other change to the matrix in between invalidates
+  // `cache`.
+  struct BlockCache {
+    std::vector<int> vars;
+    std::vector<Block*> blocks;  // vars.size()^2, row-major; nullptr where no block was stored
+  };
+  Eigen::MatrixXd Gather(const std::vector<int>& vars, BlockCache* cache);
+  void Scatter(const BlockCache& cache, const Eigen::MatrixXd& dense, double drop_below);
   // Adds `block` (dim_i x dim_j) to (i, j) and its transpose to (j, i).
   void AddBlock(int i, int j, const Eigen::MatrixXd& block);
   void Erase(int i, int j);
