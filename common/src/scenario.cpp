@@ -233,6 +233,8 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
             "[1, 1000]");
   p.InRange(seif.provisional_sightings(), 1, 100, false, "seif.provisional_sightings", "[1, 100]");
   p.Positive(seif.provisional_distance_m(), "seif.provisional_distance_m");
+  p.Positive(seif.lost_step_translation_sigma_ratio(), "seif.lost_step_translation_sigma_ratio");
+  p.Positive(seif.lost_step_rotation_sigma_rad(), "seif.lost_step_rotation_sigma_rad");
 
   const auto& timing = s.timing();
   if (timing.mode() == config::Timing::REALTIME) p.Positive(timing.rate_hz(), "timing.rate_hz");

@@ -1,7 +1,8 @@
 """seif against malformed input from a scripted source (reloc-inject publishing odometry and
 features directly): non-finite and too-short returns, an empty feature set, features whose
 odometry never arrives, duplicated/stale, out-of-order and earlier-run samples. Each is rejected,
-counted and logged; seif keeps running and every valid viewpoint gets its local map."""
+counted and logged; seif keeps running and every viewpoint gets its local map (one whose
+odometry never came is predicted with the lost-step noise and observes nothing)."""
 
 import re
 import unittest
@@ -56,19 +57,20 @@ class SeifBadInputTest(PipelineTestCase):
         self.assertEqual(inject.wait(120), 0, inject.output() + "\n--- seif:\n" + seif.output())
         self.assertEqual(seif.wait(30), 0, seif.output())
         s = self.read_json(summary)
-        self.assertEqual(sorted(int(k) for k in s["local_maps"]), [1, 2, 3, 4, 5, 7, 8])
+        self.assertEqual(sorted(int(k) for k in s["local_maps"]), [1, 2, 3, 4, 5, 6, 7, 8])
         self.assertEqual(s["acks"]["seif"], 8)
         # Landmarks need a second sighting: none after viewpoint 1, all three after 2.
         self.assertEqual(s["local_maps"]["1"], 0)
         self.assertEqual(s["local_maps"]["8"], 3)
         final = seif.wait_for_line("done:", 5)
-        for expected in ("7 local maps published", "rejected: 3 returns", "1 other-run samples",
+        for expected in ("8 local maps published", "1 lost steps", "rejected: 3 returns", "1 other-run samples",
                          "2 reordered", "1 features without odometry"):
             self.assertIn(expected, final)
         duplicates = int(re.search(r"(\d+) duplicates", final).group(1))
         stale = int(re.search(r"(\d+) stale", final).group(1))
         self.assertEqual(duplicates + stale, 1, final)
-        self.assertIn("odometry never arrived; its features are dropped", seif.output())
+        self.assertIn("odometry never arrived; its features are dropped and the last step is "
+                      "predicted again", seif.output())
 
 
 if __name__ == "__main__":

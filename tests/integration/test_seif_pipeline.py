@@ -36,6 +36,12 @@ class SeifPipelineTest(PipelineTestCase):
         self.assertEqual(last["landmarks"], in_process["map_size"])
         for axis in ("robot_x_m", "robot_y_m", "robot_theta_rad"):
             self.assertAlmostEqual(last[axis], in_process[axis], places=9, msg=axis)
+        # The accuracy targets on the default scenario (seed 1), which the multi-process
+        # run above reproduces: association error, landmark RMS and goal error in the start frame.
+        self.assertLessEqual(in_process["association_error"], 0.005, out)
+        self.assertLessEqual(in_process["landmark_rms_m"], 0.2, out)
+        self.assertLessEqual(in_process["goal_error_m"], 0.5, out)
+        self.assertLess(in_process["goal_error_m"], in_process["dead_reckoning_goal_error_m"], out)
 
 
 if __name__ == "__main__":

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
+#include <vector>
 
 #include "reloc/detector/detector.h"
 #include "reloc/simulator/simulator.h"
@@ -105,6 +107,38 @@ TEST(LocalMapper, RejectsNonFiniteReturnsAndOdometryAndKeepsRunning) {
   EXPECT_EQ(mapper.stats().rejected_returns, 1u);
   EXPECT_EQ(mapper.stats().rejected_odometry, 1u);
   EXPECT_GT(mapper.filter().landmark_count(), 100);
+}
+
+TEST(LocalMapper, ALostOdometryStepIsPredictedAndTheNextMeasurementsCorrectIt) {
+  // The same run twice; in the second, viewpoint 10's odometry never arrives (the node calls
+  // LoseStep). The robot still moved 0.5 m: dropping the step would leave the pose a step behind.
+  const config::Scenario scenario = testing::SmallScenario();
+  auto run = [&](bool lose) {
+    sim::Simulator simulator(scenario, 1);
+    detector::LandmarkDetector detector(scenario.detector(), scenario.laser());
+    LocalMapper mapper(scenario.seif(), scenario.laser());
+    std::vector<Pose2> poses;
+    while (!simulator.done()) {
+      const sim::Viewpoint v = simulator.Next();
+      const Features f = StaticFeatures(v, detector.Process(v.odometry, v.scan));
+      const LocalMapUpdate update =
+          lose && v.scan.stamp.seq == 10 ? mapper.LoseStep(f.stamp) : mapper.Process(v.odometry, f);
+      EXPECT_EQ(update.stamp.seq, v.scan.stamp.seq);
+      poses.push_back(update.robot_in_local);
+    }
+    EXPECT_EQ(mapper.stats().lost_steps, lose ? 1u : 0u);
+    return poses;
+  };
+  const std::vector<Pose2> full = run(false);
+  const std::vector<Pose2> lost = run(true);
+  ASSERT_EQ(full.size(), lost.size());
+  ASSERT_GT(full.size(), 20u);
+  // At the lost viewpoint: the prediction (constant step) is close; one viewpoint later the
+  // measurements have pulled it to the full run's estimate.
+  EXPECT_LT((lost[9].translation() - full[9].translation()).norm(), 0.1);
+  EXPECT_LT((lost[10].translation() - full[10].translation()).norm(), 0.03);
+  EXPECT_LT((lost.back().translation() - full.back().translation()).norm(), 0.05);
+  EXPECT_LT(std::abs(NormalizeAngle(lost.back().theta() - full.back().theta())), 0.002);
 }
 
 }  // namespace

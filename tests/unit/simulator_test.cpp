@@ -134,8 +134,10 @@ TEST(Simulator, OdometryNoiseMatchesTheScenario) {
 }
 
 TEST(Simulator, DeadReckoningDriftsVisiblyOverThePapersPath) {
-  // Composing the measured odometry alone: the heading random walk must leave a drift of metres
-  // at the goal (averaged over seeds), else the local mapper would have nothing to correct.
+  // Composing the measured odometry alone: the heading random walk must leave a visible drift at
+  // the goal (averaged over seeds), else the local mapper would have nothing to correct. Lateral
+  // drift after L metres has standard deviation sigma sqrt(L^3 / 3): 0.82 m for the default
+  // 0.0005 rad/sqrt(m) over 200 m (mean |error| about 0.65 m).
   double total_error = 0.0;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     config::Scenario scenario = testing::PaperScenario();
@@ -146,8 +148,8 @@ TEST(Simulator, DeadReckoningDriftsVisiblyOverThePapersPath) {
     while (!simulator.done()) estimate = estimate * simulator.Next().odometry.prev_from_current;
     total_error += (estimate.translation() - simulator.true_poses().back().translation()).norm();
   }
-  EXPECT_GT(total_error / 5, 1.0);
-  EXPECT_LT(total_error / 5, 20.0);
+  EXPECT_GT(total_error / 5, 0.3);
+  EXPECT_LT(total_error / 5, 5.0);
 }
 
 TEST(Simulator, IsDeterministicForTheSameScenario) {

@@ -31,16 +31,43 @@ LocalMapper::LocalMapper(const config::Seif& options, const config::Laser& laser
 }
 
 bool LocalMapper::Move(const OdometryStep& odometry) {
-  if (!Finite(odometry.prev_from_current)) {
+  const bool finite =
+      Finite(odometry.prev_from_current) && std::isfinite(odometry.sigma_forward_m) &&
+      std::isfinite(odometry.sigma_lateral_m) && std::isfinite(odometry.sigma_theta_rad);
+  if (!finite) {
     ++stats_.rejected_odometry;
+    PredictLostStep();
     return false;
   }
   seif_.Predict(odometry);
+  last_step_ = odometry;
   return true;
 }
 
-void LocalMapper::Coast(const OdometryStep& odometry) {
-  if (Move(odometry)) seif_.Recover();
+void LocalMapper::PredictLostStep() {
+  ++stats_.lost_steps;
+  OdometryStep guess = last_step_;
+  const double length = last_step_.prev_from_current.translation().norm();
+  guess.sigma_forward_m =
+      std::max(guess.sigma_forward_m, options_.lost_step_translation_sigma_ratio() * length);
+  guess.sigma_lateral_m =
+      std::max(guess.sigma_lateral_m, options_.lost_step_translation_sigma_ratio() * length);
+  guess.sigma_theta_rad = std::max(guess.sigma_theta_rad, options_.lost_step_rotation_sigma_rad());
+  seif_.Predict(guess);
+}
+
+LocalMapUpdate LocalMapper::Coast(const OdometryStep& odometry) {
+  ++stats_.viewpoints;
+  Move(odometry);
+  seif_.Recover();
+  return Snapshot(odometry.stamp);
+}
+
+LocalMapUpdate LocalMapper::LoseStep(const StampedSeq& stamp) {
+  ++stats_.viewpoints;
+  PredictLostStep();
+  seif_.Recover();
+  return Snapshot(stamp);
 }
 
 LocalMapUpdate LocalMapper::Process(const OdometryStep& odometry, const Features& features) {
@@ -49,7 +76,9 @@ LocalMapUpdate LocalMapper::Process(const OdometryStep& odometry, const Features
   LocalMapUpdate update;
   update.return_landmarks.assign(features.returns.size(), -1);
   if (!Move(odometry)) {
-    // Where the robot is now is unknown: these returns cannot be placed. Skip them.
+    // The robot moved by an unknown step (predicted with lost-step noise): too uncertain to
+    // place these returns. Skip them; the next viewpoint's measurements correct the pose.
+    seif_.Recover();
     LocalMapUpdate skipped = Snapshot(features.stamp);
     skipped.return_landmarks = std::move(update.return_landmarks);
     return skipped;

@@ -74,6 +74,11 @@ int Seif::AddLandmark(const Eigen::Vector2d& position) {
 }
 
 void Seif::Predict(const OdometryStep& odometry) {
+  // The xi update below keeps the residual xi - Omega mu unchanged, while the robot's
+  // information falls by the motion noise: a robot residual left by amortized recovery would be
+  // magnified by (new / old robot covariance), e.g. 10^4 for a lost step's noise. Make the
+  // robot's mean consistent with its row first (exact with exact recovery: then a no-op).
+  GaussSeidel(0);
   const double theta = mu_(2);
   const double c = std::cos(theta);
   const double s = std::sin(theta);

@@ -106,29 +106,39 @@ class SeifNode {
     pairing_.Count(pairer_.AddObservation(FromIdl(f), Now()), "features", f.header().seq());
   }
 
+  // Every viewpoint gets a local map, also one whose features or odometry never came: the
+  // relocator and the evaluator see no gap, only a viewpoint that observed nothing.
   void Handle(const FeaturePairer::Paired& viewpoint) {
+    LocalMapUpdate update;
     if (viewpoint.complete()) {
-      const LocalMapUpdate update = mapper_.Process(*viewpoint.odometry, *viewpoint.observation);
-      LocalMap map;
-      map.stamp = update.stamp;
-      map.robot_in_local = update.robot_in_local;
-      map.features.reserve(update.features.size());
-      for (const auto& f : update.features) {
-        map.features.push_back(LocalMapFeature{f.id, f.position_m, f.first_seq});
-      }
-      map.observed_ids = update.observed_ids;
-      local_map_.Write(ToIdl(map), [] { return !ShutdownRequested(); });
-      ++published_;
-      if (viewpoint.seq % 100 == 0) LogStats("progress");
+      update = mapper_.Process(*viewpoint.odometry, *viewpoint.observation);
     } else if (viewpoint.odometry) {
       ++features_missing_;
       spdlog::warn("viewpoint {}: features never arrived; the robot moved by odometry only",
                    viewpoint.seq);
-      mapper_.Coast(*viewpoint.odometry);
+      update = mapper_.Coast(*viewpoint.odometry);
     } else {
       ++odometry_missing_;
-      spdlog::warn("viewpoint {}: odometry never arrived; its features are dropped", viewpoint.seq);
+      spdlog::warn(
+          "viewpoint {}: odometry never arrived; its features are dropped and the last step is "
+          "predicted again with the lost-step noise",
+          viewpoint.seq);
+      StampedSeq stamp;
+      stamp.seq = viewpoint.seq;
+      if (viewpoint.observation) stamp = viewpoint.observation->stamp;
+      update = mapper_.LoseStep(stamp);
     }
+    LocalMap map;
+    map.stamp = update.stamp;
+    map.robot_in_local = update.robot_in_local;
+    map.features.reserve(update.features.size());
+    for (const auto& f : update.features) {
+      map.features.push_back(LocalMapFeature{f.id, f.position_m, f.first_seq});
+    }
+    map.observed_ids = update.observed_ids;
+    local_map_.Write(ToIdl(map), [] { return !ShutdownRequested(); });
+    ++published_;
+    if (viewpoint.seq % 100 == 0) LogStats("progress");
     acks_.Send(*run_.run_id(), viewpoint.seq);
   }
 
@@ -136,15 +146,16 @@ class SeifNode {
     const auto& s = mapper_.stats();
     spdlog::info(
         "{}: {} local maps published, {} landmarks; {} associations, {} landmarks created, {} "
-        "provisional dropped; rejected: {} returns, {} odometry, {} other-run samples, {} "
-        "duplicates, {} stale, {} reordered, {} features without odometry, {} odometry without "
-        "features",
+        "provisional dropped, {} lost steps; rejected: {} returns, {} odometry, {} other-run "
+        "samples, {} duplicates, {} stale, {} reordered, {} features without odometry, {} "
+        "odometry without features",
         when,
         published_,
         mapper_.filter().landmark_count(),
         s.associations,
         s.landmarks_created,
         s.provisional_dropped,
+        s.lost_steps,
         s.rejected_returns,
         s.rejected_odometry,
         run_.rejected(),

@@ -191,6 +191,11 @@ int main(int argc, char** argv) {
                   "goal_m",
                   "dr_goal_m",
                   "med_us");
+      if (batch) {
+        // The batch reference's columns: with the SEIF's association, and with the true one.
+        std::printf(
+            "%5s %9s %10s %9s %10s\n", "", "batch_rms", "batch_goal", "true_rms", "true_goal");
+      }
     }
     for (const auto seed : seeds) {
       reloc::config::Scenario s = base;
@@ -243,6 +248,14 @@ int main(int argc, char** argv) {
                     r.goal_error_m,
                     r.dead_reckoning_goal_error_m,
                     r.median_us);
+        if (batch) {
+          std::printf("%5s %9.4f %10.4f %9.4f %10.4f\n",
+                      "",
+                      r.batch_landmark_rms_m,
+                      r.batch_goal_error_m,
+                      r.true_batch_landmark_rms_m,
+                      r.true_batch_goal_error_m);
+        }
       }
     }
   } catch (const reloc::ConfigError& e) {

@@ -43,7 +43,8 @@ struct MapperStats {
   std::uint64_t landmarks_created = 0;  // provisional entries promoted
   std::uint64_t provisional_dropped = 0;
   std::uint64_t rejected_returns = 0;   // non-finite or non-positive range
-  std::uint64_t rejected_odometry = 0;  // non-finite odometry (not applied)
+  std::uint64_t rejected_odometry = 0;  // non-finite odometry (replaced by a lost step)
+  std::uint64_t lost_steps = 0;         // predicted without odometry (LoseStep or rejected)
 };
 
 class LocalMapper {
@@ -52,8 +53,11 @@ class LocalMapper {
 
   // One viewpoint: odometry from the previous viewpoint, and its static features.
   LocalMapUpdate Process(const OdometryStep& odometry, const Features& features);
-  // A viewpoint without features: the robot moved.
-  void Coast(const OdometryStep& odometry);
+  // A viewpoint without features: the robot moved. The map observes nothing new.
+  LocalMapUpdate Coast(const OdometryStep& odometry);
+  // A viewpoint whose odometry never arrived: the robot moved by an unknown step. Predicts the
+  // last applied step again with the lost-step noise (config::Seif); its features are not used.
+  LocalMapUpdate LoseStep(const StampedSeq& stamp);
 
   const Seif& filter() const { return seif_; }
   const MapperStats& stats() const { return stats_; }
@@ -65,6 +69,7 @@ class LocalMapper {
     std::uint64_t last_seq = 0;
   };
   bool Move(const OdometryStep& odometry);
+  void PredictLostStep();
   LocalMapUpdate Snapshot(const StampedSeq& stamp) const;
 
   config::Seif options_;
@@ -74,6 +79,7 @@ class LocalMapper {
   std::vector<Provisional> provisional_;
   std::vector<std::vector<int>> recent_;  // landmarks observed in each of the last viewpoints
   MapperStats stats_;
+  OdometryStep last_step_;  // the last applied odometry: a lost step's prediction
 };
 
 }  // namespace reloc::seif
