@@ -1,5 +1,6 @@
 #include "reloc/common/point_index.h"
 
+#include <algorithm>
 #include <nanoflann.hpp>
 
 namespace reloc {
@@ -61,6 +62,18 @@ bool PointIndex2d::Nearest(const Eigen::Vector2d& center,
   *index = found;
   *squared_distance = distance;
   return true;
+}
+
+void PointIndex2d::KNearest(const Eigen::Vector2d& center,
+                            std::size_t k,
+                            std::vector<std::size_t>* indices) const {
+  indices->assign(std::min(k, points_.size()), 0);
+  if (indices->empty()) return;
+  std::vector<double> distances(indices->size());
+  const double query[2] = {center.x(), center.y()};
+  const std::size_t found =
+      tree_->index.knnSearch(query, indices->size(), indices->data(), distances.data());
+  indices->resize(found);
 }
 
 }  // namespace reloc

@@ -236,6 +236,36 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
   p.Positive(seif.lost_step_translation_sigma_ratio(), "seif.lost_step_translation_sigma_ratio");
   p.Positive(seif.lost_step_rotation_sigma_rad(), "seif.lost_step_rotation_sigma_rad");
 
+  const auto& reloc = s.relocator();
+  p.InRange(reloc.pairs_per_viewpoint(),
+            1,
+            100000000,
+            false,
+            "relocator.pairs_per_viewpoint",
+            "[1, 1e8]");
+  p.NonNegative(reloc.time_budget_ms(), "relocator.time_budget_ms");
+  p.InRange(reloc.preference_groups(), 1, 64, false, "relocator.preference_groups", "[1, 64]");
+  p.InRange(
+      reloc.preemption_exponent(), 0.0, 16.0, false, "relocator.preemption_exponent", "[0, 16]");
+  p.Positive(reloc.wilson_z(), "relocator.wilson_z");
+  p.Positive(reloc.inlier_radius_m(), "relocator.inlier_radius_m");
+  p.InRange(
+      reloc.triples_per_feature(), 1, 1000, false, "relocator.triples_per_feature", "[1, 1000]");
+  p.Positive(reloc.triangle_tolerance_m(), "relocator.triangle_tolerance_m");
+  p.Positive(reloc.min_triangle_side_m(), "relocator.min_triangle_side_m");
+  p.Positive(reloc.max_triangle_side_m(), "relocator.max_triangle_side_m");
+  p.Require(reloc.max_triangle_side_m() > reloc.min_triangle_side_m(),
+            "relocator.max_triangle_side_m",
+            "must exceed relocator.min_triangle_side_m");
+  p.InRange(reloc.max_new_features_per_viewpoint(),
+            1,
+            100000,
+            false,
+            "relocator.max_new_features_per_viewpoint",
+            "[1, 1e5]");
+  p.Positive(reloc.relocated_z(), "relocator.relocated_z");
+  p.Positive(reloc.relocated_chance_factor(), "relocator.relocated_chance_factor");
+
   const auto& timing = s.timing();
   if (timing.mode() == config::Timing::REALTIME) p.Positive(timing.rate_hz(), "timing.rate_hz");
   p.Positive(timing.lockstep_warn_after_s(), "timing.lockstep_warn_after_s");

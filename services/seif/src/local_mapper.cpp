@@ -24,6 +24,18 @@ bool Finite(const Pose2& p) {
 
 }  // namespace
 
+LocalMap ToLocalMap(const LocalMapUpdate& update) {
+  LocalMap map;
+  map.stamp = update.stamp;
+  map.robot_in_local = update.robot_in_local;
+  map.features.reserve(update.features.size());
+  for (const auto& f : update.features) {
+    map.features.push_back(LocalMapFeature{f.id, f.position_m, f.first_seq});
+  }
+  map.observed_ids = update.observed_ids;
+  return map;
+}
+
 LocalMapper::LocalMapper(const config::Seif& options, const config::Laser& laser)
     : options_(options), seif_(options) {
   const double sb = laser.bearing_sigma_deg() * kDegToRad;

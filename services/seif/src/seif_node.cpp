@@ -128,15 +128,7 @@ class SeifNode {
       if (viewpoint.observation) stamp = viewpoint.observation->stamp;
       update = mapper_.LoseStep(stamp);
     }
-    LocalMap map;
-    map.stamp = update.stamp;
-    map.robot_in_local = update.robot_in_local;
-    map.features.reserve(update.features.size());
-    for (const auto& f : update.features) {
-      map.features.push_back(LocalMapFeature{f.id, f.position_m, f.first_seq});
-    }
-    map.observed_ids = update.observed_ids;
-    local_map_.Write(ToIdl(map), [] { return !ShutdownRequested(); });
+    local_map_.Write(ToIdl(ToLocalMap(update)), [] { return !ShutdownRequested(); });
     ++published_;
     if (viewpoint.seq % 100 == 0) LogStats("progress");
     acks_.Send(*run_.run_id(), viewpoint.seq);

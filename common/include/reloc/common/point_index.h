@@ -24,6 +24,11 @@ class PointIndex2d {
   // Index of the point nearest to `center`, and its squared distance; false when empty.
   bool Nearest(const Eigen::Vector2d& center, std::size_t* index, double* squared_distance) const;
 
+  // Indices of the (at most) k points nearest to `center`, nearest first.
+  void KNearest(const Eigen::Vector2d& center,
+                std::size_t k,
+                std::vector<std::size_t>* indices) const;
+
   const std::vector<Eigen::Vector2d>& points() const { return points_; }
   std::size_t size() const { return points_.size(); }
 

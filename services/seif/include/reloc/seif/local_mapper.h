@@ -47,6 +47,9 @@ struct MapperStats {
   std::uint64_t lost_steps = 0;         // predicted without odometry (LoseStep or rejected)
 };
 
+// The local map a mapper update publishes (the seif node and the in-process pipeline).
+LocalMap ToLocalMap(const LocalMapUpdate& update);
+
 class LocalMapper {
  public:
   LocalMapper(const config::Seif& options, const config::Laser& laser);

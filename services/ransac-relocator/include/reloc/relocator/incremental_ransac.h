@@ -1,0 +1,259 @@
+#pragma once
+// Incremental RANSAC (the paper's section IV): relocation of the local map in the global map.
+//
+// Kept across viewpoints: the feature list (every local-map feature, its latest position) and the
+// hypothesis list S_h (psi, s_h inliers, q_h scorings). Each viewpoint (Process):
+//  1. take the local map: new features join (and queue for generation), known ones take their
+//     updated positions, features missing from the map (or not finite) leave the scoring;
+//  2. generate hypotheses from at most max_new_features_per_viewpoint queued features: for each,
+//     triples_per_feature triples of features covisible with it (observed at the viewpoint where
+//     it arrived), matched to congruent landmark triples (TriangleIndex), psi the least-squares
+//     rigid fit of the three pairs;
+//  3. score exactly N_p feature-hypothesis pairs chosen by the order rule (or until the time
+//     budget ends); the memory of pairs scored at this viewpoint is cleared at the next one;
+//  4. prefer a hypothesis (preference rule), refine its psi over its inliers, and state how far
+//     the answer can be trusted.
+//
+// Choices the paper leaves open (documented in services/ransac-relocator/README.md):
+//  - A pair is counted (q_h, and the budget) only when it carries information: its feature is not
+//    one of h's three generating features (inliers by construction), and h maps it inside the
+//    mapped area (outside, no landmark can match).
+//  - Order rules. Depth-first: a random unstarted hypothesis (S_h in random order) is scored with
+//    every feature in arrival order before the next; when S_h is empty, started hypotheses take
+//    the features that arrived since. Breadth-first: a random unstarted feature (S_o) is scored
+//    with every hypothesis in creation order before the next; then started features take the
+//    hypotheses created since. Hybrid: the paper's groups, n'(i) = ceil(alpha n(i) f_w(i)) draws
+//    from group i (a hypothesis drawn uniformly, with replacement), groups fixed for the
+//    viewpoint. Exhaustive: every (feature, hypothesis) pair exactly once, no budget.
+//  - No pair is scored twice for a hypothesis (a repeat is no new evidence, and counting it makes
+//    r_h of a hypothesis with few informative features look certain): each hypothesis walks the
+//    features in arrival order, once. Feature choice (hybrid): CURSOR, that walk from a random
+//    start; or the paper's NEAREST_TO_SAMPLE, the feature nearest under h to a uniform point of
+//    the mapped area (the first of the 8 nearest that h maps inside and has not scored at this
+//    viewpoint; the paper's rule repeats pairs across viewpoints), the walk when none is left.
+//  - Preference: WILSON (lower confidence bound) or the paper's RATIO; q_h = 0 is never preferred;
+//    ties go to the larger q_h, then to the older hypothesis. The groups are always the paper's,
+//    floor(k r_h) of the raw ratio (a first inlier lifts a hypothesis to the top group at once).
+//
+// Deterministic: the same options, seed and local maps give the same estimates (no clock enters
+// the result unless time_budget_ms is set).
+
+#include <Eigen/Core>
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "reloc/common/point_index.h"
+#include "reloc/common/rng.h"
+#include "reloc/common/se2.h"
+#include "reloc/common/types.h"
+#include "reloc/relocator/landmark_grid.h"
+#include "reloc/relocator/triangle_index.h"
+#include "scenario.pb.h"
+
+namespace reloc::relocator {
+
+enum class RelocationState : std::uint8_t {
+  kWaitingForMap = 0,  // no usable global map yet
+  kNoHypothesis = 1,   // no hypothesis has been scored
+  kCandidate = 2,      // a best hypothesis exists, not yet trustworthy
+  kRelocated = 3,      // the confidence rule holds for the best hypothesis
+};
+const char* ToString(RelocationState state);
+const char* SchemeName(config::Relocator::Scheme scheme);  // "hybrid", "depth-first", ...
+// Parses "hybrid", "depth-first", "breadth-first", "exhaustive"; false if unknown.
+bool ParseScheme(const std::string& name, config::Relocator::Scheme* scheme);
+
+struct RelocatorEstimate {
+  StampedSeq stamp;
+  RelocationState state = RelocationState::kWaitingForMap;
+  bool valid = false;                 // a best hypothesis exists
+  Pose2 global_from_local;            // psi (refined when options.refine)
+  Pose2 raw_global_from_local;        // the best hypothesis' own psi
+  Pose2 robot_in_global;              // psi * robot_in_local
+  double best_ratio = 0.0;            // r_h = s_h / q_h
+  double best_preference = 0.0;       // the preference rule's value
+  std::uint32_t best_inliers = 0;     // s_h
+  std::uint32_t best_scorings = 0;    // q_h
+  std::uint32_t refined_inliers = 0;  // features matched by the refinement
+  std::uint64_t best_id = 0;          // the best hypothesis' index (creation order)
+  std::uint64_t hypotheses = 0;       // |S_h| after this viewpoint
+  std::uint64_t features = 0;         // features in the local map that can be scored
+  std::uint64_t new_features = 0;     // features first seen in this local map
+  std::uint64_t generated_from = 0;   // queued features that made hypotheses at this viewpoint
+  std::uint64_t queued_features = 0;  // new features still waiting for generation
+  std::uint64_t new_hypotheses = 0;
+  std::uint64_t pairs_scored = 0;
+  double generation_ms = 0.0;
+  double scoring_ms = 0.0;
+  double compute_ms = 0.0;  // the whole viewpoint
+  // Hybrid: n(i) and n'(i) of this viewpoint (the paper's Fig. 6); empty for other schemes.
+  std::vector<std::uint32_t> group_sizes;
+  std::vector<std::uint32_t> group_draws;
+};
+
+struct RelocatorStats {
+  std::uint64_t viewpoints = 0;
+  std::uint64_t rejected_viewpoints = 0;  // repeated or older than the last processed
+  std::uint64_t non_finite_features = 0;  // per local map and feature
+  std::uint64_t vanished_features = 0;    // known features missing from a later local map
+  std::uint64_t duplicate_feature_ids = 0;
+  std::uint64_t triples = 0;
+  std::uint64_t hypotheses = 0;
+  std::uint64_t pairs_scored = 0;
+  std::uint64_t unscorable_draws = 0;  // draws that found no informative pair (budget not met)
+  std::uint64_t map_updates = 0;
+};
+
+// One scored pair, recorded when a trace is set (tests, the paper's Fig. 6).
+struct ScoredPair {
+  std::uint32_t hypothesis;
+  std::uint32_t feature_id;
+  bool inlier;
+  std::int32_t group;  // hybrid: the group it was drawn from; -1 otherwise
+};
+
+// n'(i) = ceil(alpha n(i) 2^(m i)) with alpha the largest that keeps sum n'(i) <= total; the
+// remainder (fewer than the number of groups) goes to the groups whose next step comes first
+// (ties: the higher group). With more non-empty groups than `total`, the highest get one each.
+std::vector<std::uint32_t> PlanGroupDraws(const std::vector<std::uint32_t>& group_sizes,
+                                          double exponent,
+                                          std::uint32_t total);
+
+// The Wilson score interval's lower bound for s successes in q trials (0 when q = 0).
+double WilsonLowerBound(std::uint32_t s, std::uint32_t q, double z);
+
+// The global map, indexed once: inlier grid, landmark pairs by distance, chance rate.
+struct GlobalMapIndex {
+  GlobalMapIndex(const GlobalMap& map, const config::Relocator& options);
+  GlobalMap map;
+  LandmarkGrid grid;
+  TriangleIndex triangles;
+  double chance_rate = 0.0;  // P(a uniform point of the mapped area is within r of a landmark)
+  double build_ms = 0.0;
+};
+
+class IncrementalRansac {
+ public:
+  IncrementalRansac(const config::Relocator& options, std::uint64_t seed);
+
+  // Indexes the map. An empty map, or one with no landmark inside a valid mapped area, is refused
+  // (false, *why says why) and the relocator keeps waiting. A different map replaces the current
+  // one and restarts the estimation (hypotheses refer to landmarks of the old map); the same map
+  // again changes nothing.
+  bool SetGlobalMap(const GlobalMap& map, std::string* why);
+  bool has_map() const { return index_ != nullptr; }
+  const GlobalMapIndex* map_index() const { return index_.get(); }
+
+  // One viewpoint. std::nullopt for a viewpoint already processed or older (counted).
+  std::optional<RelocatorEstimate> Process(const LocalMap& local);
+
+  const RelocatorStats& stats() const { return stats_; }
+  const config::Relocator& options() const { return options_; }
+  std::size_t hypothesis_count() const { return hyps_.size(); }
+  // Records every scored pair into `trace` (nullptr: off).
+  void set_trace(std::vector<ScoredPair>* trace) { trace_ = trace; }
+
+  struct HypothesisView {
+    Pose2 global_from_local;
+    std::uint32_t inliers, scorings;
+    std::array<std::uint32_t, 3> feature_ids;
+  };
+  HypothesisView hypothesis(std::size_t h) const;
+
+ private:
+  struct Hypothesis {
+    double x, y, c, s, theta;  // global = R(theta) local + (x, y); c, s = cos, sin theta
+    std::uint32_t inliers = 0, scorings = 0;
+    std::array<std::uint32_t, 3> generators;  // feature slots
+    // Its walk through arrival_, each feature examined once in the hypothesis' life: forward
+    // from `start` to the newest feature (`forward`), then from 0 up to `start` (`back`). The
+    // depth-first and exhaustive rules start at 0; the hybrid at a random arrived feature.
+    std::uint32_t start = 0;
+    std::uint32_t forward = 0;
+    std::uint32_t back = 0;
+    std::int32_t group = 0;
+    std::uint32_t group_pos = 0;
+    double preference = 0.0;
+  };
+  struct Feature {
+    std::uint32_t id = 0;
+    double x = 0.0, y = 0.0;
+    bool active = false;
+    std::int32_t order_pos = -1;           // position in order_ while active
+    std::vector<std::uint32_t> covisible;  // ids observed with it when it arrived (until used)
+    std::uint32_t next_hypothesis = 0;     // breadth-first: hypotheses [0, next) scored with it
+    std::uint64_t seen_seq = 0;            // last local map that held it
+  };
+
+  void Reset();
+  void TakeLocalMap(const LocalMap& local, RelocatorEstimate* out);
+  void Activate(std::uint32_t slot);
+  void Deactivate(std::uint32_t slot);
+  void Generate(RelocatorEstimate* out);
+  void GenerateFrom(std::uint32_t slot);
+  void AddHypothesis(const Pose2& psi, const std::array<std::uint32_t, 3>& generators);
+  void Score(RelocatorEstimate* out);
+  void ScoreHybrid(RelocatorEstimate* out, std::uint64_t* scored);
+  void ScoreDepthFirst(std::uint64_t budget, std::uint64_t* scored);
+  void ScoreBreadthFirst(std::uint64_t budget, std::uint64_t* scored);
+  void ScoreExhaustive(std::uint64_t* scored);
+  // Scores (h, feature slot) if informative; returns whether it was scored.
+  bool TryPair(std::uint32_t h, std::uint32_t slot, std::int32_t group);
+  bool Informative(const Hypothesis& h, std::uint32_t slot, double* gx, double* gy) const;
+  int NextCursorFeature(Hypothesis& h, std::uint32_t h_index);
+  int NearestToSample(std::uint32_t h_index);
+  bool DeadlinePassed() const;
+  void Touch(std::uint32_t h);
+  void Regroup();
+  int GroupOf(double ratio) const;
+  double Preference(std::uint32_t s, std::uint32_t q) const;
+  void Conclude(const LocalMap& local, RelocatorEstimate* out);
+
+  config::Relocator options_;
+  std::uint64_t seed_;
+  RandomStream rng_;
+  std::shared_ptr<const GlobalMapIndex> index_;
+  RelocatorStats stats_;
+  std::vector<ScoredPair>* trace_ = nullptr;
+  std::uint64_t last_seq_ = 0;
+  bool any_viewpoint_ = false;
+
+  std::vector<Feature> features_;
+  std::unordered_map<std::uint32_t, std::uint32_t> slot_of_id_;
+  std::vector<std::uint32_t> order_;    // active feature slots (any order)
+  std::vector<std::uint32_t> arrival_;  // every slot, arrival order (batches shuffled)
+  std::vector<std::uint32_t> queue_;    // slots waiting for generation (FIFO)
+  std::size_t queue_head_ = 0;
+
+  std::vector<Hypothesis> hyps_;
+  std::vector<std::vector<std::uint32_t>> groups_;  // hybrid: members per group
+  std::vector<std::uint32_t> touched_;
+  std::vector<bool> is_touched_;
+  std::unordered_set<std::uint64_t> scored_now_;  // pairs scored at this viewpoint
+
+  // Depth-first: S_h (unstarted), the current hypothesis, started ones for revisits.
+  std::vector<std::uint32_t> unstarted_h_;
+  std::int64_t current_h_ = -1;
+  std::vector<std::uint32_t> started_h_;
+  std::size_t revisit_h_ = 0;
+  // Breadth-first: S_o (unstarted), the current feature, started ones for revisits.
+  std::vector<std::uint32_t> unstarted_o_;
+  std::int64_t current_o_ = -1;
+  std::vector<std::uint32_t> started_o_;
+  std::size_t revisit_o_ = 0;
+
+  std::unique_ptr<PointIndex2d> local_index_;  // NEAREST_TO_SAMPLE: active features
+  std::vector<std::uint32_t> local_index_slots_;
+  std::chrono::steady_clock::time_point deadline_;
+  bool has_deadline_ = false;
+};
+
+}  // namespace reloc::relocator

@@ -1,0 +1,47 @@
+#pragma once
+// The in-process pipeline: the same cores as the DDS nodes (simulator, landmark detector, SEIF
+// local mapper, one incremental RANSAC per scheme), wired by function calls, one viewpoint at a
+// time. The evaluation sweep and the tests run it; given one scenario and seed it gives the
+// estimates the multi-process pipeline gives in lockstep.
+
+#include <memory>
+#include <vector>
+
+#include "reloc/common/types.h"
+#include "reloc/relocator/incremental_ransac.h"
+#include "scenario.pb.h"
+
+namespace reloc::pipeline {
+
+struct ViewpointResult {
+  std::uint64_t seq = 0;
+  Pose2 true_robot_in_world;
+  LocalMap local_map;
+  double seif_ms = 0.0;
+  std::vector<relocator::RelocatorEstimate> estimates;  // one per scheme, in the given order
+};
+
+class InProcessPipeline {
+ public:
+  // `scenario` must be valid; `schemes`: the relocator options of each scheme (the scenario's
+  // relocator section with the scheme and anything else changed).
+  InProcessPipeline(const config::Scenario& scenario, std::vector<config::Relocator> schemes);
+  ~InProcessPipeline();
+
+  bool done() const;
+  std::uint32_t viewpoint_count() const;
+  ViewpointResult Next();
+
+  const GlobalMap& global_map() const;
+  const relocator::IncrementalRansac& relocator(std::size_t k) const;
+  const std::vector<Pose2>& true_poses() const;  // start, then every viewpoint
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The scenario's relocator options with `scheme` set.
+config::Relocator SchemeOptions(const config::Scenario& scenario, config::Relocator::Scheme scheme);
+
+}  // namespace reloc::pipeline
