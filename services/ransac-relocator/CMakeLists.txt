@@ -5,3 +5,11 @@ add_library(reloc::relocator ALIAS reloc_relocator)
 reloc_target_defaults(reloc_relocator)
 target_include_directories(reloc_relocator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(reloc_relocator PUBLIC reloc::common)
+
+add_library(reloc_relocator_node src/relocator_node.cpp src/estimate_convert.cpp)
+add_library(reloc::relocator_node ALIAS reloc_relocator_node)
+reloc_target_defaults(reloc_relocator_node)
+target_link_libraries(reloc_relocator_node PUBLIC reloc::relocator reloc::node)
+
+reloc_executable(ransac_relocator_main OUTPUT_NAME ransac-relocator SOURCES src/main.cpp
+                 LIBS reloc::relocator_node)

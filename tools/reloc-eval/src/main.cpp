@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <mutex>
 #include <numeric>
@@ -72,6 +73,7 @@ RunResult Run(const reloc::config::Scenario& base,
   result.spec = spec;
   result.schemes.resize(n);
   std::ostringstream rows;
+  rows << std::setprecision(10);
   while (!pipeline.done()) {
     const auto v = pipeline.Next();
     seif_ms.push_back(v.seif_ms);
@@ -218,7 +220,7 @@ int main(int argc, char** argv) {
         "state_relocated_at_viewpoint,final_state,mean_ransac_ms,p99_ransac_ms,"
         "mean_generation_ms,mean_seif_ms,hypotheses_final,features_final,pairs_total";
     std::ostringstream csv;
-    csv << header << '\n';
+    csv << std::setprecision(10) << header << '\n';
     std::printf("%6s %5s %14s %7s %9s %8s %8s %15s %8s %8s %9s\n",
                 "ratio",
                 "seed",

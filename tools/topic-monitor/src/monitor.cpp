@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "EstimatePubSubTypes.h"
 #include "FeaturesPubSubTypes.h"
 #include "GlobalMapPubSubTypes.h"
 #include "GroundTruthPubSubTypes.h"
@@ -91,6 +92,14 @@ class Monitor {
     if (options.ack) {
       acks_ = std::make_unique<dds::AckSender>(participant_, options.name);
     }
+    if (!options.estimates.empty()) {
+      estimate_ = std::make_unique<dds::Reader<msg::EstimatePubSubType>>(
+          participant_, topics::kEstimate, dds::QosPreset::kStream, &wakeup_);
+      for (const auto& name : options.estimates) {
+        estimate_books_.emplace(
+            name, EstimateBook{StreamBook{name.c_str(), SequenceTracker(1)}, msg::Estimate()});
+      }
+    }
   }
 
   int Run() {
@@ -116,7 +125,7 @@ class Monitor {
     }
     const bool clean = odometry_book_.clean() && scan_book_.clean() && truth_book_.clean() &&
                        (!features_ || features_book_.clean()) &&
-                       (!local_map_ || local_map_book_.clean());
+                       (!local_map_ || local_map_book_.clean()) && EstimatesClean();
     if (acks_) acks_->WaitForAcknowledgments(std::chrono::milliseconds(2000));
     WriteSummary(complete, clean);
     if (complete && !options_.map_only) {
@@ -132,6 +141,16 @@ class Monitor {
               truth_book_.tracker.duplicates(),
           odometry_book_.tracker.stale() + scan_book_.tracker.stale() +
               truth_book_.tracker.stale());
+      for (const auto& [name, book] : estimate_books_) {
+        const auto& e = book.last;
+        spdlog::info("estimate '{}': {} at viewpoint {}, robot at ({:.2f}, {:.2f}), error {:.3f} m",
+                     name,
+                     StateName(e.state()),
+                     e.header().seq(),
+                     e.robot_in_global().x_m(),
+                     e.robot_in_global().y_m(),
+                     ErrorOf(e));
+      }
       if (features_) {
         spdlog::info(
             "features: precision {:.5f}, recall {:.5f}, {} of {} moving-object returns "
@@ -188,6 +207,7 @@ class Monitor {
     ground_truth_.Take(&truths);
     for (const auto& t : truths) {
       if (!truth_book_.Accept(*run_id_, t.header())) continue;
+      if (estimate_) true_poses_[t.header().seq()] = FromIdl(t.robot_in_world());
       for (const auto& r : t.returns()) moving_returns_ += r.object_id() >= 0 ? 1 : 0;
       last_truth_ = t;
       if (features_) truths_by_seq_[t.header().seq()] = FromIdl(t);
@@ -204,6 +224,20 @@ class Monitor {
         if (local_map_book_.Accept(*run_id_, m.header())) last_local_map_ = std::move(m);
       }
       now_done = std::min(now_done, local_map_book_.last());
+    }
+    if (estimate_) {
+      std::vector<msg::Estimate> estimates;
+      estimate_->Take(&estimates);
+      for (auto& e : estimates) {
+        const auto it = estimate_books_.find(e.scheme());
+        if (it == estimate_books_.end()) {
+          ++estimates_unexpected_;
+          continue;
+        }
+        if (it->second.book.Accept(*run_id_, e.header())) it->second.last = std::move(e);
+      }
+      for (const auto& [name, book] : estimate_books_)
+        now_done = std::min(now_done, book.book.last());
     }
     if (now_done > done_) {
       done_ = now_done;
@@ -286,6 +320,25 @@ class Monitor {
           << ", \"robot_y_m\": " << robot.y_m() << ", \"robot_theta_rad\": " << robot.theta_rad()
           << std::setprecision(6) << "}";
     }
+    if (estimate_) {
+      out << ", \"estimates_unexpected\": " << estimates_unexpected_ << ", \"estimates\": {";
+      bool first = true;
+      for (const auto& [name, book] : estimate_books_) {
+        const auto& e = book.last;
+        out << (first ? "" : ", ") << "\"" << name << "\": {\"stream\": " << book.book.Json()
+            << ", \"seq\": " << e.header().seq() << ", \"state\": \"" << StateName(e.state())
+            << "\", \"valid\": " << (e.valid() ? "true" : "false") << std::setprecision(17)
+            << ", \"x_m\": " << e.robot_in_global().x_m()
+            << ", \"y_m\": " << e.robot_in_global().y_m()
+            << ", \"theta_rad\": " << e.robot_in_global().theta_rad()
+            << ", \"error_m\": " << ErrorOf(e) << std::setprecision(6)
+            << ", \"hypotheses\": " << e.hypotheses() << ", \"features\": " << e.features()
+            << ", \"best_inliers\": " << e.best_inliers()
+            << ", \"best_scorings\": " << e.best_scorings() << "}";
+        first = false;
+      }
+      out << "}";
+    }
     if (features_) {
       out << ", \"features\": " << features_book_.Json()
           << ", \"detector\": {\"precision\": " << quality_.precision()
@@ -312,6 +365,39 @@ class Monitor {
   std::unique_ptr<dds::AckSender> acks_;
   ShutdownCallback on_shutdown_;
 
+  struct EstimateBook {
+    StreamBook book;
+    msg::Estimate last;
+  };
+  std::unique_ptr<dds::Reader<msg::EstimatePubSubType>> estimate_;
+  std::map<std::string, EstimateBook> estimate_books_;
+
+  static const char* StateName(msg::RelocationState state) {
+    switch (state) {
+      case msg::RelocationState::WAITING_FOR_MAP:
+        return "waiting-for-map";
+      case msg::RelocationState::NO_HYPOTHESIS:
+        return "no-hypothesis";
+      case msg::RelocationState::CANDIDATE:
+        return "candidate";
+      case msg::RelocationState::RELOCATED:
+        return "relocated";
+    }
+    return "unknown";
+  }
+  // Distance of the estimate's robot from the true robot at its viewpoint (-1: unknown).
+  double ErrorOf(const msg::Estimate& e) const {
+    const auto it = true_poses_.find(e.header().seq());
+    if (!e.valid() || it == true_poses_.end()) return -1.0;
+    return (FromIdl(e.robot_in_global()).translation() - it->second.translation()).norm();
+  }
+  bool EstimatesClean() const {
+    for (const auto& [name, book] : estimate_books_) {
+      if (!book.book.clean()) return false;
+    }
+    return true;
+  }
+
   // Everything below run_id_ belongs to one run (ResetRunState).
   void ResetRunState() {
     map_size_.reset();
@@ -327,6 +413,11 @@ class Monitor {
     truths_by_seq_.clear();
     pending_features_.clear();
     quality_ = eval::DetectionQuality();
+    for (auto& [name, book] : estimate_books_) {
+      book = EstimateBook{StreamBook{name.c_str(), SequenceTracker(1)}, msg::Estimate()};
+    }
+    true_poses_.clear();
+    estimates_unexpected_ = 0;
   }
 
   std::map<std::uint64_t, std::size_t> map_sizes_by_run_;
@@ -348,6 +439,8 @@ class Monitor {
   std::map<std::uint64_t, GroundTruth> truths_by_seq_;
   std::map<std::uint64_t, msg::Features> pending_features_;
   eval::DetectionQuality quality_;
+  std::map<std::uint64_t, Pose2> true_poses_;  // with --estimates: truth per viewpoint
+  std::uint64_t estimates_unexpected_ = 0;     // estimates of relocators not asked for
 };
 
 }  // namespace
@@ -361,6 +454,10 @@ void AddMonitorOptions(CLI::App& app, MonitorOptions& options) {
   app.add_flag("--local-map",
                options.local_map,
                "Also wait for local_map (SEIF) of every viewpoint and report the last one");
+  app.add_option("--estimates",
+                 options.estimates,
+                 "Also wait for the estimates of these relocators (names, e.g. hybrid) and report "
+                 "their errors against ground truth");
   app.add_flag("--map-only", options.map_only, "Exit once the global map has arrived");
   app.add_option(
       "--viewpoints", options.viewpoints, "Viewpoints to wait for (default: run_info's count)");

@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "reloc/node/cli.h"
 
@@ -21,6 +22,9 @@ struct MonitorOptions {
   bool features = false;
   // Also wait for `local_map` of every viewpoint (SEIF's output) and report the last one.
   bool local_map = false;
+  // Also wait for `estimate` of every viewpoint from each of these relocators (by key: the
+  // relocator's name) and report each one's last estimate and its error against ground truth.
+  std::vector<std::string> estimates;
   std::optional<std::uint32_t> viewpoints;  // default: run_info's viewpoint_count
   double timeout_s = 600.0;
   std::uint32_t progress_every = 50;

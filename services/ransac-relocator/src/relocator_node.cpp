@@ -1,0 +1,322 @@
+#include "reloc/relocator/relocator_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <optional>
+
+#include "EstimatePubSubTypes.h"
+#include "GlobalMapPubSubTypes.h"
+#include "LocalMapPubSubTypes.h"
+#include "RunInfoPubSubTypes.h"
+#include "reloc/common/config_error.h"
+#include "reloc/common/scenario.h"
+#include "reloc/common/sequence.h"
+#include "reloc/node/ack_sender.h"
+#include "reloc/node/convert.h"
+#include "reloc/node/endpoints.h"
+#include "reloc/node/run_follower.h"
+#include "reloc/node/shutdown.h"
+#include "reloc/node/topics.h"
+#include "reloc/relocator/estimate_convert.h"
+#include "reloc/relocator/incremental_ransac.h"
+
+namespace reloc::relocator {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class RelocatorNode {
+ public:
+  explicit RelocatorNode(const RelocatorNodeOptions& options)
+      : options_(options),
+        participant_(options.name,
+                     options.common.domain,
+                     dds::ResolveProfilePath(options.common.dds_profile)),
+        run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched, &wakeup_),
+        global_map_(participant_, topics::kGlobalMap, dds::QosPreset::kLatched, &wakeup_),
+        local_map_(participant_, topics::kLocalMap, dds::QosPreset::kStream, &wakeup_),
+        estimate_(participant_, topics::kEstimate, dds::QosPreset::kStream),
+        acks_(participant_, options.name),
+        on_shutdown_([this] { wakeup_.Notify(); }) {}
+
+  int Run() {
+    const auto& r = options_.scenario.relocator();
+    spdlog::info(
+        "ransac-relocator '{}': scheme {}, N_p {}{}, preference {}, inlier radius {} m, {} "
+        "triples per new feature, tolerance {} m",
+        options_.name,
+        SchemeName(r.scheme()),
+        r.pairs_per_viewpoint(),
+        r.time_budget_ms() > 0 ? fmt::format(" (time budget {} ms)", r.time_budget_ms()) : "",
+        r.preference() == config::Relocator::WILSON ? "wilson" : "ratio",
+        r.inlier_radius_m(),
+        r.triples_per_feature(),
+        r.triangle_tolerance_m());
+    while (!ShutdownRequested()) {
+      Poll();
+      if (options_.exit_when_done && Done()) {
+        LogStats("done");
+        acks_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
+        estimate_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
+        return 0;
+      }
+      wakeup_.WaitFor(std::chrono::milliseconds(100));
+    }
+    LogStats("stopped");
+    return 0;
+  }
+
+ private:
+  bool Done() const {
+    return run_.run_id() && run_.viewpoint_count() > 0 && last_seq_ >= run_.viewpoint_count();
+  }
+
+  void Poll() {
+    std::vector<msg::RunInfo> infos;
+    run_info_.Take(&infos);
+    for (const auto& info : infos) OnRunInfo(info);
+    std::vector<msg::GlobalMap> maps;
+    global_map_.Take(&maps);
+    for (const auto& m : maps) OnGlobalMap(m);
+    if (!run_.run_id()) return;  // local maps wait in the reader until the run is known
+    if (!ready_sent_ && local_map_.matched() > 0) {
+      const double waited = std::chrono::duration<double>(Clock::now() - run_start_).count();
+      if (relocator_->has_map() || waited >= options_.map_wait_s) {
+        if (!relocator_->has_map()) {
+          spdlog::warn(
+              "no usable global map after {:.1f} s: estimates say waiting-for-map until one "
+              "arrives",
+              waited);
+        }
+        acks_.Send(*run_.run_id(), 0);
+        ready_sent_ = true;
+      }
+    }
+    if (!ready_sent_) return;
+    if (!early_local_.empty()) {  // local maps that came before their run_info
+      std::vector<msg::LocalMap> early;
+      early.swap(early_local_);
+      run_.Replay(&early, [this](const msg::LocalMap& e) { Handle(e); });
+    }
+    std::vector<msg::LocalMap> local;
+    local_map_.Take(&local);
+    for (const auto& m : local) {
+      if (run_.Admit(m, &early_local_, "local_map")) Handle(m);
+    }
+  }
+
+  void OnRunInfo(const msg::RunInfo& info) {
+    if (!run_.OnRunInfo(info)) return;
+    relocator_.emplace(options_.scenario.relocator(), info.seed());
+    tracker_ = SequenceTracker(1);
+    ready_sent_ = false;
+    last_seq_ = 0;
+    published_ = 0;
+    run_start_ = Clock::now();
+    if (pending_map_ && pending_map_->header().run_id() == *run_.run_id()) {
+      ApplyMap(*pending_map_);
+    }
+    pending_map_.reset();
+  }
+
+  void OnGlobalMap(const msg::GlobalMap& m) {
+    if (!run_.run_id() || m.header().run_id() != *run_.run_id()) {
+      pending_map_ = m;  // a map of a run not announced yet (or the next one): keep the latest
+      return;
+    }
+    ApplyMap(m);
+  }
+
+  void ApplyMap(const msg::GlobalMap& m) {
+    std::string why;
+    const GlobalMap map = reloc::FromIdl(m);
+    if (!relocator_->SetGlobalMap(map, &why)) {
+      ++maps_refused_;
+      spdlog::warn("global map refused ({} landmarks): {}; waiting for a usable one",
+                   map.landmarks.size(),
+                   why);
+      return;
+    }
+    const auto* index = relocator_->map_index();
+    spdlog::info(
+        "global map: {} landmarks in the mapped area, {} landmark pairs indexed, chance rate "
+        "{:.4f}, built in {:.1f} ms",
+        index->grid.size(),
+        index->triangles.pair_count(),
+        index->chance_rate,
+        index->build_ms);
+  }
+
+  void Handle(const msg::LocalMap& m) {
+    const std::uint64_t seq = m.header().seq();
+    switch (tracker_.Observe(seq)) {
+      case SequenceTracker::Verdict::kDuplicate:
+      case SequenceTracker::Verdict::kStale:
+        spdlog::warn("local map {}: repeated or older than {}; dropped", seq, last_seq_);
+        return;
+      case SequenceTracker::Verdict::kGap:
+        spdlog::warn("local map {}: {} missing before it so far", seq, tracker_.missing());
+        break;
+      case SequenceTracker::Verdict::kNext:
+        break;
+    }
+    const std::optional<RelocatorEstimate> estimate = relocator_->Process(reloc::FromIdl(m));
+    if (!estimate) return;  // the tracker above already turned repeats away
+    estimate_.Write(ToIdl(*estimate, options_.name), [] { return !ShutdownRequested(); });
+    ++published_;
+    last_seq_ = seq;
+    acks_.Send(*run_.run_id(), seq);
+    if (seq % 50 == 0 || estimate->state != last_state_) {
+      spdlog::info(
+          "viewpoint {}: {}, {} hypotheses, {} features, best {}/{}, robot at ({:.2f}, {:.2f}), "
+          "{:.2f} ms",
+          seq,
+          ToString(estimate->state),
+          estimate->hypotheses,
+          estimate->features,
+          estimate->best_inliers,
+          estimate->best_scorings,
+          estimate->robot_in_global.x(),
+          estimate->robot_in_global.y(),
+          estimate->compute_ms);
+      last_state_ = estimate->state;
+    }
+  }
+
+  void LogStats(const char* when) const {
+    if (!relocator_) {
+      spdlog::info("{}: no run", when);
+      return;
+    }
+    const auto& s = relocator_->stats();
+    spdlog::info(
+        "{}: {} estimates published, {} hypotheses from {} triples, {} pairs scored; rejected: {} "
+        "other-run samples, {} duplicates, {} stale, {} missing local maps, {} non-finite "
+        "features, {} vanished features, {} duplicate feature ids, {} maps refused; {} draws "
+        "without an informative pair",
+        when,
+        published_,
+        s.hypotheses,
+        s.triples,
+        s.pairs_scored,
+        run_.rejected(),
+        tracker_.duplicates(),
+        tracker_.stale(),
+        tracker_.missing(),
+        s.non_finite_features,
+        s.vanished_features,
+        s.duplicate_feature_ids,
+        maps_refused_,
+        s.unscorable_draws);
+  }
+
+  const RelocatorNodeOptions& options_;
+  dds::Wakeup wakeup_;
+  dds::Participant participant_;
+  dds::Reader<msg::RunInfoPubSubType> run_info_;
+  dds::Reader<msg::GlobalMapPubSubType> global_map_;
+  dds::Reader<msg::LocalMapPubSubType> local_map_;
+  dds::Writer<msg::EstimatePubSubType> estimate_;
+  dds::AckSender acks_;
+  dds::RunFollower run_;
+  std::optional<IncrementalRansac> relocator_;
+  std::optional<msg::GlobalMap> pending_map_;
+  std::vector<msg::LocalMap> early_local_;
+  SequenceTracker tracker_{1};
+  bool ready_sent_ = false;
+  std::uint64_t last_seq_ = 0;
+  std::uint64_t published_ = 0;
+  std::uint64_t maps_refused_ = 0;
+  RelocationState last_state_ = RelocationState::kWaitingForMap;
+  Clock::time_point run_start_ = Clock::now();
+  ShutdownCallback on_shutdown_;
+};
+
+bool ParseChoice(const std::string& value,
+                 const std::vector<std::pair<std::string, int>>& choices,
+                 const std::string& flag,
+                 int* out) {
+  if (value.empty()) return false;
+  std::string names;
+  for (const auto& [name, v] : choices) {
+    if (value == name) {
+      *out = v;
+      return true;
+    }
+    names += (names.empty() ? "" : ", ") + name;
+  }
+  throw ConfigError(flag + ": unknown value '" + value + "' (" + names + ")");
+}
+
+}  // namespace
+
+int RunRelocatorNode(const RelocatorNodeOptions& options) {
+  RelocatorNode node(options);
+  return node.Run();
+}
+
+void AddRelocatorOptions(CLI::App& app, RelocatorCli& cli) {
+  app.add_option("--scenario",
+                 cli.scenario_path,
+                 "Scenario file for the relocator section (default: scenarios/paper.textproto)");
+  app.add_option("--scheme",
+                 cli.scheme,
+                 "Order rule: hybrid, depth-first, breadth-first, exhaustive (default: the "
+                 "scenario's)");
+  app.add_option("--np", cli.np, "Pairs scored per viewpoint, N_p (default: the scenario's)");
+  app.add_option("--time-budget-ms",
+                 cli.time_budget_ms,
+                 "Score pairs until this many ms have passed (0: exactly N_p)");
+  app.add_option("--preference", cli.preference, "Preference rule: wilson or ratio (the paper)");
+  app.add_option("--feature-choice",
+                 cli.feature_choice,
+                 "Hybrid feature choice: cursor or nearest (the paper's)");
+  app.add_option("--name",
+                 cli.node.name,
+                 "Estimate key and lockstep consumer name (default: the scheme, e.g. hybrid)");
+  app.add_option("--map-wait-s",
+                 cli.node.map_wait_s,
+                 "Send the ready ack without a global map after this long")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_flag("--exit-when-done",
+               cli.node.exit_when_done,
+               "Exit once the run's last viewpoint is processed");
+  AddCommonOptions(app, cli.node.common);
+}
+
+void ApplyRelocatorOptions(RelocatorCli& cli) {
+  const std::string path = cli.scenario_path.empty() ? DefaultScenarioPath() : cli.scenario_path;
+  config::Scenario scenario = LoadScenario(path);
+  config::Relocator* r = scenario.mutable_relocator();
+  if (!cli.scheme.empty()) {
+    config::Relocator::Scheme scheme;
+    if (!ParseScheme(cli.scheme, &scheme)) {
+      throw ConfigError("--scheme: unknown scheme '" + cli.scheme +
+                        "' (hybrid, depth-first, breadth-first, exhaustive)");
+    }
+    r->set_scheme(scheme);
+  }
+  if (cli.np > 0) r->set_pairs_per_viewpoint(cli.np);
+  if (cli.time_budget_ms >= 0.0) r->set_time_budget_ms(cli.time_budget_ms);
+  int choice = 0;
+  if (ParseChoice(cli.preference,
+                  {{"wilson", config::Relocator::WILSON}, {"ratio", config::Relocator::RATIO}},
+                  "--preference",
+                  &choice)) {
+    r->set_preference(static_cast<config::Relocator::Preference>(choice));
+  }
+  if (ParseChoice(cli.feature_choice,
+                  {{"cursor", config::Relocator::CURSOR},
+                   {"nearest", config::Relocator::NEAREST_TO_SAMPLE}},
+                  "--feature-choice",
+                  &choice)) {
+    r->set_feature_choice(static_cast<config::Relocator::FeatureChoice>(choice));
+  }
+  CheckScenario(scenario, path + " (with the command-line overrides)");
+  cli.node.scenario = scenario;
+  if (cli.node.name.empty()) cli.node.name = SchemeName(r->scheme());
+}
+
+}  // namespace reloc::relocator
