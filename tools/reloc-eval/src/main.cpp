@@ -31,9 +31,18 @@ struct RunSpec {
   std::uint32_t np;
 };
 
+// One relocator configuration of a run: a scheme and the choices that differ from the scenario.
+struct Variant {
+  std::string label;  // the scheme's name, with "+ratio", "+nearest" for non-default choices
+  Relocator::Scheme scheme;
+  Relocator::Preference preference;
+  Relocator::FeatureChoice feature_choice;
+};
+
 struct SchemeResult {
   std::string scheme;
   double goal_error_m = NAN;
+  double goal_error_raw_m = NAN;  // with the best hypothesis' own psi (no refinement)
   double goal_heading_error_rad = NAN;
   int relocated_at = -1;        // first viewpoint from which the error stays under 2 m
   int state_relocated_at = -1;  // first viewpoint from which the state stays "relocated"
@@ -53,15 +62,17 @@ constexpr double kSuccessM = 2.0;
 
 RunResult Run(const reloc::config::Scenario& base,
               const RunSpec& spec,
-              const std::vector<Relocator::Scheme>& schemes,
+              const std::vector<Variant>& schemes,
               bool keep_viewpoints) {
   reloc::config::Scenario scenario = base;
   scenario.set_seed(spec.seed);
   scenario.mutable_change()->set_ratio(spec.change_ratio);
   std::vector<Relocator> options;
-  for (const auto s : schemes) {
-    Relocator o = reloc::pipeline::SchemeOptions(scenario, s);
+  for (const auto& s : schemes) {
+    Relocator o = reloc::pipeline::SchemeOptions(scenario, s.scheme);
     o.set_pairs_per_viewpoint(spec.np);
+    o.set_preference(s.preference);
+    o.set_feature_choice(s.feature_choice);
     options.push_back(o);
   }
   reloc::pipeline::InProcessPipeline pipeline(scenario, options);
@@ -89,6 +100,11 @@ RunResult Run(const reloc::config::Scenario& base,
       auto& r = result.schemes[k];
       if (pipeline.done()) {
         r.goal_error_m = error;
+        r.goal_error_raw_m =
+            e.valid ? ((e.raw_global_from_local * v.local_map.robot_in_local).translation() -
+                       v.true_robot_in_world.translation())
+                          .norm()
+                    : INFINITY;
         r.goal_heading_error_rad =
             e.valid
                 ? reloc::NormalizeAngle(e.robot_in_global.theta() - v.true_robot_in_world.theta())
@@ -99,15 +115,14 @@ RunResult Run(const reloc::config::Scenario& base,
       }
       r.pairs += e.pairs_scored;
       if (keep_viewpoints) {
-        rows << spec.change_ratio << ',' << spec.seed << ','
-             << reloc::relocator::SchemeName(schemes[k]) << ',' << spec.np << ',' << v.seq << ','
-             << reloc::relocator::ToString(e.state) << ',' << (std::isfinite(error) ? error : -1.0)
-             << ',' << e.robot_in_global.x() << ',' << e.robot_in_global.y() << ','
-             << e.robot_in_global.theta() << ',' << v.true_robot_in_world.x() << ','
-             << v.true_robot_in_world.y() << ',' << v.true_robot_in_world.theta() << ','
-             << e.best_inliers << ',' << e.best_scorings << ',' << e.hypotheses << ',' << e.features
-             << ',' << e.pairs_scored << ',' << e.generation_ms << ',' << e.compute_ms << ','
-             << v.seif_ms << '\n';
+        rows << spec.change_ratio << ',' << spec.seed << ',' << schemes[k].label << ',' << spec.np
+             << ',' << v.seq << ',' << reloc::relocator::ToString(e.state) << ','
+             << (std::isfinite(error) ? error : -1.0) << ',' << e.robot_in_global.x() << ','
+             << e.robot_in_global.y() << ',' << e.robot_in_global.theta() << ','
+             << v.true_robot_in_world.x() << ',' << v.true_robot_in_world.y() << ','
+             << v.true_robot_in_world.theta() << ',' << e.best_inliers << ',' << e.best_scorings
+             << ',' << e.hypotheses << ',' << e.features << ',' << e.pairs_scored << ','
+             << e.generation_ms << ',' << e.compute_ms << ',' << v.seif_ms << '\n';
       }
     }
   }
@@ -115,7 +130,7 @@ RunResult Run(const reloc::config::Scenario& base,
   result.mean_seif_ms = std::accumulate(seif_ms.begin(), seif_ms.end(), 0.0) / seif_ms.size();
   for (std::size_t k = 0; k < n; ++k) {
     auto& r = result.schemes[k];
-    r.scheme = reloc::relocator::SchemeName(schemes[k]);
+    r.scheme = schemes[k].label;
     const auto& e = errors[k];
     for (int i = static_cast<int>(e.size()); i-- > 0 && e[i] < kSuccessM;) r.relocated_at = i + 1;
     const auto& st = relocated[k];
@@ -158,6 +173,13 @@ int main(int argc, char** argv) {
   app.add_option("--schemes",
                  scheme_args,
                  "hybrid, depth-first, breadth-first, exhaustive (default: the first three)");
+  std::vector<std::string> preference_args, feature_args;
+  app.add_option("--preferences",
+                 preference_args,
+                 "Preference rules to compare: wilson, ratio (default: the scenario's)");
+  app.add_option("--feature-choices",
+                 feature_args,
+                 "Hybrid feature choices to compare: cursor, nearest (default: the scenario's)");
   app.add_option("--seeds", seed_args, "Seeds (default: the scenario's)");
   app.add_option("--np", np_args, "Pairs per viewpoint N_p, one or more (default: the scenario's)");
   app.add_option("--out", out_dir, "Output folder for results.csv (default: none, table only)");
@@ -184,6 +206,39 @@ int main(int argc, char** argv) {
     if (schemes.empty()) {
       schemes = {Relocator::HYBRID, Relocator::DEPTH_FIRST, Relocator::BREADTH_FIRST};
     }
+    std::vector<Relocator::Preference> preferences;
+    for (const auto& p : SplitList(preference_args)) {
+      if (p == "wilson")
+        preferences.push_back(Relocator::WILSON);
+      else if (p == "ratio")
+        preferences.push_back(Relocator::RATIO);
+      else
+        throw reloc::ConfigError("--preferences: unknown rule '" + p + "' (wilson, ratio)");
+    }
+    if (preferences.empty()) preferences.push_back(base.relocator().preference());
+    std::vector<Relocator::FeatureChoice> choices;
+    for (const auto& c : SplitList(feature_args)) {
+      if (c == "cursor")
+        choices.push_back(Relocator::CURSOR);
+      else if (c == "nearest")
+        choices.push_back(Relocator::NEAREST_TO_SAMPLE);
+      else
+        throw reloc::ConfigError("--feature-choices: unknown '" + c + "' (cursor, nearest)");
+    }
+    if (choices.empty()) choices.push_back(base.relocator().feature_choice());
+    std::vector<Variant> variants;
+    for (const auto scheme : schemes) {
+      for (const auto preference : preferences) {
+        for (const auto choice : choices) {
+          // The feature choice only matters to the hybrid: one variant for the others.
+          if (scheme != Relocator::HYBRID && choice != choices.front()) continue;
+          std::string label = reloc::relocator::SchemeName(scheme);
+          if (preference != Relocator::WILSON) label += "+ratio";
+          if (scheme == Relocator::HYBRID && choice != Relocator::CURSOR) label += "+nearest";
+          variants.push_back({label, scheme, preference, choice});
+        }
+      }
+    }
     std::vector<std::uint64_t> seeds;
     for (const auto& s : SplitList(seed_args)) seeds.push_back(std::stoull(s));
     if (seeds.empty()) seeds.push_back(base.seed());
@@ -204,7 +259,7 @@ int main(int argc, char** argv) {
     std::mutex print;
     auto worker = [&] {
       for (std::size_t i = next++; i < specs.size(); i = next++) {
-        results[i] = Run(base, specs[i], schemes, viewpoints);
+        results[i] = Run(base, specs[i], variants, viewpoints);
         const std::size_t done = ++finished;
         std::lock_guard<std::mutex> lock(print);
         std::fprintf(stderr, "\rreloc-eval: %zu/%zu runs", done, specs.size());
@@ -216,12 +271,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "\n");
 
     const std::string header =
-        "change_ratio,seed,scheme,np,goal_error_m,goal_heading_error_rad,relocated_at_viewpoint,"
+        "change_ratio,seed,scheme,np,goal_error_m,goal_error_raw_m,goal_heading_error_rad,"
+        "relocated_at_viewpoint,"
         "state_relocated_at_viewpoint,final_state,mean_ransac_ms,p99_ransac_ms,"
         "mean_generation_ms,mean_seif_ms,hypotheses_final,features_final,pairs_total";
     std::ostringstream csv;
     csv << std::setprecision(10) << header << '\n';
-    std::printf("%6s %5s %14s %7s %9s %8s %8s %15s %8s %8s %9s\n",
+    std::printf("%6s %5s %22s %7s %9s %8s %8s %15s %8s %8s %9s\n",
                 "ratio",
                 "seed",
                 "scheme",
@@ -237,11 +293,12 @@ int main(int argc, char** argv) {
       for (const auto& r : run.schemes) {
         csv << run.spec.change_ratio << ',' << run.spec.seed << ',' << r.scheme << ','
             << run.spec.np << ',' << (std::isfinite(r.goal_error_m) ? r.goal_error_m : -1.0) << ','
+            << (std::isfinite(r.goal_error_raw_m) ? r.goal_error_raw_m : -1.0) << ','
             << r.goal_heading_error_rad << ',' << r.relocated_at << ',' << r.state_relocated_at
             << ',' << r.final_state << ',' << r.mean_ms << ',' << r.p99_ms << ','
             << r.mean_generation_ms << ',' << run.mean_seif_ms << ',' << r.hypotheses << ','
             << r.features << ',' << r.pairs << '\n';
-        std::printf("%6.2f %5llu %14s %7u %9.3f %8d %8d %15s %8.3f %8.3f %9llu\n",
+        std::printf("%6.2f %5llu %22s %7u %9.3f %8d %8d %15s %8.3f %8.3f %9llu\n",
                     run.spec.change_ratio,
                     static_cast<unsigned long long>(run.spec.seed),
                     r.scheme.c_str(),

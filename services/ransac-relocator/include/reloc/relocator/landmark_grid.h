@@ -8,6 +8,7 @@
 // (nanoflann, reloc::PointIndex2d) answers the same question; bench/relocator_bench measures both.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -52,17 +53,23 @@ class LandmarkGrid {
   // constructor's vector, or -1.
   int Nearest(double x, double y, double max_distance_m) const;
 
-  // Calls fn(index) for every landmark within `distance_m` (at most radius()) of (x, y).
+  // Calls fn(index) for every landmark within `distance_m` (at most radius()) of (x, y). Only
+  // the cells the distance-disk touches are visited (at most 2 x 2 when distance_m < r / 2).
   template <typename Fn>
   void ForEachWithin(double x, double y, double distance_m, Fn&& fn) const {
-    int cx, cy;
-    if (!CellOf(x, y, &cx, &cy)) return;
+    const double fx = (x - bounds_.min_x_m) * inverse_cell_;
+    const double fy = (y - bounds_.min_y_m) * inverse_cell_;
+    const double reach = distance_m * inverse_cell_;
+    if (!(fx + reach >= 0.0 && fy + reach >= 0.0 && fx - reach < nx_ && fy - reach < ny_)) return;
+    const int i0 = std::max(0, static_cast<int>(fx - reach));
+    const int i1 = std::min(nx_ - 1, static_cast<int>(fx + reach));
+    const int j0 = std::max(0, static_cast<int>(fy - reach));
+    const int j1 = std::min(ny_ - 1, static_cast<int>(fy + reach));
     const double d2 = distance_m * distance_m;
-    for (int j = cy - 1; j <= cy + 1; ++j) {
-      if (j < 0 || j >= ny_) continue;
-      for (int i = cx - 1; i <= cx + 1; ++i) {
-        if (i < 0 || i >= nx_) continue;
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
         const std::uint32_t cell = static_cast<std::uint32_t>(j) * nx_ + i;
+        if (!((occupied_[cell >> 6] >> (cell & 63)) & 1u)) continue;
         for (std::uint32_t k = start_[cell]; k < start_[cell + 1]; ++k) {
           const Eigen::Vector2d& p = points_[index_[k]];
           if ((p - Eigen::Vector2d(x, y)).squaredNorm() <= d2) fn(static_cast<int>(index_[k]));
