@@ -11,6 +11,9 @@
 //   wait-ack NAME SEQ                          until NAME acknowledged SEQ (or later)
 //   wait-features SEQ                          until features of SEQ arrived
 //   wait-local-map SEQ                         until a local map of SEQ arrived
+//   global-map [run=ID] MINX MINY MAXX MAXY [X:Y ...]   the mapped area and its landmarks (latched)
+//   local-map SEQ [run=ID] [ID:X:Y ...]        as seif would publish it; all listed ids observed
+//   wait-estimate NAME SEQ                     until relocator NAME's estimate of SEQ arrived
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -18,7 +21,9 @@
 #include <sstream>
 
 #include "AckPubSubTypes.h"
+#include "EstimatePubSubTypes.h"
 #include "FeaturesPubSubTypes.h"
+#include "GlobalMapPubSubTypes.h"
 #include "LocalMapPubSubTypes.h"
 #include "OdometryPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
@@ -49,6 +54,9 @@ class Injector {
         features_out_(participant_, topics::kFeatures, dds::QosPreset::kStream),
         local_map_(participant_, topics::kLocalMap, dds::QosPreset::kStream, &wakeup_),
         acks_(participant_, topics::kAck, dds::QosPreset::kStream, &wakeup_),
+        global_map_out_(participant_, topics::kGlobalMap, dds::QosPreset::kLatched),
+        local_map_out_(participant_, topics::kLocalMap, dds::QosPreset::kStream),
+        estimates_(participant_, topics::kEstimate, dds::QosPreset::kStream, &wakeup_),
         timeout_(
             std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s))) {
   }
@@ -63,6 +71,7 @@ class Injector {
       acked_.clear();  // waits and the summary are about the newest run
       features_seen_.clear();
       local_maps_seen_.clear();
+      estimates_seen_.clear();
       msg::RunInfo info;
       info.header().run_id(run_id_);
       info.scenario_name("injected");
@@ -115,6 +124,69 @@ class Injector {
       s.returns(returns);
       return scan_.Write(s);
     }
+    if (command == "global-map" || command == "local-map") {
+      msg::Header header;
+      header.run_id(run_id_);
+      std::vector<double> numbers;
+      std::vector<std::vector<double>> tuples;
+      std::string token;
+      while (in >> token) {
+        if (token.rfind("run=", 0) == 0) {
+          header.run_id(std::stoull(token.substr(4)));
+          continue;
+        }
+        std::vector<double> parts;
+        std::stringstream ts(token);
+        std::string part;
+        while (std::getline(ts, part, ':')) parts.push_back(std::stod(part));
+        if (parts.size() == 1) {
+          numbers.push_back(parts[0]);
+        } else {
+          tuples.push_back(parts);
+        }
+      }
+      if (command == "global-map") {
+        if (numbers.size() != 4) return Fail(number, "global-map wants MINX MINY MAXX MAXY");
+        msg::GlobalMap m;
+        m.header(header);
+        m.mapped_area().min_x_m(numbers[0]);
+        m.mapped_area().min_y_m(numbers[1]);
+        m.mapped_area().max_x_m(numbers[2]);
+        m.mapped_area().max_y_m(numbers[3]);
+        for (const auto& t : tuples) {
+          if (t.size() != 2) return Fail(number, "global-map landmarks are X:Y");
+          msg::Point2 p;
+          p.x_m(t[0]);
+          p.y_m(t[1]);
+          m.landmarks().push_back(p);
+        }
+        return global_map_out_.Write(m);
+      }
+      if (numbers.size() != 1) return Fail(number, "local-map wants SEQ then ID:X:Y features");
+      header.seq(static_cast<std::uint64_t>(numbers[0]));
+      header.stamp_ns(static_cast<std::int64_t>(numbers[0]) * 500000000);
+      msg::LocalMap m;
+      m.header(header);
+      for (const auto& t : tuples) {
+        if (t.size() != 3) return Fail(number, "local-map features are ID:X:Y");
+        msg::LocalFeature f;
+        f.id(static_cast<std::uint32_t>(t[0]));
+        f.x_m(t[1]);
+        f.y_m(t[2]);
+        f.first_seq(header.seq());
+        m.features().push_back(f);
+        m.observed_ids().push_back(f.id());
+      }
+      return local_map_out_.Write(m);
+    }
+    if (command == "wait-estimate") {
+      std::string name;
+      std::uint64_t seq = 0;
+      in >> name >> seq;
+      return WaitFor(
+                 [&] { return estimates_seen_.count(name) && estimates_seen_[name].count(seq); }) ||
+             Fail(number, "no estimate " + std::to_string(seq) + " from " + name);
+    }
     if (command == "wait-local-map") {
       std::uint64_t seq = 0;
       in >> seq;
@@ -148,6 +220,18 @@ class Injector {
     first = true;
     for (const auto& [seq, count] : local_maps_seen_) {
       out << (first ? "" : ", ") << "\"" << seq << "\": " << count;
+      first = false;
+    }
+    out << "}, \"estimates\": {";
+    first = true;
+    for (const auto& [name, states] : estimates_seen_) {
+      out << (first ? "" : ", ") << "\"" << name << "\": {";
+      bool first_state = true;
+      for (const auto& [seq, state] : states) {
+        out << (first_state ? "" : ", ") << "\"" << seq << "\": " << state;
+        first_state = false;
+      }
+      out << "}";
       first = false;
     }
     out << "}, \"acks\": {";
@@ -185,6 +269,14 @@ class Injector {
     for (const auto& m : maps) {
       if (m.header().run_id() == run_id_) local_maps_seen_[m.header().seq()] = m.features().size();
     }
+    std::vector<msg::Estimate> estimates;
+    estimates_.Take(&estimates);
+    for (const auto& e : estimates) {
+      // The state as its enum value: 0 waiting-for-map, 1 no-hypothesis, 2 candidate, 3 relocated.
+      if (e.header().run_id() == run_id_) {
+        estimates_seen_[e.scheme()][e.header().seq()] = static_cast<int>(e.state());
+      }
+    }
     std::vector<msg::Features> features;
     features_.Take(&features);
     for (const auto& f : features) {
@@ -206,6 +298,10 @@ class Injector {
   dds::Writer<msg::FeaturesPubSubType> features_out_;
   dds::Reader<msg::LocalMapPubSubType> local_map_;
   dds::Reader<msg::AckPubSubType> acks_;
+  dds::Writer<msg::GlobalMapPubSubType> global_map_out_;
+  dds::Writer<msg::LocalMapPubSubType> local_map_out_;
+  dds::Reader<msg::EstimatePubSubType> estimates_;
+  std::map<std::string, std::map<std::uint64_t, int>> estimates_seen_;
   Clock::duration timeout_;
   std::uint64_t run_id_ = 0;
   std::uint32_t viewpoints_ = 0;
