@@ -263,8 +263,7 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
             false,
             "relocator.max_new_features_per_viewpoint",
             "[1, 1e5]");
-  p.Positive(reloc.relocated_z(), "relocator.relocated_z");
-  p.Positive(reloc.relocated_chance_factor(), "relocator.relocated_chance_factor");
+  p.Positive(reloc.relocated_max_false_alarms(), "relocator.relocated_max_false_alarms");
 
   const auto& timing = s.timing();
   if (timing.mode() == config::Timing::REALTIME) p.Positive(timing.rate_hz(), "timing.rate_hz");

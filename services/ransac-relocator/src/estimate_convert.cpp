@@ -15,6 +15,7 @@ msg::Estimate ToIdl(const RelocatorEstimate& e, const std::string& scheme) {
   out.robot_in_global(reloc::ToIdl(e.robot_in_global));
   out.best_ratio(e.best_ratio);
   out.best_preference(e.best_preference);
+  out.false_alarms(e.false_alarms);
   out.best_inliers(e.best_inliers);
   out.best_scorings(e.best_scorings);
   out.refined_inliers(e.refined_inliers);
@@ -42,6 +43,7 @@ RelocatorEstimate FromIdl(const msg::Estimate& m) {
   e.robot_in_global = reloc::FromIdl(m.robot_in_global());
   e.best_ratio = m.best_ratio();
   e.best_preference = m.best_preference();
+  e.false_alarms = m.false_alarms();
   e.best_inliers = m.best_inliers();
   e.best_scorings = m.best_scorings();
   e.refined_inliers = m.refined_inliers();

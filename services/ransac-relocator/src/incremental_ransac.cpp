@@ -153,6 +153,16 @@ double WilsonLowerBound(std::uint32_t s, std::uint32_t q, double z) {
   return std::max(0.0, (centre - spread) / (1.0 + z2 / n));
 }
 
+double ChanceSurprise(std::uint32_t s, std::uint32_t q, double p0) {
+  if (q == 0 || !(p0 > 0.0 && p0 < 1.0)) return 0.0;
+  const double p = static_cast<double>(s) / q;
+  if (p <= p0) return 0.0;
+  // q KL(p || p0), with 0 log 0 = 0.
+  double kl = p * std::log(p / p0);
+  if (p < 1.0) kl += (1.0 - p) * std::log((1.0 - p) / (1.0 - p0));
+  return q * kl;
+}
+
 GlobalMapIndex::GlobalMapIndex(const GlobalMap& m, const config::Relocator& options) : map(m) {
   const Clock::time_point start = Clock::now();
   grid = LandmarkGrid(map.landmarks, map.mapped_area, options.inlier_radius_m());
@@ -706,7 +716,14 @@ void IncrementalRansac::ScoreExhaustive(std::uint64_t* scored) {
 
 double IncrementalRansac::Preference(std::uint32_t s, std::uint32_t q) const {
   if (q == 0) return 0.0;
-  if (options_.preference() == config::Relocator::RATIO) return static_cast<double>(s) / q;
+  switch (options_.preference()) {
+    case config::Relocator::RATIO:
+      return static_cast<double>(s) / q;
+    case config::Relocator::SIGNIFICANCE:
+      return ChanceSurprise(s, q, index_->chance_rate);
+    case config::Relocator::WILSON:
+      break;
+  }
   return WilsonLowerBound(s, q, options_.wilson_z());
 }
 
@@ -791,9 +808,12 @@ void IncrementalRansac::Conclude(const LocalMap& local, RelocatorEstimate* out) 
     if (out->refined_inliers >= 3) out->global_from_local = psi;
   }
   out->robot_in_global = out->global_from_local * local.robot_in_local;
+  // A contrario: the expected number of false hypotheses that would score this well.
+  const double false_alarms = static_cast<double>(hyps_.size()) *
+                              std::exp(-ChanceSurprise(h.inliers, h.scorings, index_->chance_rate));
+  out->false_alarms = false_alarms;
   const bool confident = h.scorings >= options_.relocated_min_scorings() &&
-                         WilsonLowerBound(h.inliers, h.scorings, options_.relocated_z()) >=
-                             options_.relocated_chance_factor() * index_->chance_rate;
+                         false_alarms <= options_.relocated_max_false_alarms();
   out->state = confident ? RelocationState::kRelocated : RelocationState::kCandidate;
 }
 

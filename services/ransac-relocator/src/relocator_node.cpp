@@ -26,6 +26,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+const char* PreferenceName(config::Relocator::Preference p) {
+  switch (p) {
+    case config::Relocator::WILSON:
+      return "wilson";
+    case config::Relocator::RATIO:
+      return "ratio";
+    case config::Relocator::SIGNIFICANCE:
+      return "significance";
+  }
+  return "unknown";
+}
+
 class RelocatorNode {
  public:
   explicit RelocatorNode(const RelocatorNodeOptions& options)
@@ -49,7 +61,7 @@ class RelocatorNode {
         SchemeName(r.scheme()),
         r.pairs_per_viewpoint(),
         r.time_budget_ms() > 0 ? fmt::format(" (time budget {} ms)", r.time_budget_ms()) : "",
-        r.preference() == config::Relocator::WILSON ? "wilson" : "ratio",
+        PreferenceName(r.preference()),
         r.inlier_radius_m(),
         r.triples_per_feature(),
         r.triangle_tolerance_m());
@@ -268,7 +280,9 @@ void AddRelocatorOptions(CLI::App& app, RelocatorCli& cli) {
   app.add_option("--time-budget-ms",
                  cli.time_budget_ms,
                  "Score pairs until this many ms have passed (0: exactly N_p)");
-  app.add_option("--preference", cli.preference, "Preference rule: wilson or ratio (the paper)");
+  app.add_option("--preference",
+                 cli.preference,
+                 "Preference rule: wilson, significance or ratio (the paper's)");
   app.add_option("--feature-choice",
                  cli.feature_choice,
                  "Hybrid feature choice: cursor or nearest (the paper's)");
@@ -302,7 +316,9 @@ void ApplyRelocatorOptions(RelocatorCli& cli) {
   if (cli.time_budget_ms >= 0.0) r->set_time_budget_ms(cli.time_budget_ms);
   int choice = 0;
   if (ParseChoice(cli.preference,
-                  {{"wilson", config::Relocator::WILSON}, {"ratio", config::Relocator::RATIO}},
+                  {{"wilson", config::Relocator::WILSON},
+                   {"ratio", config::Relocator::RATIO},
+                   {"significance", config::Relocator::SIGNIFICANCE}},
                   "--preference",
                   &choice)) {
     r->set_preference(static_cast<config::Relocator::Preference>(choice));

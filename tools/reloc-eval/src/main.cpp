@@ -33,7 +33,8 @@ struct RunSpec {
 
 // One relocator configuration of a run: a scheme and the choices that differ from the scenario.
 struct Variant {
-  std::string label;  // the scheme's name, with "+ratio", "+nearest" for non-default choices
+  // The scheme's name, with "+wilson", "+ratio", "+nearest" for choices other than the defaults.
+  std::string label;
   Relocator::Scheme scheme;
   Relocator::Preference preference;
   Relocator::FeatureChoice feature_choice;
@@ -174,9 +175,10 @@ int main(int argc, char** argv) {
                  scheme_args,
                  "hybrid, depth-first, breadth-first, exhaustive (default: the first three)");
   std::vector<std::string> preference_args, feature_args;
-  app.add_option("--preferences",
-                 preference_args,
-                 "Preference rules to compare: wilson, ratio (default: the scenario's)");
+  app.add_option(
+      "--preferences",
+      preference_args,
+      "Preference rules to compare: wilson, ratio, significance (default: the scenario's)");
   app.add_option("--feature-choices",
                  feature_args,
                  "Hybrid feature choices to compare: cursor, nearest (default: the scenario's)");
@@ -212,8 +214,11 @@ int main(int argc, char** argv) {
         preferences.push_back(Relocator::WILSON);
       else if (p == "ratio")
         preferences.push_back(Relocator::RATIO);
+      else if (p == "significance")
+        preferences.push_back(Relocator::SIGNIFICANCE);
       else
-        throw reloc::ConfigError("--preferences: unknown rule '" + p + "' (wilson, ratio)");
+        throw reloc::ConfigError("--preferences: unknown rule '" + p +
+                                 "' (wilson, ratio, significance)");
     }
     if (preferences.empty()) preferences.push_back(base.relocator().preference());
     std::vector<Relocator::FeatureChoice> choices;
@@ -233,7 +238,8 @@ int main(int argc, char** argv) {
           // The feature choice only matters to the hybrid: one variant for the others.
           if (scheme != Relocator::HYBRID && choice != choices.front()) continue;
           std::string label = reloc::relocator::SchemeName(scheme);
-          if (preference != Relocator::WILSON) label += "+ratio";
+          if (preference == Relocator::RATIO) label += "+ratio";
+          if (preference == Relocator::WILSON) label += "+wilson";
           if (scheme == Relocator::HYBRID && choice != Relocator::CURSOR) label += "+nearest";
           variants.push_back({label, scheme, preference, choice});
         }

@@ -31,7 +31,8 @@
 //    start; or the paper's NEAREST_TO_SAMPLE, the feature nearest under h to a uniform point of
 //    the mapped area (the first of the 8 nearest that h maps inside and has not scored at this
 //    viewpoint; the paper's rule repeats pairs across viewpoints), the walk when none is left.
-//  - Preference: WILSON (lower confidence bound) or the paper's RATIO; q_h = 0 is never preferred;
+//  - Preference: WILSON (lower confidence bound), SIGNIFICANCE (evidence against chance) or the
+//    paper's RATIO; q_h = 0 is never preferred;
 //    ties go to the larger q_h, then to the older hypothesis. The groups are always the paper's,
 //    floor(k r_h) of the raw ratio (a first inlier lifts a hypothesis to the top group at once).
 //
@@ -80,6 +81,7 @@ struct RelocatorEstimate {
   Pose2 robot_in_global;              // psi * robot_in_local
   double best_ratio = 0.0;            // r_h = s_h / q_h
   double best_preference = 0.0;       // the preference rule's value
+  double false_alarms = 0.0;          // |S_h| exp(-q_h KL(r_h || p0)): the confidence rule's value
   std::uint32_t best_inliers = 0;     // s_h
   std::uint32_t best_scorings = 0;    // q_h
   std::uint32_t refined_inliers = 0;  // features matched by the refinement
@@ -129,6 +131,8 @@ std::vector<std::uint32_t> PlanGroupDraws(const std::vector<std::uint32_t>& grou
 
 // The Wilson score interval's lower bound for s successes in q trials (0 when q = 0).
 double WilsonLowerBound(std::uint32_t s, std::uint32_t q, double z);
+// q KL(s/q || p0) when s/q > p0, else 0: -log of the Chernoff bound on P(X >= s), X ~ B(q, p0).
+double ChanceSurprise(std::uint32_t s, std::uint32_t q, double p0);
 
 // The global map, indexed once: inlier grid, landmark pairs by distance, chance rate.
 struct GlobalMapIndex {
