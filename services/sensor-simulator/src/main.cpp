@@ -16,7 +16,9 @@ int main(int argc, char** argv) {
   try {
     reloc::SetupLogging("sensor-simulator", cli.node.common.log_level);
     reloc::sim::ApplySimulatorOptions(cli);
-    if (cli.describe) return reloc::sim::PrintDescription(cli.node.scenario, std::cout);
+    if (cli.describe) {
+      return reloc::sim::PrintDescription(cli.node.scenario, std::cout, cli.map_csv);
+    }
     return reloc::sim::RunSimulatorNode(cli.node);
   } catch (const reloc::ConfigError& e) {
     std::cerr << "sensor-simulator: " << e.what() << "\n";

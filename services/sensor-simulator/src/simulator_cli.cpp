@@ -24,6 +24,9 @@ void AddSimulatorOptions(CLI::App& app, SimulatorCli& cli) {
                  "Realtime/free: first wait for this many matched readers of ground_truth")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--describe", cli.describe, "Print the world the scenario makes as JSON and exit");
+  app.add_option("--map-csv",
+                 cli.map_csv,
+                 "With --describe: write the global map as CSV (x_m,y_m,changed), for pictures");
   AddCommonOptions(app, cli.node.common);
 }
 

@@ -18,6 +18,7 @@
 
 #include "reloc/common/config_error.h"
 #include "reloc/common/scenario.h"
+#include "reloc/evaluation/run_record.h"
 #include "reloc/node/cli.h"
 #include "reloc/pipeline/pipeline.h"
 
@@ -41,15 +42,8 @@ struct Variant {
 };
 
 struct SchemeResult {
-  std::string scheme;
-  double goal_error_m = NAN;
-  double goal_error_raw_m = NAN;  // with the best hypothesis' own psi (no refinement)
-  double goal_heading_error_rad = NAN;
-  int relocated_at = -1;        // first viewpoint from which the error stays under 2 m
-  int state_relocated_at = -1;  // first viewpoint from which the state stays "relocated"
-  std::string final_state;
-  double mean_ms = 0.0, p99_ms = 0.0, mean_generation_ms = 0.0;
-  std::uint64_t hypotheses = 0, features = 0, pairs = 0;
+  reloc::evaluation::SchemeSummary summary;
+  double goal_error_raw_m = -1.0;  // with the best hypothesis' own psi (no refinement)
 };
 
 struct RunResult {
@@ -58,8 +52,6 @@ struct RunResult {
   std::vector<SchemeResult> schemes;
   std::string viewpoint_rows;
 };
-
-constexpr double kSuccessM = 2.0;
 
 RunResult Run(const reloc::config::Scenario& base,
               const RunSpec& spec,
@@ -78,71 +70,41 @@ RunResult Run(const reloc::config::Scenario& base,
   }
   reloc::pipeline::InProcessPipeline pipeline(scenario, options);
   const std::size_t n = schemes.size();
-  std::vector<std::vector<double>> errors(n), ms(n), generation(n);
-  std::vector<std::vector<bool>> relocated(n);
+  reloc::evaluation::RunRecord record;
   std::vector<double> seif_ms;
   RunResult result;
   result.spec = spec;
   result.schemes.resize(n);
-  std::ostringstream rows;
-  rows << std::setprecision(10);
+  std::uint64_t last_seq = 0;
   while (!pipeline.done()) {
     const auto v = pipeline.Next();
+    last_seq = v.seq;
     seif_ms.push_back(v.seif_ms);
+    record.AddTruth(v.seq, v.true_robot_in_world);
     for (std::size_t k = 0; k < n; ++k) {
       const auto& e = v.estimates[k];
-      const double error =
-          e.valid ? (e.robot_in_global.translation() - v.true_robot_in_world.translation()).norm()
-                  : INFINITY;
-      errors[k].push_back(error);
-      ms[k].push_back(e.compute_ms);
-      generation[k].push_back(e.generation_ms);
-      relocated[k].push_back(e.state == reloc::relocator::RelocationState::kRelocated);
-      auto& r = result.schemes[k];
-      if (pipeline.done()) {
-        r.goal_error_m = error;
-        r.goal_error_raw_m =
-            e.valid ? ((e.raw_global_from_local * v.local_map.robot_in_local).translation() -
-                       v.true_robot_in_world.translation())
-                          .norm()
-                    : INFINITY;
-        r.goal_heading_error_rad =
-            e.valid
-                ? reloc::NormalizeAngle(e.robot_in_global.theta() - v.true_robot_in_world.theta())
-                : NAN;
-        r.final_state = reloc::relocator::ToString(e.state);
-        r.hypotheses = e.hypotheses;
-        r.features = e.features;
-      }
-      r.pairs += e.pairs_scored;
-      if (keep_viewpoints) {
-        rows << spec.change_ratio << ',' << spec.seed << ',' << schemes[k].label << ',' << spec.np
-             << ',' << v.seq << ',' << reloc::relocator::ToString(e.state) << ','
-             << (std::isfinite(error) ? error : -1.0) << ',' << e.robot_in_global.x() << ','
-             << e.robot_in_global.y() << ',' << e.robot_in_global.theta() << ','
-             << v.true_robot_in_world.x() << ',' << v.true_robot_in_world.y() << ','
-             << v.true_robot_in_world.theta() << ',' << e.best_inliers << ',' << e.best_scorings
-             << ',' << e.hypotheses << ',' << e.features << ',' << e.pairs_scored << ','
-             << e.generation_ms << ',' << e.compute_ms << ',' << v.seif_ms << '\n';
+      record.AddEstimate(schemes[k].label, e);
+      if (pipeline.done() && e.valid) {
+        result.schemes[k].goal_error_raw_m =
+            ((e.raw_global_from_local * v.local_map.robot_in_local).translation() -
+             v.true_robot_in_world.translation())
+                .norm();
       }
     }
   }
-  result.viewpoint_rows = rows.str();
-  result.mean_seif_ms = std::accumulate(seif_ms.begin(), seif_ms.end(), 0.0) / seif_ms.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    auto& r = result.schemes[k];
-    r.scheme = schemes[k].label;
-    const auto& e = errors[k];
-    for (int i = static_cast<int>(e.size()); i-- > 0 && e[i] < kSuccessM;) r.relocated_at = i + 1;
-    const auto& st = relocated[k];
-    for (int i = static_cast<int>(st.size()); i-- > 0 && st[i];) r.state_relocated_at = i + 1;
-    r.mean_ms = std::accumulate(ms[k].begin(), ms[k].end(), 0.0) / ms[k].size();
-    r.mean_generation_ms =
-        std::accumulate(generation[k].begin(), generation[k].end(), 0.0) / generation[k].size();
-    std::vector<double> sorted = ms[k];
-    std::sort(sorted.begin(), sorted.end());
-    r.p99_ms = sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(0.99 * sorted.size()))];
+  const auto summaries = record.Summaries(last_seq);
+  for (std::size_t k = 0; k < n; ++k) result.schemes[k].summary = summaries[k];
+  if (keep_viewpoints) {
+    std::ostringstream prefix;
+    prefix << std::setprecision(10) << spec.change_ratio << ',' << spec.seed << ',' << spec.np
+           << ',';
+    std::ostringstream rows;
+    for (const auto& row : record.Rows()) {
+      rows << reloc::evaluation::RunRecord::CsvLine(prefix.str(), row) << '\n';
+    }
+    result.viewpoint_rows = rows.str();
   }
+  result.mean_seif_ms = std::accumulate(seif_ms.begin(), seif_ms.end(), 0.0) / seif_ms.size();
   return result;
 }
 
@@ -296,26 +258,27 @@ int main(int argc, char** argv) {
                 "p99_ms",
                 "hyps");
     for (const auto& run : results) {
-      for (const auto& r : run.schemes) {
+      for (const auto& scheme : run.schemes) {
+        const auto& r = scheme.summary;
+        const char* state = reloc::relocator::ToString(r.final_state);
         csv << run.spec.change_ratio << ',' << run.spec.seed << ',' << r.scheme << ','
-            << run.spec.np << ',' << (std::isfinite(r.goal_error_m) ? r.goal_error_m : -1.0) << ','
-            << (std::isfinite(r.goal_error_raw_m) ? r.goal_error_raw_m : -1.0) << ','
+            << run.spec.np << ',' << r.goal_error_m << ',' << scheme.goal_error_raw_m << ','
             << r.goal_heading_error_rad << ',' << r.relocated_at << ',' << r.state_relocated_at
-            << ',' << r.final_state << ',' << r.mean_ms << ',' << r.p99_ms << ','
-            << r.mean_generation_ms << ',' << run.mean_seif_ms << ',' << r.hypotheses << ','
-            << r.features << ',' << r.pairs << '\n';
-        std::printf("%6.2f %5llu %22s %7u %9.3f %8d %8d %15s %8.3f %8.3f %9llu\n",
+            << ',' << state << ',' << r.mean_ms << ',' << r.p99_ms << ',' << r.mean_generation_ms
+            << ',' << run.mean_seif_ms << ',' << r.hypotheses_final << ',' << r.features_final
+            << ',' << r.pairs_total << '\n';
+        std::printf("%6.2f %5llu %22s %7u %9.3f %8lld %8lld %15s %8.3f %8.3f %9llu\n",
                     run.spec.change_ratio,
                     static_cast<unsigned long long>(run.spec.seed),
                     r.scheme.c_str(),
                     run.spec.np,
                     r.goal_error_m,
-                    r.relocated_at,
-                    r.state_relocated_at,
-                    r.final_state.c_str(),
+                    static_cast<long long>(r.relocated_at),
+                    static_cast<long long>(r.state_relocated_at),
+                    state,
                     r.mean_ms,
                     r.p99_ms,
-                    static_cast<unsigned long long>(r.hypotheses));
+                    static_cast<unsigned long long>(r.hypotheses_final));
       }
     }
     if (!out_dir.empty()) {
@@ -323,9 +286,7 @@ int main(int argc, char** argv) {
       std::ofstream(out_dir + "/results.csv") << csv.str();
       if (viewpoints) {
         std::ofstream v(out_dir + "/viewpoints.csv");
-        v << "change_ratio,seed,scheme,np,seq,state,error_m,x_m,y_m,theta_rad,true_x_m,true_y_m,"
-             "true_theta_rad,best_inliers,best_scorings,hypotheses,features,pairs_scored,"
-             "generation_ms,compute_ms,seif_ms\n";
+        v << reloc::evaluation::RunRecord::CsvHeader("change_ratio,seed,np,") << '\n';
         for (const auto& run : results) v << run.viewpoint_rows;
       }
     }

@@ -18,6 +18,7 @@ struct SimulatorCli {
   std::optional<double> rate_hz;
   std::vector<std::string> expect;
   bool describe = false;
+  std::string map_csv;  // with --describe: the global map's landmarks and whether each changed
 };
 
 void AddSimulatorOptions(CLI::App& app, SimulatorCli& cli);
