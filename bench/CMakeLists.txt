@@ -15,3 +15,8 @@ reloc_target_defaults(seif_bench)
 target_link_libraries(seif_bench PRIVATE reloc::seif reloc::detector reloc::simulator
                                          reloc::test_support benchmark::benchmark
                                          benchmark::benchmark_main)
+
+add_executable(relocator_bench relocator_bench.cpp)
+reloc_target_defaults(relocator_bench)
+target_link_libraries(relocator_bench PRIVATE reloc::relocator reloc::pipeline reloc::test_support
+                                              benchmark::benchmark benchmark::benchmark_main)

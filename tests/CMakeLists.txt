@@ -30,6 +30,7 @@ reloc_unit_test(batch_reference_test SOURCES unit/batch_reference_test.cpp
 reloc_unit_test(simulator_test
   SOURCES unit/world_test.cpp unit/trajectory_test.cpp unit/simulator_test.cpp
   LIBS reloc::simulator)
+reloc_unit_test(relocator_test SOURCES unit/relocator_test.cpp LIBS reloc::relocator reloc::pipeline)
 
 # reloc-inject: a scripted fake sensor source for the bad-input integration tests.
 reloc_executable(reloc_inject OUTPUT_NAME reloc-inject SOURCES tools/inject_main.cpp LIBS reloc::node)
@@ -52,5 +53,8 @@ reloc_integration_test(integration.detector_pipeline test_detector_pipeline 14)
 reloc_integration_test(integration.detector_bad_input test_detector_bad_input 15)
 reloc_integration_test(integration.seif_pipeline test_seif_pipeline 16)
 reloc_integration_test(integration.seif_bad_input test_seif_bad_input 17)
+reloc_integration_test(integration.relocator_pipeline test_relocator_pipeline 18)
+reloc_integration_test(integration.relocator_bad_input test_relocator_bad_input 19)
+reloc_integration_test(integration.two_layouts test_two_layouts 20)
 # The shutdown test counts shared-memory files; nothing else may create them meanwhile.
 set_tests_properties(integration.shutdown PROPERTIES RUN_SERIAL TRUE)

@@ -177,7 +177,13 @@ class Evaluator {
 
   void Finish(bool complete) {
     if (!run_.run_id()) return;
-    const auto summaries = record_.Summaries(run_.viewpoint_count());
+    // In the order of --schemes.
+    std::vector<SchemeSummary> summaries;
+    for (const auto& name : options_.schemes) {
+      for (const auto& s : record_.Summaries(run_.viewpoint_count())) {
+        if (s.scheme == name) summaries.push_back(s);
+      }
+    }
     spdlog::info("{} of run {:016x}: scenario '{}', seed {}, change ratio {}",
                  complete ? "summary" : "partial summary",
                  *run_.run_id(),

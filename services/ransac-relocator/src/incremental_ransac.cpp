@@ -15,8 +15,6 @@ using Clock = std::chrono::steady_clock;
 constexpr double kMinTriangleHeightM = 0.5;
 // Draws of triples per requested triple before a feature gives up (few covisible features).
 constexpr int kTripleAttempts = 16;
-// A draw that finds no informative pair is retried this many times, then given up (counted).
-constexpr int kDrawAttempts = 16;
 // Depth- and breadth-first skip uninformative pairs; their work per viewpoint is bounded by this
 // many tries per pair of the budget.
 constexpr std::uint64_t kTriesPerPair = 64;
@@ -84,7 +82,8 @@ std::vector<std::uint32_t> PlanGroupDraws(const std::vector<std::uint32_t>& grou
   std::vector<double> weight(g, 0.0);
   std::size_t nonempty = 0;
   for (std::size_t i = 0; i < g; ++i) {
-    weight[i] = group_sizes[i] * std::pow(2.0, exponent * static_cast<double>(i));
+    // 2^(m i) relative to the top group's, so that no weight overflows (alpha absorbs the scale).
+    weight[i] = group_sizes[i] * std::pow(2.0, exponent * (static_cast<double>(i) - (g - 1.0)));
     if (group_sizes[i] > 0) ++nonempty;
   }
   if (nonempty == 0 || total == 0) return draws;
@@ -179,8 +178,9 @@ GlobalMapIndex::GlobalMapIndex(const GlobalMap& m, const config::Relocator& opti
 IncrementalRansac::IncrementalRansac(const config::Relocator& options, std::uint64_t seed)
     : options_(options),
       seed_(seed),
-      rng_(
-          MakeRandomStream(seed, std::string("ransac-relocator/") + SchemeName(options.scheme()))) {
+      rng_(MakeRandomStream(seed, std::string("ransac-relocator/") + SchemeName(options.scheme()))),
+      nearest_choice_(options.scheme() == config::Relocator::HYBRID &&
+                      options.feature_choice() == config::Relocator::NEAREST_TO_SAMPLE) {
   Reset();
 }
 
@@ -348,7 +348,7 @@ void IncrementalRansac::TakeLocalMap(const LocalMap& local, RelocatorEstimate* o
     for (const std::uint32_t slot : local_index_slots_) {
       points.emplace_back(features_[slot].x, features_[slot].y);
     }
-    local_index_ = std::make_unique<PointIndex2d>(std::move(points));
+    local_index_ = std::make_shared<const PointIndex2d>(std::move(points));
   }
 }
 
@@ -549,7 +549,8 @@ int IncrementalRansac::NextCursorFeature(Hypothesis& h, std::uint32_t h_index) {
     const std::uint32_t slot = h.forward < n ? arrival_[h.forward++] : arrival_[h.back++];
     double gx, gy;
     if (!Informative(h, slot, &gx, &gy)) continue;  // never informative for h: passed for good
-    if (scored_now_.count(PairKey(h_index, slot)) > 0) continue;  // NEAREST_TO_SAMPLE took it
+    // Only NEAREST_TO_SAMPLE can have scored this pair already (the walk never repeats).
+    if (nearest_choice_ && scored_now_.count(PairKey(h_index, slot)) > 0) continue;
     return static_cast<int>(slot);
   }
   return -1;  // every arrived feature examined: nothing until new ones arrive
@@ -588,40 +589,55 @@ void IncrementalRansac::ScoreHybrid(RelocatorEstimate* out, std::uint64_t* score
   std::vector<std::int32_t> plan;
   for (std::size_t i = 0; i < g; ++i)
     plan.insert(plan.end(), draws[i], static_cast<std::int32_t>(i));
+  // The hypotheses a draw may still pick: a hypothesis that has no informative feature left
+  // leaves its group's list for the rest of the viewpoint, so that draws are not wasted on it.
+  std::vector<std::vector<std::uint32_t>> drawable = groups_;
+  // A draw from group i whose list is empty goes to the nearest group that still has one
+  // (higher first), so that N_p pairs are scored whenever that many informative pairs exist.
+  auto pick_group = [&](std::int32_t wanted) -> std::int32_t {
+    const auto n = static_cast<std::int32_t>(g);
+    for (std::int32_t d = 0; d < n; ++d) {
+      if (wanted + d < n && !drawable[wanted + d].empty()) return wanted + d;
+      if (wanted - d >= 0 && !drawable[wanted - d].empty()) return wanted - d;
+    }
+    return -1;
+  };
   bool round_scored = true;
   while (round_scored) {
     round_scored = false;
     std::shuffle(plan.begin(), plan.end(), rng_);
     for (std::size_t k = 0; k < plan.size(); ++k) {
       if (has_deadline_ && (k & 31) == 0 && DeadlinePassed()) return;
-      const std::int32_t group = plan[k];
-      const auto& members = groups_[group];
       bool done = false;
-      for (int attempt = 0; attempt < 2 * kDrawAttempts && !done; ++attempt) {
-        // The group first; after kDrawAttempts failures there, any hypothesis.
-        std::uint32_t h_index;
-        if (attempt < kDrawAttempts) {
-          std::uniform_int_distribution<std::size_t> pick(0, members.size() - 1);
-          h_index = members[pick(rng_)];
-        } else {
-          std::uniform_int_distribution<std::size_t> pick(0, hyps_.size() - 1);
-          h_index = static_cast<std::uint32_t>(pick(rng_));
-        }
+      while (!done) {
+        const std::int32_t group = pick_group(plan[k]);
+        if (group < 0) break;  // no informative pair left anywhere
+        auto& members = drawable[group];
+        std::uniform_int_distribution<std::size_t> pick(0, members.size() - 1);
+        const std::size_t at = pick(rng_);
+        const std::uint32_t h_index = members[at];
         int slot = -1;
-        if (options_.feature_choice() == config::Relocator::NEAREST_TO_SAMPLE) {
-          slot = NearestToSample(h_index);
-        }
+        if (nearest_choice_) slot = NearestToSample(h_index);
         if (slot < 0) slot = NextCursorFeature(hyps_[h_index], h_index);
-        if (slot < 0) continue;
+        if (slot < 0) {
+          members[at] = members.back();
+          members.pop_back();
+          continue;
+        }
         const auto s = static_cast<std::uint32_t>(slot);
-        if (TryPair(h_index, s, group)) {
-          scored_now_.insert(PairKey(h_index, s));
+        // The trace keeps the planned group: the draws per group are the plan's n'(i).
+        if (TryPair(h_index, s, plan[k])) {
+          if (nearest_choice_) scored_now_.insert(PairKey(h_index, s));
           ++*scored;
+          if (group != plan[k]) ++out->moved_draws;
           done = true;
         }
       }
-      if (!done) ++stats_.unscorable_draws;
-      round_scored = round_scored || done;
+      if (!done) {
+        ++stats_.unscorable_draws;
+        break;  // nothing left to draw from at this viewpoint
+      }
+      round_scored = true;
     }
     if (!has_deadline_ || DeadlinePassed()) return;  // another round only under a time budget
   }

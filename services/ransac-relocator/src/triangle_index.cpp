@@ -19,9 +19,7 @@ TriangleIndex::TriangleIndex(const LandmarkGrid& grid,
                              double max_side_m,
                              double tolerance_m)
     : grid_(&grid), tolerance_(tolerance_m) {
-  if (!(tolerance_m > 0.0) || 2.0 * tolerance_m > grid.radius()) {
-    throw std::invalid_argument("TriangleIndex: tolerance must be in (0, grid radius / 2]");
-  }
+  if (!(tolerance_m > 0.0)) throw std::invalid_argument("TriangleIndex: tolerance must be > 0");
   const std::vector<Eigen::Vector2d>& landmarks = grid.points();
   PointIndex2d tree(landmarks);
   const double lo = std::max(0.0, min_side_m - tolerance_m);
@@ -67,6 +65,10 @@ std::size_t TriangleIndex::Match(const std::array<Eigen::Vector2d, 3>& t,
   const double d_uw = uw.norm();
   const double d_vw = (t[w] - t[v]).norm();
   const double tol = tolerance_;
+  // Where (u, v) puts w is off by the sides' errors, and by their rotation of the short side (u,
+  // v) carried out to w: up to tol (1 + max(|uw|, |vw|) / |uv|) for sides within tol. Search that
+  // far; the three distances decide.
+  const double search = tol * (1.0 + std::max(d_uw, d_vw) / d_uv);
   const std::vector<Eigen::Vector2d>& landmarks = grid_->points();
 
   const auto begin =
@@ -83,7 +85,7 @@ std::size_t TriangleIndex::Match(const std::array<Eigen::Vector2d, 3>& t,
       const Eigen::Vector2d& pv = landmarks[lv];
       const Eigen::Vector2d m_uv = pv - pu;
       const Eigen::Vector2d predicted = pu + alpha * m_uv + beta * Perp(m_uv);
-      grid_->ForEachWithin(predicted.x(), predicted.y(), 2.0 * tol, [&](int lw) {
+      grid_->ForEachWithin(predicted.x(), predicted.y(), search, [&](int lw) {
         if (lw == lu || lw == lv) return;
         const Eigen::Vector2d& pw = landmarks[lw];
         if (std::abs((pw - pu).norm() - d_uw) > tol || std::abs((pw - pv).norm() - d_vw) > tol) {

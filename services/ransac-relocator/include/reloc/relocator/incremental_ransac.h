@@ -99,13 +99,17 @@ struct RelocatorEstimate {
   // Hybrid: n(i) and n'(i) of this viewpoint (the paper's Fig. 6); empty for other schemes.
   std::vector<std::uint32_t> group_sizes;
   std::vector<std::uint32_t> group_draws;
+  // Hybrid: draws served by another group because theirs had no informative pair left (each
+  // hypothesis scores a feature once, so a small top group runs dry).
+  std::uint64_t moved_draws = 0;
 };
 
 struct RelocatorStats {
   std::uint64_t viewpoints = 0;
   std::uint64_t rejected_viewpoints = 0;  // repeated or older than the last processed
   std::uint64_t non_finite_features = 0;  // per local map and feature
-  std::uint64_t vanished_features = 0;    // known features missing from a later local map
+  // Known features missing from a later local map, or in it but not finite (then counted in both).
+  std::uint64_t vanished_features = 0;
   std::uint64_t duplicate_feature_ids = 0;
   std::uint64_t triples = 0;
   std::uint64_t hypotheses = 0;
@@ -254,8 +258,10 @@ class IncrementalRansac {
   std::vector<std::uint32_t> started_o_;
   std::size_t revisit_o_ = 0;
 
-  std::unique_ptr<PointIndex2d> local_index_;  // NEAREST_TO_SAMPLE: active features
+  // NEAREST_TO_SAMPLE: the active features, rebuilt at every viewpoint (read-only: copies share).
+  std::shared_ptr<const PointIndex2d> local_index_;
   std::vector<std::uint32_t> local_index_slots_;
+  bool nearest_choice_ = false;  // the hybrid with NEAREST_TO_SAMPLE: keeps scored_now_
   std::chrono::steady_clock::time_point deadline_;
   bool has_deadline_ = false;
 };

@@ -53,8 +53,8 @@ class LandmarkGrid {
   // constructor's vector, or -1.
   int Nearest(double x, double y, double max_distance_m) const;
 
-  // Calls fn(index) for every landmark within `distance_m` (at most radius()) of (x, y). Only
-  // the cells the distance-disk touches are visited (at most 2 x 2 when distance_m < r / 2).
+  // Calls fn(index) for every landmark within `distance_m` of (x, y). Only the cells the
+  // distance-disk touches are visited (at most 2 x 2 when distance_m < r / 2).
   template <typename Fn>
   void ForEachWithin(double x, double y, double distance_m, Fn&& fn) const {
     const double fx = (x - bounds_.min_x_m) * inverse_cell_;

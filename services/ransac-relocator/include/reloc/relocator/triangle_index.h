@@ -4,8 +4,9 @@
 // widened by the tolerance), sorted by distance. A local triangle (a, b, c) is matched by taking
 // the map pairs whose distance agrees with its shortest side (the fewest candidates), placing
 // the third vertex where the triangle's shape puts it (same orientation: a mirror image is no
-// rigid transform), and asking the landmark grid for landmarks within the tolerance there; all
-// three distances must agree within the tolerance. Cost per triangle: the pairs in one distance
+// rigid transform), and asking the landmark grid for landmarks near there (as far as errors of
+// the tolerance on the short side can move it); all three distances must agree within the
+// tolerance. Cost per triangle: the pairs in one distance
 // band (about 0.16 x 1570 x d for the paper's map and a d-metre side), each one grid lookup.
 
 #include <Eigen/Core>
@@ -24,7 +25,7 @@ struct TriangleMatch {
 class TriangleIndex {
  public:
   TriangleIndex() = default;
-  // `grid` must outlive the index and have radius() >= 2 x tolerance_m.
+  // `grid` must outlive the index.
   TriangleIndex(const LandmarkGrid& grid, double min_side_m, double max_side_m, double tolerance_m);
 
   // Appends the map triangles congruent to (a, b, c) within the tolerance, same orientation.
