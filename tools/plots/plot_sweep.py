@@ -45,7 +45,7 @@ def main():
                 linewidth=1, label=label)
     ax.axhline(2.0, color="black", linestyle="--", linewidth=1, label="2 m (success)")
     ax.set_yscale("log")
-    ax.set_ylim(1e-2, 2e3)
+    ax.set_ylim(1e-3, 2e3)
     ax.set_xlabel("change ratio")
     seeds = len({r["seed"] for r in rows})
     ax.set_ylabel("goal error [m]" + (f" (median of {seeds} seeds)" if seeds > 1 else ""))

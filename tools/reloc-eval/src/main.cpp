@@ -5,14 +5,17 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <numeric>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -20,11 +23,13 @@
 #include "reloc/common/scenario.h"
 #include "reloc/evaluation/run_record.h"
 #include "reloc/node/cli.h"
+#include "reloc/node/participant.h"
 #include "reloc/pipeline/pipeline.h"
 
 namespace {
 
 using reloc::config::Relocator;
+using Clock = std::chrono::steady_clock;
 
 struct RunSpec {
   double change_ratio;
@@ -106,6 +111,65 @@ RunResult Run(const reloc::config::Scenario& base,
   }
   result.mean_seif_ms = std::accumulate(seif_ms.begin(), seif_ms.end(), 0.0) / seif_ms.size();
   return result;
+}
+
+// Success (goal error under 2 m) per scheme in change-ratio bands, and the hybrid's break point:
+// the largest change ratio up to which it succeeds on at least 90 % of the runs at every ratio.
+void WriteSummary(const std::string& path,
+                  const std::vector<RunResult>& results,
+                  int argc,
+                  char** argv) {
+  struct Cell {
+    int runs = 0, successes = 0;
+  };
+  // (scheme, np) -> ratio -> cell
+  std::map<std::pair<std::string, std::uint32_t>, std::map<double, Cell>> table;
+  std::set<std::uint64_t> seeds;
+  for (const auto& run : results) {
+    seeds.insert(run.spec.seed);
+    for (const auto& scheme : run.schemes) {
+      Cell& c = table[{scheme.summary.scheme, run.spec.np}][run.spec.change_ratio];
+      ++c.runs;
+      const double e = scheme.summary.goal_error_m;
+      c.successes += e >= 0.0 && e < 2.0 ? 1 : 0;
+    }
+  }
+  std::ofstream out(path);
+  out << "# reloc-eval summary\n\n`";
+  for (int i = 0; i < argc; ++i) out << (i ? " " : "") << argv[i];
+  out << "`\n\n"
+      << results.size() << " runs, " << seeds.size()
+      << " seed(s). Success: goal error under 2 m.\n\n";
+  const double bands[] = {0.0, 0.2, 0.4, 0.6, 0.8, 1.0001};
+  out << "| scheme | N_p | 0.0-0.2 | 0.2-0.4 | 0.4-0.6 | 0.6-0.8 | 0.8-1.0 | break point |\n";
+  out << "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [key, by_ratio] : table) {
+    out << "| " << key.first << " | " << key.second;
+    for (int b = 0; b < 5; ++b) {
+      int runs = 0, ok = 0;
+      for (const auto& [ratio, c] : by_ratio) {
+        if (ratio >= bands[b] && ratio < bands[b + 1]) {
+          runs += c.runs;
+          ok += c.successes;
+        }
+      }
+      out << " | ";
+      if (runs > 0) out << std::fixed << std::setprecision(0) << 100.0 * ok / runs << " %";
+      out << std::defaultfloat << std::setprecision(6);
+    }
+    double break_point = -1.0;
+    for (const auto& [ratio, c] : by_ratio) {
+      if (c.successes < 0.9 * c.runs) break;
+      break_point = ratio;
+    }
+    out << " | "
+        << (break_point >= 0
+                ? std::to_string(static_cast<int>(std::lround(100 * break_point))) + " %"
+                : "none")
+        << " |\n";
+  }
+  out << "\nBreak point: the largest change ratio up to which the scheme succeeds on at least 90 % "
+         "of the runs at every ratio swept. The paper's hybrid: 58 %.\n";
 }
 
 std::vector<std::string> SplitList(const std::vector<std::string>& items) {
@@ -225,12 +289,21 @@ int main(int argc, char** argv) {
     std::vector<RunResult> results(specs.size());
     std::atomic<std::size_t> next{0}, finished{0};
     std::mutex print;
+    const auto start = Clock::now();
     auto worker = [&] {
       for (std::size_t i = next++; i < specs.size(); i = next++) {
         results[i] = Run(base, specs[i], variants, viewpoints);
         const std::size_t done = ++finished;
         std::lock_guard<std::mutex> lock(print);
-        std::fprintf(stderr, "\rreloc-eval: %zu/%zu runs", done, specs.size());
+        const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+        const int filled = static_cast<int>(30.0 * done / specs.size());
+        std::fprintf(stderr,
+                     "\rreloc-eval [%-30s] %zu/%zu runs, %.0f s, about %.0f s left",
+                     std::string(filled, '#').c_str(),
+                     done,
+                     specs.size(),
+                     elapsed,
+                     elapsed / done * (specs.size() - done));
       }
     };
     std::vector<std::thread> threads;
@@ -284,6 +357,15 @@ int main(int argc, char** argv) {
     if (!out_dir.empty()) {
       std::filesystem::create_directories(out_dir);
       std::ofstream(out_dir + "/results.csv") << csv.str();
+      WriteSummary(out_dir + "/summary.md", results, argc, argv);
+      // The performance figure: Debian's matplotlib, under Debian's interpreter.
+      const std::string plot =
+          reloc::dds::FindProjectFile("tools/plots/plot_sweep.py", "tools/plots/plot_sweep.py");
+      const std::string command = "/usr/bin/python3 '" + plot + "' '" + out_dir + "'";
+      if (std::system(command.c_str()) != 0) {
+        std::cerr << "reloc-eval: no performance.png (" << command << " failed)\n";
+      }
+      std::cerr << "reloc-eval: " << out_dir << "/results.csv, summary.md, performance.png\n";
       if (viewpoints) {
         std::ofstream v(out_dir + "/viewpoints.csv");
         v << reloc::evaluation::RunRecord::CsvHeader("change_ratio,seed,np,") << '\n';
