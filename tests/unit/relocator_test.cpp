@@ -1016,6 +1016,42 @@ TEST(IncrementalRansacOrder, HybridCursorWalksEveryFeatureOnceGivenTheBudget) {
   }
 }
 
+TEST(IncrementalRansacOrder, LiteralScoringCountsEveryPairAsThePaperDoes) {
+  // literal_scoring: pairs outside the mapped area (outliers, but near its edge) and on h's own
+  // features (inliers) count too; the default counts neither. Depth-first walks every feature of a
+  // hypothesis, so both kinds must show up in its trace with literal scoring, and never without.
+  const Problem& problem = EasyProblem();
+  for (const bool literal : {false, true}) {
+    SCOPED_TRACE(literal ? "literal" : "informative only");
+    config::Relocator options = Options(config::Relocator::DEPTH_FIRST);
+    options.set_literal_scoring(literal);
+    IncrementalRansac relocator(options, 1);
+    const RunResult run = RunProblem(&relocator, problem);
+    int outside = 0, own = 0;
+    for (const auto& trace : run.traces) {
+      for (const ScoredPair& pair : trace) {
+        const IncrementalRansac::HypothesisView view = relocator.hypothesis(pair.hypothesis);
+        const auto& g = view.feature_ids;
+        if (std::find(g.begin(), g.end(), pair.feature_id) != g.end()) {
+          ++own;
+          EXPECT_TRUE(pair.inlier);
+        }
+        if (!problem.map.mapped_area.Contains(view.global_from_local *
+                                              problem.position.at(pair.feature_id))) {
+          ++outside;  // an inlier only within r of the area's edge
+        }
+      }
+    }
+    if (literal) {
+      EXPECT_GT(outside, 0);
+      EXPECT_GT(own, 0);
+    } else {
+      EXPECT_EQ(outside, 0);
+      EXPECT_EQ(own, 0);
+    }
+  }
+}
+
 TEST(IncrementalRansacOrder, ExhaustiveScoresEveryInformativePairOnceByEachViewpoint) {
   const Problem& problem = EasyProblem();
   IncrementalRansac relocator(Options(config::Relocator::EXHAUSTIVE), 1);

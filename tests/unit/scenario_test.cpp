@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "reloc/testing/test_support.h"
 
 namespace reloc {
@@ -111,6 +113,24 @@ TEST(Scenario, TheTimeBetweenViewpointsAndObjectSpeedsAreBounded) {
               HasSubstr("moving_objects.max_speed_mps"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_detector()->set_position_floor_sigma_m(0.0); }),
               HasSubstr("detector.position_floor_sigma_m: is 0, allowed (0, inf)"));
+}
+
+TEST(Scenario, TheSeifAndRelocatorSectionsAreValidated) {
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_lost_step_rotation_sigma_rad(0); }),
+              HasSubstr("seif.lost_step_rotation_sigma_rad: is 0, allowed (0, inf)"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_pairs_per_viewpoint(0); }),
+              HasSubstr("relocator.pairs_per_viewpoint: is 0, allowed [1, 1e8]"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_inlier_radius_m(NAN); }),
+              HasSubstr("relocator.inlier_radius_m"));
+  EXPECT_THAT(
+      ProblemsAfter([](auto& s) { s.mutable_relocator()->set_max_triangle_side_m(1.0); }),
+      HasSubstr("relocator.max_triangle_side_m: must exceed relocator.min_triangle_side_m"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_preference_groups(0); }),
+              HasSubstr("relocator.preference_groups"));
+  EXPECT_THAT(
+      ProblemsAfter([](auto& s) { s.mutable_relocator()->set_relocated_max_false_alarms(-1); }),
+      HasSubstr("relocator.relocated_max_false_alarms"));
+  EXPECT_EQ(ProblemsAfter([](auto&) {}), "");
 }
 
 TEST(Scenario, CheckScenarioListsEveryProblem) {

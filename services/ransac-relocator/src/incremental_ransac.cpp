@@ -482,11 +482,13 @@ bool IncrementalRansac::Informative(const Hypothesis& h,
                                     std::uint32_t slot,
                                     double* gx,
                                     double* gy) const {
-  if (slot == h.generators[0] || slot == h.generators[1] || slot == h.generators[2]) return false;
   const Feature& f = features_[slot];
   if (!f.active) return false;
   *gx = h.c * f.x - h.s * f.y + h.x;
   *gy = h.s * f.x + h.c * f.y + h.y;
+  // The paper's literal scoring: every pair counts, outside the mapped area and h's own too.
+  if (options_.literal_scoring()) return true;
+  if (slot == h.generators[0] || slot == h.generators[1] || slot == h.generators[2]) return false;
   return index_->map.mapped_area.Contains(Eigen::Vector2d(*gx, *gy));
 }
 

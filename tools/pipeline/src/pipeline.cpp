@@ -51,9 +51,20 @@ const std::vector<Pose2>& InProcessPipeline::true_poses() const {
   return impl_->simulator.true_poses();
 }
 
+namespace {
+double MsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+}  // namespace
+
 ViewpointResult InProcessPipeline::Next() {
+  const auto sim_start = std::chrono::steady_clock::now();
   const sim::Viewpoint v = impl_->simulator.Next();
+  const double simulator_ms = MsSince(sim_start);
+  const auto detector_start = std::chrono::steady_clock::now();
   const auto detection = impl_->detector.Process(v.odometry, v.scan);
+  const double detector_ms = MsSince(detector_start);
   Features features;
   features.stamp = v.scan.stamp;
   features.max_range_m = v.scan.max_range_m;
@@ -62,6 +73,8 @@ ViewpointResult InProcessPipeline::Next() {
     features.scan_indices.push_back(static_cast<std::uint32_t>(i));
   }
   ViewpointResult result;
+  result.simulator_ms = simulator_ms;
+  result.detector_ms = detector_ms;
   result.seq = v.scan.stamp.seq;
   result.true_robot_in_world = v.truth.robot_in_world;
   const auto start = std::chrono::steady_clock::now();

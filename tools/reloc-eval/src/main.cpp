@@ -172,6 +172,58 @@ void WriteSummary(const std::string& path,
          "of the runs at every ratio swept. The paper's hybrid: 58 %.\n";
 }
 
+// --bench: one run of the default scenario, every stage's cost per viewpoint (median, p99) beside
+// the paper's Pentium 4 figures.
+int Bench(const reloc::config::Scenario& scenario, const std::vector<Variant>& schemes) {
+  std::vector<Relocator> options;
+  for (const auto& s : schemes) {
+    Relocator o = reloc::pipeline::SchemeOptions(scenario, s.scheme);
+    o.set_preference(s.preference);
+    o.set_feature_choice(s.feature_choice);
+    options.push_back(o);
+  }
+  reloc::pipeline::InProcessPipeline pipeline(scenario, options);
+  std::map<std::string, std::vector<double>> ms;
+  std::vector<std::string> order = {"sensor-simulator", "landmark-detector", "seif"};
+  for (const auto& s : schemes) order.push_back("ransac-relocator " + s.label);
+  while (!pipeline.done()) {
+    const auto v = pipeline.Next();
+    ms["sensor-simulator"].push_back(v.simulator_ms);
+    ms["landmark-detector"].push_back(v.detector_ms);
+    ms["seif"].push_back(v.seif_ms);
+    for (std::size_t k = 0; k < schemes.size(); ++k) {
+      ms["ransac-relocator " + schemes[k].label].push_back(v.estimates[k].compute_ms);
+    }
+  }
+  std::printf(
+      "cost per viewpoint, scenario '%s', change ratio %.2f, seed %llu, %u viewpoints, "
+      "N_p %u (one core)\n",
+      scenario.name().c_str(),
+      scenario.change().ratio(),
+      static_cast<unsigned long long>(scenario.seed()),
+      pipeline.viewpoint_count(),
+      scenario.relocator().pairs_per_viewpoint());
+  std::printf("%-32s %10s %10s %10s   %s\n",
+              "stage",
+              "median ms",
+              "p99 ms",
+              "max ms",
+              "paper (Pentium 4 1.8 GHz)");
+  for (const auto& stage : order) {
+    std::vector<double> v = ms[stage];
+    std::sort(v.begin(), v.end());
+    const auto at = [&](double q) {
+      return v[std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()))];
+    };
+    const char* paper = stage == "seif"                           ? "350 ms"
+                        : stage.rfind("ransac-relocator", 0) == 0 ? "308 ms (N_p = 1000)"
+                                                                  : "-";
+    std::printf(
+        "%-32s %10.3f %10.3f %10.3f   %s\n", stage.c_str(), at(0.5), at(0.99), v.back(), paper);
+  }
+  return 0;
+}
+
 std::vector<std::string> SplitList(const std::vector<std::string>& items) {
   std::vector<std::string> out;
   for (const auto& item : items) {
@@ -213,6 +265,11 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "Output folder for results.csv (default: none, table only)");
   app.add_option("--jobs", jobs, "Runs in parallel (default: all cores)");
   app.add_flag("--viewpoints", viewpoints, "Also write DIR/viewpoints.csv (every viewpoint)");
+  bool bench = false;
+  app.add_flag("--bench",
+               bench,
+               "Instead: one run of the scenario (its change ratio and seed), every stage's cost "
+               "per viewpoint, median and p99, beside the paper's");
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
   try {
     const std::string path = scenario_path.empty() ? reloc::DefaultScenarioPath() : scenario_path;
@@ -281,6 +338,8 @@ int main(int argc, char** argv) {
     for (const double r : ratios) {
       if (!(r >= 0.0 && r <= 1.0)) throw reloc::ConfigError("--ratios: each must be in [0, 1]");
     }
+
+    if (bench) return Bench(base, variants);
 
     std::vector<RunSpec> specs;
     for (const double r : ratios)

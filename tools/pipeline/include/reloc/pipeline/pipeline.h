@@ -17,6 +17,8 @@ struct ViewpointResult {
   std::uint64_t seq = 0;
   Pose2 true_robot_in_world;
   LocalMap local_map;
+  double simulator_ms = 0.0;  // this viewpoint's motion, objects and scan
+  double detector_ms = 0.0;
   double seif_ms = 0.0;
   std::vector<relocator::RelocatorEstimate> estimates;  // one per scheme, in the given order
 };
