@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <random>
 #include <set>
 #include <string>
@@ -625,6 +626,25 @@ TEST(PlanGroupDraws, FollowsTheGroupWeights) {
   ExpectCeilOfOneAlpha(gaps, 1.0, gap_draws);
 }
 
+TEST(PlanGroupDraws, ExtremeWeightsStayInBoundsAndSumToTheTotal) {
+  // 64 groups with exponent 16 (the validation's limits): 2^(16 i) spans 1e300. Only group 0
+  // non-empty once wrote past the end of the result; mixed groups must still sum exactly.
+  std::vector<std::uint32_t> only_low(64, 0);
+  only_low[0] = 1;
+  std::vector<std::uint32_t> draws = PlanGroupDraws(only_low, 16.0, 70000);
+  ASSERT_EQ(draws.size(), 64u);
+  EXPECT_EQ(draws[0], 70000u);
+  std::vector<std::uint32_t> mixed(64, 0);
+  mixed[0] = 100000;
+  mixed[3] = 2;
+  mixed[63] = 1;
+  draws = PlanGroupDraws(mixed, 16.0, 1000);
+  EXPECT_EQ(std::accumulate(draws.begin(), draws.end(), 0u), 1000u);
+  EXPECT_GE(draws[0], 1u);  // underflowed to a zero weight, still one draw
+  EXPECT_GE(draws[3], 1u);
+  EXPECT_GT(draws[63], 900u);
+}
+
 TEST(PlanGroupDraws, MoreNonEmptyGroupsThanDrawsGivesOneEachToTheHighest) {
   const std::vector<std::uint32_t> sizes = {4, 0, 7, 1, 0, 2, 9};  // 5 non-empty groups
   EXPECT_EQ(PlanGroupDraws(sizes, 1.0, 3), (std::vector<std::uint32_t>{0, 0, 0, 1, 0, 1, 1}));
@@ -1239,6 +1259,13 @@ TEST(IncrementalRansacBadInput, RefusesAnEmptyOrUnusableMap) {
   const std::optional<RelocatorEstimate> e = relocator.Process(EasyProblem().local_maps[0]);
   ASSERT_TRUE(e.has_value());
   EXPECT_EQ(e->state, RelocationState::kWaitingForMap);
+  // A mapped area too large for the inlier grid is refused, not allocated (it once threw).
+  GlobalMap huge = two;
+  huge.mapped_area.min_x_m = huge.mapped_area.min_y_m = -1e6;
+  huge.mapped_area.max_x_m = huge.mapped_area.max_y_m = 1e6;
+  why.clear();
+  EXPECT_FALSE(relocator.SetGlobalMap(huge, &why));
+  EXPECT_NE(why.find("too large"), std::string::npos) << why;
   // Three is enough.
   two.landmarks.emplace_back(9.0, -4.0);
   EXPECT_TRUE(relocator.SetGlobalMap(two, &why)) << why;
@@ -1268,30 +1295,37 @@ TEST(IncrementalRansacBadInput, TheSameMapAgainChangesNothingAndAnotherMapRestar
 }
 
 TEST(IncrementalRansacBadInput, FewerThanThreeFeaturesMakeNoHypothesis) {
-  IncrementalRansac relocator(Options(config::Relocator::HYBRID), 1);
-  std::string why;
-  ASSERT_TRUE(relocator.SetGlobalMap(EasyProblem().map, &why));
-  LocalMap local;
-  for (std::uint64_t seq = 1; seq <= 6; ++seq) {
-    local.stamp.seq = seq;
-    if (seq == 2 || seq == 4) {  // one feature, then a second, 5 m apart
-      LocalMapFeature f;
-      f.id = static_cast<std::uint32_t>(seq);
-      f.position_m = Eigen::Vector2d(5.0 * static_cast<double>(seq), 1.0);
-      local.features.push_back(f);
+  // Every scheme (breadth-first once read hypothesis 0 of none here and crashed).
+  for (const auto scheme : {config::Relocator::HYBRID,
+                            config::Relocator::DEPTH_FIRST,
+                            config::Relocator::BREADTH_FIRST,
+                            config::Relocator::EXHAUSTIVE}) {
+    SCOPED_TRACE(SchemeName(scheme));
+    IncrementalRansac relocator(Options(scheme), 1);
+    std::string why;
+    ASSERT_TRUE(relocator.SetGlobalMap(EasyProblem().map, &why));
+    LocalMap local;
+    for (std::uint64_t seq = 1; seq <= 6; ++seq) {
+      local.stamp.seq = seq;
+      if (seq == 2 || seq == 4) {  // one feature, then a second, 5 m apart
+        LocalMapFeature f;
+        f.id = static_cast<std::uint32_t>(seq);
+        f.position_m = Eigen::Vector2d(5.0 * static_cast<double>(seq), 1.0);
+        local.features.push_back(f);
+      }
+      local.observed_ids.clear();
+      for (const auto& f : local.features) local.observed_ids.push_back(f.id);
+      const std::optional<RelocatorEstimate> e = relocator.Process(local);
+      ASSERT_TRUE(e.has_value());
+      EXPECT_EQ(e->state, RelocationState::kNoHypothesis);
+      EXPECT_FALSE(e->valid);
+      EXPECT_EQ(e->hypotheses, 0u);
+      EXPECT_EQ(e->pairs_scored, 0u);
+      EXPECT_EQ(e->features, local.features.size());
     }
-    local.observed_ids.clear();
-    for (const auto& f : local.features) local.observed_ids.push_back(f.id);
-    const std::optional<RelocatorEstimate> e = relocator.Process(local);
-    ASSERT_TRUE(e.has_value());
-    EXPECT_EQ(e->state, RelocationState::kNoHypothesis);
-    EXPECT_FALSE(e->valid);
-    EXPECT_EQ(e->hypotheses, 0u);
-    EXPECT_EQ(e->pairs_scored, 0u);
-    EXPECT_EQ(e->features, local.features.size());
+    EXPECT_EQ(relocator.hypothesis_count(), 0u);
+    EXPECT_EQ(relocator.stats().triples, 0u);
   }
-  EXPECT_EQ(relocator.hypothesis_count(), 0u);
-  EXPECT_EQ(relocator.stats().triples, 0u);
 }
 
 bool AllFinite(const RelocatorEstimate& e) {

@@ -113,6 +113,14 @@ class Evaluator {
   }
 
   void AddTruth(const msg::GroundTruth& t) {
+    if (truth_tracker_.accepted() == 0 && acked_ == 0 && t.header().seq() > 1) {
+      // Joined mid-run (a restart past the writers' history): record from here on.
+      acked_ = t.header().seq() - 1;
+      truth_tracker_ = SequenceTracker(t.header().seq());
+      for (auto& [name, tracker] : trackers_) tracker = SequenceTracker(t.header().seq());
+      spdlog::warn("joined at viewpoint {}: earlier viewpoints are not in this record",
+                   t.header().seq());
+    }
     const auto verdict = truth_tracker_.Observe(t.header().seq());
     if (verdict == SequenceTracker::Verdict::kDuplicate ||
         verdict == SequenceTracker::Verdict::kStale) {
@@ -142,14 +150,21 @@ class Evaluator {
     if (fresh) ++have_[e.header().seq()];
   }
 
-  // Acknowledges, in order, every viewpoint whose truth and estimates have all arrived.
+  // Acknowledges, in order, every viewpoint whose truth and estimates have all arrived, or whose
+  // missing parts can no longer come: every stream has delivered a later viewpoint (streams are
+  // reliable and ordered, so a gap stays a gap; the trackers count it as missing).
   void Advance() {
     const std::size_t needed = 1 + options_.schemes.size();
     while (true) {
-      const auto it = have_.find(acked_ + 1);
-      if (it == have_.end() || it->second < needed) break;
+      const std::uint64_t next = acked_ + 1;
+      const auto it = have_.find(next);
+      const bool complete = it != have_.end() && it->second >= needed;
+      bool passed = truth_tracker_.next_expected() > next;
+      for (const auto& [name, t] : trackers_) passed = passed && t.next_expected() > next;
+      if (!complete && !passed) break;
+      if (!complete) spdlog::warn("viewpoint {}: recorded incomplete (samples missing)", next);
       ++acked_;
-      have_.erase(it);
+      if (it != have_.end()) have_.erase(it);
       acks_.Send(*run_.run_id(), acked_);
       if (acked_ % options_.progress_every == 0 || acked_ == run_.viewpoint_count()) {
         Progress();

@@ -15,7 +15,7 @@ void RunRecord::AddTruth(std::uint64_t seq, const Pose2& robot_in_world) {
 
 void RunRecord::AddEstimate(const std::string& scheme, const relocator::RelocatorEstimate& e) {
   if (estimates_.find(scheme) == estimates_.end()) schemes_.push_back(scheme);
-  estimates_[scheme][e.stamp.seq] = e;
+  estimates_[scheme].emplace(e.stamp.seq, e);  // the first stays: a replay rewrites no history
 }
 
 ViewpointRow RunRecord::Pair(const std::string& scheme,

@@ -20,6 +20,9 @@ constexpr int kTripleAttempts = 16;
 constexpr std::uint64_t kTriesPerPair = 64;
 // Refinement: re-association rounds over the inliers of the best hypothesis.
 constexpr int kRefineRounds = 2;
+// The inlier grid's size limit (4 bytes of offsets per cell): 2^28 cells, 1 GB, e.g. 4900 km^2 at
+// r = 0.3 m. A larger mapped area is refused, not allocated.
+constexpr double kMaxGridCells = 268435456.0;
 
 double ElapsedMs(Clock::time_point since) {
   return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
@@ -81,10 +84,17 @@ std::vector<std::uint32_t> PlanGroupDraws(const std::vector<std::uint32_t>& grou
   std::vector<std::uint32_t> draws(g, 0);
   std::vector<double> weight(g, 0.0);
   std::size_t nonempty = 0;
+  std::size_t top = 0;  // the highest non-empty group
   for (std::size_t i = 0; i < g; ++i) {
-    // 2^(m i) relative to the top group's, so that no weight overflows (alpha absorbs the scale).
-    weight[i] = group_sizes[i] * std::pow(2.0, exponent * (static_cast<double>(i) - (g - 1.0)));
-    if (group_sizes[i] > 0) ++nonempty;
+    if (group_sizes[i] > 0) {
+      ++nonempty;
+      top = i;
+    }
+  }
+  for (std::size_t i = 0; i < g; ++i) {
+    // 2^(m i) relative to the highest non-empty group's, so that no weight overflows (alpha
+    // absorbs the scale); a weight that underflows to 0 still gets its one draw below.
+    weight[i] = group_sizes[i] * std::pow(2.0, exponent * (static_cast<double>(i) - top));
   }
   if (nonempty == 0 || total == 0) return draws;
   if (nonempty >= total) {
@@ -112,7 +122,10 @@ std::vector<std::uint32_t> PlanGroupDraws(const std::vector<std::uint32_t>& grou
   }
   std::uint32_t assigned = 0;
   for (std::size_t i = 0; i < g; ++i) {
-    draws[i] = weight[i] > 0.0 ? static_cast<std::uint32_t>(std::ceil(lo * weight[i])) : 0;
+    const double ceiling = std::ceil(lo * weight[i]);
+    draws[i] = weight[i] > 0.0 && ceiling < total ? static_cast<std::uint32_t>(ceiling)
+               : weight[i] > 0.0                  ? total
+                                                  : 0;
     draws[i] = std::max<std::uint32_t>(draws[i], group_sizes[i] > 0 ? 1 : 0);
     assigned += draws[i];
   }
@@ -128,6 +141,7 @@ std::vector<std::uint32_t> PlanGroupDraws(const std::vector<std::uint32_t>& grou
         next = i;
       }
     }
+    if (next == g) next = top;  // every weight underflowed: the top group takes the rest
     ++draws[next];
     ++assigned;
   }
@@ -218,6 +232,13 @@ bool IncrementalRansac::SetGlobalMap(const GlobalMap& map, std::string* why) {
                        area.Width() > 0.0 && area.Height() > 0.0;
   if (!area_ok) {
     *why = "the mapped area is empty or not finite";
+    return false;
+  }
+  const double r = options_.inlier_radius_m();
+  const double cells = std::ceil(area.Width() / r) * std::ceil(area.Height() / r);
+  if (!(cells <= kMaxGridCells)) {
+    *why = "the mapped area is too large for a grid of " + std::to_string(r) + " m cells (" +
+           std::to_string(cells) + " cells, at most " + std::to_string(kMaxGridCells) + ")";
     return false;
   }
   std::size_t inside = 0;
@@ -713,6 +734,8 @@ void IncrementalRansac::ScoreBreadthFirst(std::uint64_t budget, std::uint64_t* s
       }
     }
     Feature& f = features_[current_o_];
+    // A newly started feature may have no hypothesis to meet yet (none made so far).
+    if (f.next_hypothesis >= hyps_.size()) break;
     const std::uint32_t h = f.next_hypothesis++;
     ++tries;
     if (TryPair(h, static_cast<std::uint32_t>(current_o_), -1)) ++done;

@@ -15,10 +15,14 @@ LandmarkGrid::LandmarkGrid(const std::vector<Eigen::Vector2d>& landmarks,
   }
   radius2_ = static_cast<float>(radius_m * radius_m);
   inverse_cell_ = 1.0 / radius_m;
-  nx_ = std::max(1, static_cast<int>(std::ceil(bounds.Width() * inverse_cell_)));
-  ny_ = std::max(1, static_cast<int>(std::ceil(bounds.Height() * inverse_cell_)));
+  const double nx = std::max(1.0, std::ceil(bounds.Width() * inverse_cell_));
+  const double ny = std::max(1.0, std::ceil(bounds.Height() * inverse_cell_));
+  if (!(nx * ny <= static_cast<double>(1u << 28))) {
+    throw std::invalid_argument("LandmarkGrid: too many cells");  // checked before the casts
+  }
+  nx_ = static_cast<int>(nx);
+  ny_ = static_cast<int>(ny);
   const std::size_t cells = static_cast<std::size_t>(nx_) * ny_;
-  if (cells > (1u << 30)) throw std::invalid_argument("LandmarkGrid: too many cells");
   std::vector<std::uint32_t> cell_of(landmarks.size(), UINT32_MAX);
   start_.assign(cells + 1, 0);
   for (std::size_t k = 0; k < landmarks.size(); ++k) {

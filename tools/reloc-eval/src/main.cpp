@@ -324,7 +324,10 @@ int main(int argc, char** argv) {
           if (preference == Relocator::RATIO) label += "+ratio";
           if (preference == Relocator::WILSON) label += "+wilson";
           if (scheme == Relocator::HYBRID && choice != Relocator::CURSOR) label += "+nearest";
-          variants.push_back({label, scheme, preference, choice});
+          // A repeated --schemes / --preferences / --feature-choices value: once only.
+          const bool seen = std::any_of(
+              variants.begin(), variants.end(), [&](const Variant& v) { return v.label == label; });
+          if (!seen) variants.push_back({label, scheme, preference, choice});
         }
       }
     }
@@ -332,8 +335,11 @@ int main(int argc, char** argv) {
     for (const auto& s : SplitList(seed_args)) seeds.push_back(std::stoull(s));
     if (seeds.empty()) seeds.push_back(base.seed());
     std::vector<std::uint32_t> nps;
-    for (const auto& s : SplitList(np_args))
-      nps.push_back(static_cast<std::uint32_t>(std::stoul(s)));
+    for (const auto& s : SplitList(np_args)) {
+      const long long np = std::stoll(s);
+      if (np < 1 || np > 100000000) throw reloc::ConfigError("--np: each must be in [1, 1e8]");
+      nps.push_back(static_cast<std::uint32_t>(np));
+    }
     if (nps.empty()) nps.push_back(base.relocator().pairs_per_viewpoint());
     for (const double r : ratios) {
       if (!(r >= 0.0 && r <= 1.0)) throw reloc::ConfigError("--ratios: each must be in [0, 1]");

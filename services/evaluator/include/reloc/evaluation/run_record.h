@@ -48,7 +48,7 @@ class RunRecord {
 
   void AddTruth(std::uint64_t seq, const Pose2& robot_in_world);
   // Pairs with the truth of its viewpoint, now or when that arrives. A second estimate of the
-  // same scheme and viewpoint replaces the first (a restarted relocator repeats a few).
+  // same scheme and viewpoint (a restarted relocator repeats a few) is ignored: the first stays.
   void AddEstimate(const std::string& scheme, const relocator::RelocatorEstimate& estimate);
 
   // Rows paired so far, by scheme (in first-seen order) then viewpoint.
