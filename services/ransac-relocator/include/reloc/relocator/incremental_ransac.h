@@ -141,6 +141,9 @@ double ChanceSurprise(std::uint32_t s, std::uint32_t q, double p0);
 // The global map, indexed once: inlier grid, landmark pairs by distance, chance rate.
 struct GlobalMapIndex {
   GlobalMapIndex(const GlobalMap& map, const config::Relocator& options);
+  // `triangles` points at `grid`: never copied or moved (held by shared_ptr).
+  GlobalMapIndex(const GlobalMapIndex&) = delete;
+  GlobalMapIndex& operator=(const GlobalMapIndex&) = delete;
   GlobalMap map;
   LandmarkGrid grid;
   TriangleIndex triangles;
