@@ -193,9 +193,10 @@ class Evaluator {
   void Finish(bool complete) {
     if (!run_.run_id()) return;
     // In the order of --schemes.
+    const std::vector<SchemeSummary> all = record_.Summaries(run_.viewpoint_count());
     std::vector<SchemeSummary> summaries;
     for (const auto& name : options_.schemes) {
-      for (const auto& s : record_.Summaries(run_.viewpoint_count())) {
+      for (const auto& s : all) {
         if (s.scheme == name) summaries.push_back(s);
       }
     }

@@ -77,6 +77,49 @@ bool ParseScheme(const std::string& name, config::Relocator::Scheme* scheme) {
   return false;
 }
 
+const char* PreferenceName(config::Relocator::Preference preference) {
+  switch (preference) {
+    case config::Relocator::SIGNIFICANCE:
+      return "significance";
+    case config::Relocator::WILSON:
+      return "wilson";
+    case config::Relocator::RATIO:
+      return "ratio";
+  }
+  return "unknown";
+}
+
+bool ParsePreference(const std::string& name, config::Relocator::Preference* preference) {
+  for (const auto p :
+       {config::Relocator::SIGNIFICANCE, config::Relocator::WILSON, config::Relocator::RATIO}) {
+    if (name == PreferenceName(p)) {
+      *preference = p;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* FeatureChoiceName(config::Relocator::FeatureChoice choice) {
+  switch (choice) {
+    case config::Relocator::CURSOR:
+      return "cursor";
+    case config::Relocator::NEAREST_TO_SAMPLE:
+      return "nearest";
+  }
+  return "unknown";
+}
+
+bool ParseFeatureChoice(const std::string& name, config::Relocator::FeatureChoice* choice) {
+  for (const auto c : {config::Relocator::CURSOR, config::Relocator::NEAREST_TO_SAMPLE}) {
+    if (name == FeatureChoiceName(c)) {
+      *choice = c;
+      return true;
+    }
+  }
+  return false;
+}
+
 std::vector<std::uint32_t> PlanGroupDraws(const std::vector<std::uint32_t>& group_sizes,
                                           double exponent,
                                           std::uint32_t total) {

@@ -26,18 +26,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-const char* PreferenceName(config::Relocator::Preference p) {
-  switch (p) {
-    case config::Relocator::WILSON:
-      return "wilson";
-    case config::Relocator::RATIO:
-      return "ratio";
-    case config::Relocator::SIGNIFICANCE:
-      return "significance";
-  }
-  return "unknown";
-}
-
 class RelocatorNode {
  public:
   explicit RelocatorNode(const RelocatorNodeOptions& options)
@@ -245,22 +233,6 @@ class RelocatorNode {
   ShutdownCallback on_shutdown_;
 };
 
-bool ParseChoice(const std::string& value,
-                 const std::vector<std::pair<std::string, int>>& choices,
-                 const std::string& flag,
-                 int* out) {
-  if (value.empty()) return false;
-  std::string names;
-  for (const auto& [name, v] : choices) {
-    if (value == name) {
-      *out = v;
-      return true;
-    }
-    names += (names.empty() ? "" : ", ") + name;
-  }
-  throw ConfigError(flag + ": unknown value '" + value + "' (" + names + ")");
-}
-
 }  // namespace
 
 int RunRelocatorNode(const RelocatorNodeOptions& options) {
@@ -314,21 +286,21 @@ void ApplyRelocatorOptions(RelocatorCli& cli) {
   }
   if (cli.np > 0) r->set_pairs_per_viewpoint(cli.np);
   if (cli.time_budget_ms >= 0.0) r->set_time_budget_ms(cli.time_budget_ms);
-  int choice = 0;
-  if (ParseChoice(cli.preference,
-                  {{"wilson", config::Relocator::WILSON},
-                   {"ratio", config::Relocator::RATIO},
-                   {"significance", config::Relocator::SIGNIFICANCE}},
-                  "--preference",
-                  &choice)) {
-    r->set_preference(static_cast<config::Relocator::Preference>(choice));
+  if (!cli.preference.empty()) {
+    config::Relocator::Preference preference;
+    if (!ParsePreference(cli.preference, &preference)) {
+      throw ConfigError("--preference: unknown value '" + cli.preference +
+                        "' (significance, wilson, ratio)");
+    }
+    r->set_preference(preference);
   }
-  if (ParseChoice(cli.feature_choice,
-                  {{"cursor", config::Relocator::CURSOR},
-                   {"nearest", config::Relocator::NEAREST_TO_SAMPLE}},
-                  "--feature-choice",
-                  &choice)) {
-    r->set_feature_choice(static_cast<config::Relocator::FeatureChoice>(choice));
+  if (!cli.feature_choice.empty()) {
+    config::Relocator::FeatureChoice choice;
+    if (!ParseFeatureChoice(cli.feature_choice, &choice)) {
+      throw ConfigError("--feature-choice: unknown value '" + cli.feature_choice +
+                        "' (cursor, nearest)");
+    }
+    r->set_feature_choice(choice);
   }
   CheckScenario(scenario, path + " (with the command-line overrides)");
   cli.node.scenario = scenario;

@@ -46,6 +46,21 @@ struct Variant {
   Relocator::FeatureChoice feature_choice;
 };
 
+// The relocator options of each variant: the scenario's, with the variant's choices and N_p.
+std::vector<Relocator> OptionsOf(const reloc::config::Scenario& scenario,
+                                 const std::vector<Variant>& variants,
+                                 std::uint32_t np) {
+  std::vector<Relocator> options;
+  for (const auto& v : variants) {
+    Relocator o = reloc::pipeline::SchemeOptions(scenario, v.scheme);
+    o.set_pairs_per_viewpoint(np);
+    o.set_preference(v.preference);
+    o.set_feature_choice(v.feature_choice);
+    options.push_back(o);
+  }
+  return options;
+}
+
 struct SchemeResult {
   reloc::evaluation::SchemeSummary summary;
   double goal_error_raw_m = -1.0;  // with the best hypothesis' own psi (no refinement)
@@ -65,15 +80,7 @@ RunResult Run(const reloc::config::Scenario& base,
   reloc::config::Scenario scenario = base;
   scenario.set_seed(spec.seed);
   scenario.mutable_change()->set_ratio(spec.change_ratio);
-  std::vector<Relocator> options;
-  for (const auto& s : schemes) {
-    Relocator o = reloc::pipeline::SchemeOptions(scenario, s.scheme);
-    o.set_pairs_per_viewpoint(spec.np);
-    o.set_preference(s.preference);
-    o.set_feature_choice(s.feature_choice);
-    options.push_back(o);
-  }
-  reloc::pipeline::InProcessPipeline pipeline(scenario, options);
+  reloc::pipeline::InProcessPipeline pipeline(scenario, OptionsOf(scenario, schemes, spec.np));
   const std::size_t n = schemes.size();
   reloc::evaluation::RunRecord record;
   std::vector<double> seif_ms;
@@ -175,14 +182,8 @@ void WriteSummary(const std::string& path,
 // --bench: one run of the default scenario, every stage's cost per viewpoint (median, p99) beside
 // the paper's Pentium 4 figures.
 int Bench(const reloc::config::Scenario& scenario, const std::vector<Variant>& schemes) {
-  std::vector<Relocator> options;
-  for (const auto& s : schemes) {
-    Relocator o = reloc::pipeline::SchemeOptions(scenario, s.scheme);
-    o.set_preference(s.preference);
-    o.set_feature_choice(s.feature_choice);
-    options.push_back(o);
-  }
-  reloc::pipeline::InProcessPipeline pipeline(scenario, options);
+  reloc::pipeline::InProcessPipeline pipeline(
+      scenario, OptionsOf(scenario, schemes, scenario.relocator().pairs_per_viewpoint()));
   std::map<std::string, std::vector<double>> ms;
   std::vector<std::string> order = {"sensor-simulator", "landmark-detector", "seif"};
   for (const auto& s : schemes) order.push_back("ransac-relocator " + s.label);
@@ -293,25 +294,21 @@ int main(int argc, char** argv) {
     }
     std::vector<Relocator::Preference> preferences;
     for (const auto& p : SplitList(preference_args)) {
-      if (p == "wilson")
-        preferences.push_back(Relocator::WILSON);
-      else if (p == "ratio")
-        preferences.push_back(Relocator::RATIO);
-      else if (p == "significance")
-        preferences.push_back(Relocator::SIGNIFICANCE);
-      else
+      Relocator::Preference preference;
+      if (!reloc::relocator::ParsePreference(p, &preference)) {
         throw reloc::ConfigError("--preferences: unknown rule '" + p +
                                  "' (wilson, ratio, significance)");
+      }
+      preferences.push_back(preference);
     }
     if (preferences.empty()) preferences.push_back(base.relocator().preference());
     std::vector<Relocator::FeatureChoice> choices;
     for (const auto& c : SplitList(feature_args)) {
-      if (c == "cursor")
-        choices.push_back(Relocator::CURSOR);
-      else if (c == "nearest")
-        choices.push_back(Relocator::NEAREST_TO_SAMPLE);
-      else
+      Relocator::FeatureChoice choice;
+      if (!reloc::relocator::ParseFeatureChoice(c, &choice)) {
         throw reloc::ConfigError("--feature-choices: unknown '" + c + "' (cursor, nearest)");
+      }
+      choices.push_back(choice);
     }
     if (choices.empty()) choices.push_back(base.relocator().feature_choice());
     std::vector<Variant> variants;

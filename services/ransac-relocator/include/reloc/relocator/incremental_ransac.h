@@ -71,6 +71,11 @@ const char* ToString(RelocationState state);
 const char* SchemeName(config::Relocator::Scheme scheme);  // "hybrid", "depth-first", ...
 // Parses "hybrid", "depth-first", "breadth-first", "exhaustive"; false if unknown.
 bool ParseScheme(const std::string& name, config::Relocator::Scheme* scheme);
+// "significance", "wilson", "ratio"; and "cursor", "nearest" (command-line names).
+const char* PreferenceName(config::Relocator::Preference preference);
+bool ParsePreference(const std::string& name, config::Relocator::Preference* preference);
+const char* FeatureChoiceName(config::Relocator::FeatureChoice choice);
+bool ParseFeatureChoice(const std::string& name, config::Relocator::FeatureChoice* choice);
 
 struct RelocatorEstimate {
   StampedSeq stamp;
