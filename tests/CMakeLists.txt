@@ -56,5 +56,6 @@ reloc_integration_test(integration.seif_bad_input test_seif_bad_input 17)
 reloc_integration_test(integration.relocator_pipeline test_relocator_pipeline 18)
 reloc_integration_test(integration.relocator_bad_input test_relocator_bad_input 19)
 reloc_integration_test(integration.two_layouts test_two_layouts 20)
+reloc_integration_test(integration.paper_regime test_paper_regime 23)
 # The shutdown test counts shared-memory files; nothing else may create them meanwhile.
 set_tests_properties(integration.shutdown PROPERTIES RUN_SERIAL TRUE)

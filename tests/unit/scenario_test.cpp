@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "reloc/testing/test_support.h"
 
@@ -44,6 +45,31 @@ TEST(Scenario, ThePaperScenarioIsValidAndIsThePapersSetup) {
   EXPECT_DOUBLE_EQ(s.laser().bearing_sigma_deg(), 0.5);
   EXPECT_DOUBLE_EQ(s.odometry().translation_sigma_ratio(), 0.01);
   EXPECT_EQ(ViewpointCount(s.path()), 400u);
+}
+
+TEST(Scenario, EveryShippedScenarioLoadsAndIsValid) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(testing::SourcePath("scenarios"))) {
+    if (entry.path().extension() != ".textproto") continue;
+    SCOPED_TRACE(entry.path().string());
+    const config::Scenario s = LoadScenario(entry.path().string());
+    EXPECT_THAT(ValidateScenario(s), ::testing::IsEmpty());
+    ++count;
+  }
+  EXPECT_GE(count, 2);
+}
+
+// paper-loose is the default scenario but for the relocator's generation and scoring.
+TEST(Scenario, ThePaperRegimeDiffersFromTheDefaultOnlyInTheRelocator) {
+  config::Scenario loose = LoadScenario(testing::SourcePath("scenarios/paper-loose.textproto"));
+  config::Scenario paper = testing::PaperScenario();
+  EXPECT_TRUE(loose.relocator().literal_scoring());
+  EXPECT_GT(loose.relocator().triangle_tolerance_m(), paper.relocator().triangle_tolerance_m());
+  loose.clear_relocator();
+  paper.clear_relocator();
+  loose.clear_name();
+  paper.clear_name();
+  EXPECT_EQ(loose.SerializeAsString(), paper.SerializeAsString());
 }
 
 TEST(Scenario, AMalformedFileFailsWithFileLineAndColumn) {
