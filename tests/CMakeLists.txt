@@ -20,7 +20,7 @@ endfunction()
 reloc_unit_test(common_test
   SOURCES unit/se2_test.cpp unit/rng_test.cpp unit/sequence_test.cpp unit/lockstep_test.cpp
           unit/point_index_test.cpp unit/scenario_test.cpp unit/viewpoint_pairer_test.cpp)
-reloc_unit_test(node_test SOURCES unit/convert_test.cpp LIBS reloc::node)
+reloc_unit_test(node_test SOURCES unit/convert_test.cpp unit/dds_settings_test.cpp LIBS reloc::node)
 reloc_unit_test(detector_test SOURCES unit/detector_test.cpp
   LIBS reloc::detector reloc::simulator)
 reloc_unit_test(seif_test SOURCES unit/seif_test.cpp unit/local_mapper_test.cpp
@@ -56,6 +56,9 @@ reloc_integration_test(integration.seif_bad_input test_seif_bad_input 17)
 reloc_integration_test(integration.relocator_pipeline test_relocator_pipeline 18)
 reloc_integration_test(integration.relocator_bad_input test_relocator_bad_input 19)
 reloc_integration_test(integration.two_layouts test_two_layouts 20)
+reloc_integration_test(integration.dds_profiles test_dds_profiles 21)
+reloc_integration_test(integration.multi_host test_multi_host 22)
 reloc_integration_test(integration.paper_regime test_paper_regime 23)
+reloc_integration_test(integration.compose test_compose 24)
 # The shutdown test counts shared-memory files; nothing else may create them meanwhile.
 set_tests_properties(integration.shutdown PROPERTIES RUN_SERIAL TRUE)

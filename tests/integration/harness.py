@@ -2,6 +2,7 @@
 domain with the project's localhost profile, wait on conditions (a line of output, an exit) with
 hard timeouts, and always stop what was started."""
 
+import csv
 import json
 import os
 import pathlib
@@ -17,15 +18,32 @@ SOURCE_DIR = pathlib.Path(os.environ.get("RELOC_SOURCE_DIR", "../..")).resolve()
 DOMAIN = os.environ.get("RELOC_TEST_DOMAIN", "42")
 
 
+SCHEMES = ("hybrid", "depth-first", "breadth-first")
+# Everything the relocators decide (timings excluded: they are measured, not computed).
+ESTIMATE_COLUMNS = (
+    "state", "valid", "x_m", "y_m", "theta_rad", "psi_x_m", "psi_y_m", "psi_theta_rad",
+    "best_inliers", "best_scorings", "hypotheses", "features", "new_hypotheses", "pairs_scored",
+    "group_sizes", "group_draws", "error_m", "true_x_m", "true_y_m")
+
+
+def read_viewpoints(path):
+    """An evaluator's or reloc-eval's viewpoints.csv: {(scheme, seq): row}."""
+    with open(path) as f:
+        return {(r["scheme"], int(r["seq"])): r for r in csv.DictReader(f)}
+
+
 class Process:
     """A child process whose stderr and stdout are collected line by line in the background."""
 
-    def __init__(self, args, name):
+    def __init__(self, args, name, env=None):
         self.name = name
         self.lines = []
         self._cond = threading.Condition()
+        # A process group of its own: a wrapper (`fastdds`, `ip netns exec`) and what it starts
+        # are signalled and killed together.
         self.proc = subprocess.Popen(
-            args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1)
+            args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1,
+            start_new_session=True, env=env)
         self._reader = threading.Thread(target=self._read, daemon=True)
         self._reader.start()
 
@@ -65,16 +83,37 @@ class Process:
 
     def signal(self, sig):
         if self.proc.poll() is None:
-            self.proc.send_signal(sig)
+            self._signal_group(sig)
 
     def kill(self):
+        self._signal_group(signal.SIGKILL)  # also children left by an exited wrapper
         if self.proc.poll() is None:
-            self.proc.kill()
             self.proc.wait()
+
+    def _signal_group(self, sig):
+        try:
+            os.killpg(self.proc.pid, sig)
+        except ProcessLookupError:
+            pass
 
     def output(self):
         with self._cond:
             return "\n".join(self.lines)
+
+
+def skip_unless(why_not):
+    """Skips a test class when `why_not` (a reason) is set, unless RELOC_TEST_NO_SKIP=1 (CI):
+    then the class fails, so that a missing tool cannot pass for a green run."""
+    def decorate(cls):
+        if why_not is None:
+            return cls
+        if os.environ.get("RELOC_TEST_NO_SKIP") == "1":
+            def fail(self):
+                raise AssertionError(f"cannot run: {why_not} (RELOC_TEST_NO_SKIP=1)")
+            cls.setUp = fail
+            return cls
+        return unittest.skip(why_not)(cls)
+    return decorate
 
 
 class PipelineTestCase(unittest.TestCase):
@@ -88,11 +127,18 @@ class PipelineTestCase(unittest.TestCase):
         for p in self.processes:
             p.kill()
 
-    def start(self, executable, *args, name=None, domain=True):
-        argv = [str(BIN_DIR / executable), *map(str, args)]
+    def start(self, executable, *args, name=None, domain=True, prefix=()):
+        """Starts a project executable (after `prefix`, e.g. `ip netns exec NS`)."""
+        argv = [*map(str, prefix), str(BIN_DIR / executable), *map(str, args)]
         if domain:
             argv += ["--domain", DOMAIN]
         p = Process(argv, name or executable)
+        self.processes.append(p)
+        return p
+
+    def start_command(self, argv, name, env=None):
+        """Starts any command (not a project executable), stopped at the end like the others."""
+        p = Process([*map(str, argv)], name, env)
         self.processes.append(p)
         return p
 
@@ -106,6 +152,45 @@ class PipelineTestCase(unittest.TestCase):
         code, out = self.run_tool("sensor-simulator", "--describe", *args)
         self.assertEqual(code, 0, out)
         return json.loads(out)
+
+    def start_pipeline(self, ratio, out, schemes=SCHEMES, dds=(), dds_per_stage=None,
+                       prefixes=None):
+        """The whole pipeline in lockstep, one process per stage, the evaluator writing to `out`.
+        `dds`: DDS options for every process, or `dds_per_stage[stage]` per stage;
+        `prefixes[stage]`: a command prefix per stage (stages: simulator, detector, seif,
+        evaluator, and each scheme). Returns the evaluator."""
+        prefixes = prefixes or {}
+        dds_per_stage = dds_per_stage or {}
+
+        def start(stage, executable, *args, **kwargs):
+            return self.start(executable, *args, *dds_per_stage.get(stage, dds),
+                              prefix=prefixes.get(stage, ()), **kwargs)
+
+        expect = []
+        for name in ("landmark-detector", "seif", "evaluator", *schemes):
+            expect += ["--expect", name]
+        start("simulator", "sensor-simulator", "--change-ratio", ratio, *expect)
+        start("detector", "landmark-detector", "--exit-when-done")
+        start("seif", "seif", "--exit-when-done")
+        for s in schemes:
+            start(s, "ransac-relocator", "--scheme", s, "--exit-when-done", name=s)
+        return start("evaluator", "evaluator", "--schemes", *schemes, "--out", out,
+                     "--timeout-s", "150")
+
+    def in_process_estimates(self, ratio, schemes=SCHEMES):
+        """reloc-eval's estimates of the default scenario at `ratio`: {(scheme, seq): row}."""
+        single = self.tmp / f"single-{ratio}"
+        code, text = self.run_tool("reloc-eval", "--ratios", ratio, "--schemes", ",".join(schemes),
+                                   "--jobs", "1", "--viewpoints", "--out", single, timeout_s=120)
+        self.assertEqual(code, 0, text)
+        return read_viewpoints(single / "viewpoints.csv")
+
+    def assert_same_estimates(self, multi_rows, single_rows, schemes=SCHEMES):
+        self.assertEqual(len(single_rows), 400 * len(schemes))
+        self.assertEqual(sorted(multi_rows), sorted(single_rows))
+        for key, expected in single_rows.items():
+            for column in ESTIMATE_COLUMNS:
+                self.assertEqual(multi_rows[key][column], expected[column], f"{key} {column}")
 
     @staticmethod
     def paper_text():

@@ -46,7 +46,7 @@ using Clock = std::chrono::steady_clock;
 class Injector {
  public:
   Injector(const CommonOptions& common, double timeout_s)
-      : participant_("reloc-inject", common.domain, dds::ResolveProfilePath(common.dds_profile)),
+      : participant_("reloc-inject", common.domain, DdsSettingsOf(common)),
         run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched),
         odometry_(participant_, topics::kOdometry, dds::QosPreset::kStream),
         scan_(participant_, topics::kScan, dds::QosPreset::kStream),
@@ -323,7 +323,7 @@ int main(int argc, char** argv) {
   app.add_option("--timeout-s", timeout_s, "Longest wait of one wait command");
   reloc::AddCommonOptions(app, common);
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
-  reloc::SetupLogging("reloc-inject", common.log_level);
+  reloc::SetupCommon("reloc-inject", common);
   std::ifstream script(script_path);
   if (!script) {
     std::cerr << "reloc-inject: cannot open " << script_path << "\n";

@@ -1,5 +1,6 @@
 #include "reloc/node/cli.h"
 
+#include "reloc/node/health.h"
 #include "reloc/node/logging.h"
 #include "reloc/node/participant.h"
 
@@ -14,8 +15,30 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options) {
       ->capture_default_str();
   app.add_option("--dds-profile",
                  options.dds_profile,
-                 "Fast DDS XML profile file (default: $RELOC_DDS_PROFILE, else the project's "
-                 "localhost-only profile)");
+                 "Fast DDS profile: localhost, localhost-udp, lan, discovery-server, or an XML "
+                 "file (default: $RELOC_DDS_PROFILE, else localhost: nothing leaves the host)");
+  app.add_option("--dds-interface",
+                 options.dds_interface,
+                 "Address of the interface UDP uses (the lan profile needs it; default: "
+                 "$RELOC_DDS_INTERFACE)");
+  app.add_option("--dds-discovery-server",
+                 options.dds_discovery_server,
+                 "Discovery servers host:port;host:port, position = server id (the "
+                 "discovery-server profile needs it; default: $RELOC_DDS_DISCOVERY_SERVER)");
+  app.add_option("--health-file",
+                 options.health_file,
+                 "Refresh this file every second while the main loop runs, for healthchecks "
+                 "(default: $RELOC_HEALTH_FILE, else none)");
+}
+
+void SetupCommon(const std::string& program_name, const CommonOptions& options) {
+  SetupLogging(program_name, options.log_level);
+  ConfigureHealthFile(options.health_file, program_name);
+}
+
+dds::DdsSettings DdsSettingsOf(const CommonOptions& options) {
+  return dds::ResolveDdsSettings(
+      options.dds_profile, options.dds_interface, options.dds_discovery_server);
 }
 
 void AddStageOptions(CLI::App& app, StageOptions& options) {

@@ -1,7 +1,10 @@
 #include "reloc/node/participant.h"
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
@@ -18,6 +21,8 @@ namespace {
 
 using eprosima::fastdds::dds::DomainParticipantFactory;
 using eprosima::fastdds::dds::DomainParticipantQos;
+using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
+using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
 using eprosima::fastrtps::types::ReturnCode_t;
 
 constexpr const char* kParticipantProfile = "reloc_participant";
@@ -37,16 +42,61 @@ std::string FindProjectFile(const std::string& share_relative, const std::string
   return std::filesystem::weakly_canonical(beside).string();
 }
 
-std::string ResolveProfilePath(const std::string& requested) {
-  if (!requested.empty()) return requested;
-  if (const char* env = std::getenv("RELOC_DDS_PROFILE"); env != nullptr && *env != '\0') {
-    return env;
-  }
-  return FindProjectFile("dds/localhost.xml", "common/profiles/localhost.xml");
+const std::vector<std::string>& ProfileNames() {
+  static const std::vector<std::string> names = {
+      "localhost", "localhost-udp", "lan", "discovery-server"};
+  return names;
 }
 
-Participant::Participant(const std::string& name, int domain, const std::string& profile_path)
-    : name_(name), profile_path_(profile_path) {
+DdsSettings ResolveDdsSettings(const std::string& profile,
+                               const std::string& interface_address,
+                               const std::string& discovery_servers) {
+  const auto pick = [](const std::string& flag, const char* variable) -> std::string {
+    if (!flag.empty()) return flag;
+    const char* env = std::getenv(variable);
+    return env != nullptr ? env : "";
+  };
+  DdsSettings settings;
+  std::string chosen = pick(profile, "RELOC_DDS_PROFILE");
+  if (chosen.empty()) chosen = "localhost";
+  const auto& names = ProfileNames();
+  if (std::find(names.begin(), names.end(), chosen) != names.end()) {
+    settings.profile_path =
+        FindProjectFile("dds/" + chosen + ".xml", "common/profiles/" + chosen + ".xml");
+  } else {
+    settings.profile_path = chosen;
+  }
+  settings.interface_address = pick(interface_address, "RELOC_DDS_INTERFACE");
+  settings.discovery_servers = pick(discovery_servers, "RELOC_DDS_DISCOVERY_SERVER");
+  return settings;
+}
+
+namespace {
+
+// What a profile needs from the deployment, declared by the property "reloc.requires"
+// ("interface", "discovery-server") in its participant profile.
+bool Requires(const DomainParticipantQos& qos, const std::string& what) {
+  for (const auto& property : qos.properties().properties()) {
+    if (property.name() == "reloc.requires" && property.value() == what) return true;
+  }
+  return false;
+}
+
+// Every UDP transport of the profile listens and sends on `address` only.
+void RestrictToInterface(DomainParticipantQos& qos, const std::string& address) {
+  for (auto& transport : qos.transport().user_transports) {
+    if (const auto udp = std::dynamic_pointer_cast<UDPv4TransportDescriptor>(transport)) {
+      auto copy = std::make_shared<UDPv4TransportDescriptor>(*udp);  // the XML's stays as it is
+      copy->interfaceWhiteList = {address};
+      transport = copy;
+    }
+  }
+}
+
+}  // namespace
+
+Participant::Participant(const std::string& name, int domain, const DdsSettings& settings)
+    : name_(name), profile_path_(settings.profile_path) {
   if (!std::filesystem::exists(profile_path_)) {
     throw ConfigError("DDS profile file not found: " + profile_path_);
   }
@@ -59,6 +109,31 @@ Participant::Participant(const std::string& name, int domain, const std::string&
       ReturnCode_t::RETCODE_OK) {
     throw ConfigError(profile_path_ + " defines no participant profile \"" + kParticipantProfile +
                       "\"");
+  }
+  if (!settings.interface_address.empty()) {
+    RestrictToInterface(qos, settings.interface_address);
+  } else if (Requires(qos, "interface")) {
+    throw ConfigError(profile_path_ +
+                      " needs the interface to use: --dds-interface ADDRESS or "
+                      "RELOC_DDS_INTERFACE");
+  }
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  if (!settings.discovery_servers.empty()) {
+    eprosima::fastdds::rtps::RemoteServerList_t servers;
+    if (!eprosima::fastdds::rtps::load_environment_server_info(settings.discovery_servers,
+                                                               servers)) {
+      throw ConfigError("cannot read the discovery servers \"" + settings.discovery_servers +
+                        "\" (expected host:port;host:port, position = server id)");
+    }
+    if (discovery.discoveryProtocol != DiscoveryProtocol_t::SERVER &&
+        discovery.discoveryProtocol != DiscoveryProtocol_t::BACKUP) {
+      discovery.discoveryProtocol = DiscoveryProtocol_t::CLIENT;
+    }
+    discovery.m_DiscoveryServers = servers;
+  } else if (Requires(qos, "discovery-server")) {
+    throw ConfigError(profile_path_ +
+                      " needs the discovery servers: --dds-discovery-server HOST:PORT or "
+                      "RELOC_DDS_DISCOVERY_SERVER");
   }
   qos.name(name);
   participant_ = factory->create_participant(domain, qos);

@@ -18,6 +18,7 @@
 #include "reloc/node/ack_sender.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
+#include "reloc/node/health.h"
 #include "reloc/node/run_follower.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
@@ -32,9 +33,8 @@ class Evaluator {
  public:
   explicit Evaluator(const EvaluatorOptions& options)
       : options_(options),
-        participant_("evaluator/" + options.name,
-                     options.common.domain,
-                     dds::ResolveProfilePath(options.common.dds_profile)),
+        participant_(
+            "evaluator/" + options.name, options.common.domain, DdsSettingsOf(options.common)),
         run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched, &wakeup_),
         truth_(participant_, topics::kGroundTruth, dds::QosPreset::kStream, &wakeup_),
         estimates_(participant_, topics::kEstimate, dds::QosPreset::kStream, &wakeup_),
@@ -54,6 +54,7 @@ class Evaluator {
         spdlog::error("timed out after {:.0f} s at viewpoint {}", options_.timeout_s, acked_);
         break;
       }
+      Heartbeat();
       wakeup_.WaitFor(std::chrono::milliseconds(100));
     }
     const bool complete = Done();
@@ -290,8 +291,10 @@ class Evaluator {
 void AddEvaluatorOptions(CLI::App& app, EvaluatorOptions& options) {
   app.add_option("--schemes",
                  options.schemes,
-                 "Relocators (estimate keys) to record, e.g. hybrid depth-first breadth-first")
-      ->required();
+                 "Relocators (estimate keys) to record, e.g. hybrid depth-first breadth-first "
+                 "(or comma-separated)")
+      ->required()
+      ->delimiter(',');
   app.add_option("--name", options.name, "Lockstep consumer name")->capture_default_str();
   app.add_option("--out", options.out_dir, "Write viewpoints.csv and summary.json here");
   app.add_option("--progress-every", options.progress_every, "Print every N viewpoints")

@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   reloc::evaluation::AddEvaluatorOptions(app, options);
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
   try {
-    reloc::SetupLogging("evaluator", options.common.log_level);
+    reloc::SetupCommon("evaluator", options.common);
     return reloc::evaluation::RunEvaluator(options);
   } catch (const reloc::ConfigError& e) {
     std::cerr << "evaluator: " << e.what() << "\n";

@@ -13,6 +13,7 @@
 #include "reloc/node/ack_sender.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
+#include "reloc/node/health.h"
 #include "reloc/node/pairing_counters.h"
 #include "reloc/node/run_follower.h"
 #include "reloc/node/shutdown.h"
@@ -34,9 +35,7 @@ class DetectorNode {
  public:
   explicit DetectorNode(const DetectorNodeOptions& options)
       : options_(options),
-        participant_(options.stage.name,
-                     options.common.domain,
-                     dds::ResolveProfilePath(options.common.dds_profile)),
+        participant_(options.stage.name, options.common.domain, DdsSettingsOf(options.common)),
         run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched, &wakeup_),
         odometry_(participant_, topics::kOdometry, dds::QosPreset::kStream, &wakeup_),
         scan_(participant_, topics::kScan, dds::QosPreset::kStream, &wakeup_),
@@ -63,6 +62,7 @@ class DetectorNode {
         features_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
         return 0;
       }
+      Heartbeat();
       wakeup_.WaitFor(std::chrono::milliseconds(100));
     }
     LogStats("stopped");

@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   reloc::detector::AddDetectorOptions(app, cli);
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
   try {
-    reloc::SetupLogging("landmark-detector", cli.node.common.log_level);
+    reloc::SetupCommon("landmark-detector", cli.node.common);
     reloc::detector::ApplyDetectorOptions(cli);
     return reloc::detector::RunDetectorNode(cli.node);
   } catch (const reloc::ConfigError& e) {

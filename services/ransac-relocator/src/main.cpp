@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
   try {
     reloc::relocator::ApplyRelocatorOptions(cli);
-    reloc::SetupLogging("ransac-relocator/" + cli.node.name, cli.node.common.log_level);
+    reloc::SetupCommon("ransac-relocator/" + cli.node.name, cli.node.common);
     return reloc::relocator::RunRelocatorNode(cli.node);
   } catch (const reloc::ConfigError& e) {
     std::cerr << "ransac-relocator: " << e.what() << "\n";

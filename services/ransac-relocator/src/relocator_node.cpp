@@ -15,6 +15,7 @@
 #include "reloc/node/ack_sender.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
+#include "reloc/node/health.h"
 #include "reloc/node/run_follower.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
@@ -30,9 +31,7 @@ class RelocatorNode {
  public:
   explicit RelocatorNode(const RelocatorNodeOptions& options)
       : options_(options),
-        participant_(options.name,
-                     options.common.domain,
-                     dds::ResolveProfilePath(options.common.dds_profile)),
+        participant_(options.name, options.common.domain, DdsSettingsOf(options.common)),
         run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched, &wakeup_),
         global_map_(participant_, topics::kGlobalMap, dds::QosPreset::kLatched, &wakeup_),
         local_map_(participant_, topics::kLocalMap, dds::QosPreset::kStream, &wakeup_),
@@ -61,6 +60,7 @@ class RelocatorNode {
         estimate_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
         return 0;
       }
+      Heartbeat();
       wakeup_.WaitFor(std::chrono::milliseconds(100));
     }
     LogStats("stopped");

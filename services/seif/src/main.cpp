@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   reloc::seif::AddSeifOptions(app, cli);
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
   try {
-    reloc::SetupLogging("seif", cli.node.common.log_level);
+    reloc::SetupCommon("seif", cli.node.common);
     reloc::seif::ApplySeifOptions(cli);
     return reloc::seif::RunSeifNode(cli.node);
   } catch (const reloc::ConfigError& e) {

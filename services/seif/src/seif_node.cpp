@@ -13,6 +13,7 @@
 #include "reloc/node/ack_sender.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
+#include "reloc/node/health.h"
 #include "reloc/node/pairing_counters.h"
 #include "reloc/node/run_follower.h"
 #include "reloc/node/shutdown.h"
@@ -29,9 +30,7 @@ class SeifNode {
  public:
   explicit SeifNode(const SeifNodeOptions& options)
       : options_(options),
-        participant_(options.stage.name,
-                     options.common.domain,
-                     dds::ResolveProfilePath(options.common.dds_profile)),
+        participant_(options.stage.name, options.common.domain, DdsSettingsOf(options.common)),
         run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched, &wakeup_),
         odometry_(participant_, topics::kOdometry, dds::QosPreset::kStream, &wakeup_),
         features_(participant_, topics::kFeatures, dds::QosPreset::kStream, &wakeup_),
@@ -54,6 +53,7 @@ class SeifNode {
         local_map_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
         return 0;
       }
+      Heartbeat();
       wakeup_.WaitFor(std::chrono::milliseconds(100));
     }
     LogStats("stopped");

@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   reloc::sim::AddSimulatorOptions(app, cli);
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
   try {
-    reloc::SetupLogging("sensor-simulator", cli.node.common.log_level);
+    reloc::SetupCommon("sensor-simulator", cli.node.common);
     reloc::sim::ApplySimulatorOptions(cli);
     if (cli.describe) {
       return reloc::sim::PrintDescription(cli.node.scenario, std::cout, cli.map_csv);

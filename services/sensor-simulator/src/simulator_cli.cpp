@@ -14,7 +14,9 @@ void AddSimulatorOptions(CLI::App& app, SimulatorCli& cli) {
   app.add_option("--rate", cli.rate_hz, "Override timing.rate_hz (realtime mode), in Hz");
   app.add_option("--expect",
                  cli.expect,
-                 "Lockstep consumer to wait for (repeatable); replaces timing.lockstep_consumers");
+                 "Lockstep consumer to wait for (repeatable, or comma-separated); replaces "
+                 "timing.lockstep_consumers")
+      ->delimiter(',');
   app.add_option("--wait-readers",
                  cli.node.wait_readers,
                  "Realtime/free: first wait for this many matched readers of odometry and scan")

@@ -16,6 +16,7 @@
 #include "reloc/common/scenario.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
+#include "reloc/node/health.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
 #include "reloc/simulator/simulator.h"
@@ -41,9 +42,7 @@ class SimulatorNode {
   explicit SimulatorNode(const SimulatorNodeOptions& options)
       : options_(options),
         simulator_(options.scenario, NewRunId()),
-        participant_("sensor-simulator",
-                     options.common.domain,
-                     dds::ResolveProfilePath(options.common.dds_profile)),
+        participant_("sensor-simulator", options.common.domain, DdsSettingsOf(options.common)),
         run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched),
         global_map_(participant_, topics::kGlobalMap, dds::QosPreset::kLatched),
         odometry_(participant_, topics::kOdometry, dds::QosPreset::kStream),
@@ -86,6 +85,7 @@ class SimulatorNode {
         timing.mode() == config::Timing::REALTIME ? 1.0 / timing.rate_hz() : 0.0));
     auto next_tick = Clock::now();
     while (!simulator_.done()) {
+      Heartbeat();
       if (ShutdownRequested()) return Stopped();
       const Viewpoint viewpoint = simulator_.Next();
       const auto seq = viewpoint.odometry.stamp.seq;
@@ -130,6 +130,7 @@ class SimulatorNode {
     while (odometry_.matched() < sensor_readers || scan_.matched() < sensor_readers ||
            ground_truth_.matched() < truth_readers) {
       if (ShutdownRequested()) return false;
+      Heartbeat();
       wakeup_.WaitFor(std::chrono::milliseconds(50));
     }
     return true;
@@ -157,6 +158,7 @@ class SimulatorNode {
         spdlog::warn("lockstep: viewpoint {} still waits for: {}", seq, Join(book_.Missing(seq)));
         warn_at = Clock::now() + warn_after;
       }
+      Heartbeat();
       wakeup_.WaitFor(std::chrono::milliseconds(200));
     }
   }

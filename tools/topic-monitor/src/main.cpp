@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   reloc::monitor::AddMonitorOptions(app, options);
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
   try {
-    reloc::SetupLogging("topic-monitor", options.common.log_level);
+    reloc::SetupCommon("topic-monitor", options.common);
     return reloc::monitor::RunMonitor(options);
   } catch (const reloc::ConfigError& e) {
     std::cerr << "topic-monitor: " << e.what() << "\n";

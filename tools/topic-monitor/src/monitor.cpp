@@ -22,6 +22,7 @@
 #include "reloc/node/ack_sender.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
+#include "reloc/node/health.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
 
@@ -72,9 +73,8 @@ class Monitor {
  public:
   explicit Monitor(const MonitorOptions& options)
       : options_(options),
-        participant_("topic-monitor/" + options.name,
-                     options.common.domain,
-                     dds::ResolveProfilePath(options.common.dds_profile)),
+        participant_(
+            "topic-monitor/" + options.name, options.common.domain, DdsSettingsOf(options.common)),
         run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched, &wakeup_),
         global_map_(participant_, topics::kGlobalMap, dds::QosPreset::kLatched, &wakeup_),
         odometry_(participant_, topics::kOdometry, dds::QosPreset::kStream, &wakeup_),
@@ -113,6 +113,7 @@ class Monitor {
         complete = true;
         break;
       }
+      Heartbeat();
       wakeup_.WaitFor(std::chrono::milliseconds(200));
     }
     elapsed_s_ = std::chrono::duration<double>(Clock::now() - start).count();

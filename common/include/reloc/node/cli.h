@@ -4,14 +4,26 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "reloc/node/dds_settings.h"
+
 namespace reloc {
 
 struct CommonOptions {
   std::string log_level = "info";
   int domain = 0;
-  // Fast DDS XML profile file; empty: RELOC_DDS_PROFILE, else the project's localhost profile.
+  // The DDS profile and its deployment values (dds_settings.h); empty: the variable, else the
+  // default.
   std::string dds_profile;
+  std::string dds_interface;
+  std::string dds_discovery_server;
+  std::string health_file;  // health.h; empty: RELOC_HEALTH_FILE, else none
 };
+
+// What every executable does first: logging (--log-level) and the health file (health.h).
+void SetupCommon(const std::string& program_name, const CommonOptions& options);
+
+// The DDS settings the options (and the environment) select.
+dds::DdsSettings DdsSettingsOf(const CommonOptions& options);
 
 void AddCommonOptions(CLI::App& app, CommonOptions& options);
 

@@ -2,8 +2,8 @@
 // A DDS domain participant made from the project's profile, with typed writers and readers.
 //
 // The participant QoS comes from the XML profile "reloc_participant" of the selected profile file
-// (see common/profiles/localhost.xml): --dds-profile, else $RELOC_DDS_PROFILE, else the project's
-// localhost profile (FindProjectFile).
+// (dds_settings.h; common/profiles/localhost.xml by default), with the interface and discovery
+// servers of the settings applied on top.
 // Never a freshly built DomainParticipantQos: that would ignore the profile and multicast on every
 // interface.
 
@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "reloc/node/dds_settings.h"
 #include "reloc/node/qos.h"
 
 namespace reloc::dds {
@@ -31,14 +32,12 @@ class DdsError : public std::runtime_error {
 // bin/ folder (the build tree's copy, or an installed layout such as a container image).
 std::string FindProjectFile(const std::string& share_relative, const std::string& source_relative);
 
-// The profile file to use: `requested` (a --dds-profile value) if not empty, else
-// $RELOC_DDS_PROFILE, else the project's localhost profile.
-std::string ResolveProfilePath(const std::string& requested);
-
 class Participant {
  public:
-  // Throws DdsError when the profile cannot be loaded or an entity cannot be created.
-  Participant(const std::string& name, int domain, const std::string& profile_path);
+  // Throws ConfigError when the profile cannot be loaded or asks for a setting that is missing
+  // (the LAN profile's interface, the discovery-server profile's servers), DdsError when an entity
+  // cannot be created.
+  Participant(const std::string& name, int domain, const DdsSettings& settings);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

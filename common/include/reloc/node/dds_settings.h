@@ -1,0 +1,37 @@
+#pragma once
+// Which Fast DDS profile a process uses, and the deployment values a profile leaves open.
+//
+// One selection for every service and tool (docs/deployment.md):
+//   --dds-profile NAME|FILE       $RELOC_DDS_PROFILE       default: localhost
+//   --dds-interface ADDRESS       $RELOC_DDS_INTERFACE     the LAN profile's interface
+//   --dds-discovery-server LIST   $RELOC_DDS_DISCOVERY_SERVER
+//                                 the discovery servers, "host:port;host:port" (position = server
+//                                 id, as `fastdds discovery -i ID` numbers them)
+// A flag wins over its variable. The project's profiles, by name (common/profiles/NAME.xml):
+//   localhost         shared memory and UDP on 127.0.0.1 (the default: nothing leaves the host)
+//   localhost-udp     UDP on 127.0.0.1 only (no shared memory)
+//   lan               shared memory and UDP on one chosen interface, multicast discovery
+//   discovery-server  UDP only, a client of the `fastdds discovery` servers named
+// Any other value is a profile file of the user's; it must define "reloc_participant".
+
+#include <string>
+#include <vector>
+
+namespace reloc::dds {
+
+struct DdsSettings {
+  std::string profile_path;       // the XML file
+  std::string interface_address;  // empty: as the profile says
+  std::string discovery_servers;  // empty: as the profile says
+};
+
+// The project's profile names, in the order of the help text.
+const std::vector<std::string>& ProfileNames();
+
+// Applies the environment fallbacks and resolves a profile name to the project's file. Never
+// throws; a missing file is reported when the participant is made.
+DdsSettings ResolveDdsSettings(const std::string& profile,
+                               const std::string& interface_address,
+                               const std::string& discovery_servers);
+
+}  // namespace reloc::dds

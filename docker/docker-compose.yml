@@ -1,0 +1,115 @@
+# The whole pipeline, one container per stage (docker/README.md).
+#   docker compose -f docker/docker-compose.yml up --build
+#   RELOC_CHANGE_RATIO=0.7 RELOC_SEED=3 docker compose -f docker/docker-compose.yml up
+# Results: $RELOC_RESULTS (default docker/results/) gets viewpoints.csv and summary.json.
+#
+# Transport: shared memory does not cross containers, so every stage uses the discovery-server
+# profile: UDP on the compose network, discovery through the `discovery` service (fastdds
+# discovery from fastdds-tools), no multicast. Each stage refreshes /tmp/reloc-health while its
+# loop runs (--health-file); the healthcheck tests that the file is fresh. A stage that fails is
+# restarted (restart: on-failure) and rejoins: a relocator resumes from the latched map and the
+# next local map. Stages exit 0 at the run's end (--exit-when-done) and stay down.
+
+x-stage: &stage
+  image: ${RELOC_IMAGE:-reloc:latest}
+  restart: on-failure
+  environment:
+    RELOC_DDS_PROFILE: discovery-server
+    RELOC_DDS_DISCOVERY_SERVER: discovery:11811
+    RELOC_HEALTH_FILE: /tmp/reloc-health
+  healthcheck:
+    test: ["CMD-SHELL", "find /tmp/reloc-health -newermt '-10 seconds' | grep -q ."]
+    interval: 5s
+    timeout: 3s
+    retries: 3
+    start_period: 10s
+  depends_on:
+    discovery:
+      condition: service_healthy
+
+services:
+  discovery:
+    image: ${RELOC_IMAGE:-reloc:latest}
+    build:
+      context: ..
+      dockerfile: docker/Dockerfile
+    restart: unless-stopped
+    command: ["fastdds", "discovery", "-i", "0", "-l", "0.0.0.0", "-p", "11811"]
+    healthcheck:
+      # UDP port 11811 (hex 2E23) is bound.
+      test: ["CMD-SHELL", "grep -qi ':2E23 ' /proc/net/udp"]
+      interval: 2s
+      timeout: 2s
+      retries: 5
+
+  simulator:
+    <<: *stage
+    command:
+      - sensor-simulator
+      - --scenario
+      - /opt/reloc/share/reloc/scenarios/${RELOC_SCENARIO:-paper}.textproto
+      - --change-ratio
+      - ${RELOC_CHANGE_RATIO:-0.5}
+      - --seed
+      - ${RELOC_SEED:-1}
+      - --expect
+      - landmark-detector,seif,evaluator,${RELOC_SCHEMES:-hybrid,depth-first,breadth-first}
+
+  detector:
+    <<: *stage
+    command:
+      - landmark-detector
+      - --scenario
+      - /opt/reloc/share/reloc/scenarios/${RELOC_SCENARIO:-paper}.textproto
+      - --exit-when-done
+
+  seif:
+    <<: *stage
+    command:
+      - seif
+      - --scenario
+      - /opt/reloc/share/reloc/scenarios/${RELOC_SCENARIO:-paper}.textproto
+      - --exit-when-done
+
+  relocator-hybrid:
+    <<: *stage
+    command:
+      - ransac-relocator
+      - --scenario
+      - /opt/reloc/share/reloc/scenarios/${RELOC_SCENARIO:-paper}.textproto
+      - --scheme
+      - hybrid
+      - --exit-when-done
+
+  relocator-depth-first:
+    <<: *stage
+    command:
+      - ransac-relocator
+      - --scenario
+      - /opt/reloc/share/reloc/scenarios/${RELOC_SCENARIO:-paper}.textproto
+      - --scheme
+      - depth-first
+      - --exit-when-done
+
+  relocator-breadth-first:
+    <<: *stage
+    command:
+      - ransac-relocator
+      - --scenario
+      - /opt/reloc/share/reloc/scenarios/${RELOC_SCENARIO:-paper}.textproto
+      - --scheme
+      - breadth-first
+      - --exit-when-done
+
+  evaluator:
+    <<: *stage
+    command:
+      - evaluator
+      - --schemes
+      - ${RELOC_SCHEMES:-hybrid,depth-first,breadth-first}
+      - --out
+      - /results
+      - --timeout-s
+      - "900"
+    volumes:
+      - ${RELOC_RESULTS:-./results}:/results

@@ -1,0 +1,243 @@
+"""docker/docker-compose.yml, checked without a Docker engine (these machines have none).
+
+Statically: `docker-compose config` accepts it; every service runs an executable the build makes
+(or fastdds) with flags that executable accepts, on files the image ships; every stage has a
+healthcheck and a restart policy; the environment variables choose scenario, change ratio and
+seed; the runtime stage of docker/Dockerfile installs the libraries the executables need.
+
+Run: every service's command, environment and healthcheck, as the compose file states them, in
+a network namespace of its own named like the service (names resolve as on a compose network),
+over UDP through the discovery service. The pipeline completes, every stage reports healthy
+while it runs, and the estimates equal the in-process layout's. What remains untested: the image
+build itself and Docker's own networking, restart and healthcheck machinery."""
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import time
+import unittest
+
+import netns
+from harness import BIN_DIR, DOMAIN, SOURCE_DIR, PipelineTestCase, read_viewpoints, skip_unless
+
+COMPOSE = SOURCE_DIR / "docker" / "docker-compose.yml"
+DOCKERFILE = SOURCE_DIR / "docker" / "Dockerfile"
+IMAGE_PREFIX = "/opt/reloc"  # where the Dockerfile puts bin/ and share/
+STAGES = ("simulator", "detector", "seif", "relocator-hybrid", "relocator-depth-first",
+          "relocator-breadth-first", "evaluator")
+SYSTEM_PYTHON = "/usr/bin/python3"  # Debian's, with python3-yaml (a docker-compose dependency)
+
+WHY_NOT_STATIC = ("docker-compose is not installed (scripts/setup installs it)"
+                  if shutil.which("docker-compose") is None else None)
+WHY_NOT_RUN = WHY_NOT_STATIC or netns.available()
+
+
+def compose_config(*overrides, **env):
+    """The compose file (and override files) as `docker-compose config` resolves it, with these
+    variables set."""
+    files = []
+    for path in (COMPOSE, *overrides):
+        files += ["-f", str(path)]
+    done = subprocess.run(["docker-compose", *files, "config"], capture_output=True, text=True,
+                          env={**os.environ, **env}, timeout=60)
+    if done.returncode != 0:
+        raise AssertionError("docker-compose config: " + done.stderr)
+    as_json = subprocess.run(
+        [SYSTEM_PYTHON, "-c",
+         "import json, sys, yaml; print(json.dumps(yaml.safe_load(sys.stdin)))"],
+        input=done.stdout, capture_output=True, text=True, timeout=60)
+    if as_json.returncode != 0:
+        raise AssertionError("cannot read the config as YAML: " + as_json.stderr)
+    return json.loads(as_json.stdout)
+
+
+def in_build(path):
+    """A path inside the image, as the build tree holds it."""
+    return str(path).replace(IMAGE_PREFIX, str(BIN_DIR.parent), 1)
+
+
+@skip_unless(WHY_NOT_STATIC)
+class ComposeFileTest(PipelineTestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        if WHY_NOT_STATIC is None:
+            cls.config = compose_config()
+
+    def test_docker_compose_accepts_the_file(self):
+        done = subprocess.run(["docker-compose", "-f", str(COMPOSE), "config", "-q"],
+                              capture_output=True, text=True, timeout=60)
+        self.assertEqual(done.returncode, 0, done.stderr)
+
+    def test_the_pipeline_is_one_container_per_stage_plus_discovery(self):
+        self.assertEqual(sorted(self.config["services"]), sorted((*STAGES, "discovery")))
+
+    def test_every_service_runs_a_shipped_executable_with_flags_it_accepts(self):
+        self.check_commands(self.config)
+
+    def test_the_override_example_adds_a_relocator_the_others_wait_for(self):
+        config = compose_config(SOURCE_DIR / "docker" / "compose.exhaustive.yml",
+                                RELOC_SCHEMES="hybrid,depth-first,breadth-first,exhaustive")
+        self.check_commands(config)
+        command = config["services"]["relocator-exhaustive"]["command"]
+        self.assertEqual(command[command.index("--scheme") + 1], "exhaustive")
+        self.assertIn("exhaustive", config["services"]["simulator"]["command"][-1].split(","))
+        self.assertIn("exhaustive", config["services"]["evaluator"]["command"][2].split(","))
+        self.assertEqual(config["services"]["relocator-exhaustive"]["healthcheck"],
+                         config["services"]["relocator-hybrid"]["healthcheck"])
+
+    def check_commands(self, config):
+        for name, service in config["services"].items():
+            command = service["command"]
+            if command[0] == "fastdds":
+                self.assertIsNotNone(shutil.which("fastdds"), name)
+                continue
+            executable = BIN_DIR / command[0]
+            self.assertTrue(executable.exists(), f"{name}: {command[0]} is not built")
+            code, help_text = self.run_tool(command[0], "--help")
+            self.assertEqual(code, 0, help_text)
+            for flag in (a for a in command[1:] if a.startswith("--")):
+                self.assertRegex(help_text, rf"(?m)^\s+{re.escape(flag)}\b",
+                                 f"{name}: {command[0]} has no flag {flag}")
+            for path in (a for a in command[1:] if a.startswith(IMAGE_PREFIX)):
+                self.assertTrue(os.path.exists(in_build(path)), f"{name}: {path} is not shipped")
+
+    def test_every_stage_has_a_healthcheck_and_a_restart_policy(self):
+        for name in STAGES:
+            service = self.config["services"][name]
+            self.assertIn("test", service.get("healthcheck", {}), name)
+            self.assertEqual(service.get("restart"), "on-failure", name)
+            self.assertEqual(service["depends_on"]["discovery"]["condition"], "service_healthy")
+        self.assertIn("test", self.config["services"]["discovery"]["healthcheck"])
+
+    def test_every_service_uses_one_image_the_dockerfile_builds(self):
+        images = {s["image"] for s in self.config["services"].values()}
+        self.assertEqual(len(images), 1, images)
+        build = self.config["services"]["discovery"]["build"]
+        self.assertTrue((SOURCE_DIR / build["dockerfile"]).samefile(DOCKERFILE))
+        self.assertIn("COPY --from=build /opt/reloc /opt/reloc", DOCKERFILE.read_text())
+
+    def test_the_profile_the_stages_use_is_a_shipped_one(self):
+        for name in STAGES:
+            profile = self.config["services"][name]["environment"]["RELOC_DDS_PROFILE"]
+            self.assertTrue((SOURCE_DIR / "common" / "profiles" / f"{profile}.xml").exists())
+
+    def test_variables_choose_scenario_change_ratio_seed_and_schemes(self):
+        config = compose_config(RELOC_SCENARIO="paper-loose", RELOC_CHANGE_RATIO="0.7",
+                                RELOC_SEED="3", RELOC_RESULTS="/tmp/somewhere")
+        sim = config["services"]["simulator"]["command"]
+        self.assertIn(f"{IMAGE_PREFIX}/share/reloc/scenarios/paper-loose.textproto", sim)
+        self.assertEqual(sim[sim.index("--change-ratio") + 1], "0.7")
+        self.assertEqual(sim[sim.index("--seed") + 1], "3")
+        for name in STAGES[1:6]:
+            self.assertIn(f"{IMAGE_PREFIX}/share/reloc/scenarios/paper-loose.textproto",
+                          config["services"][name]["command"], name)
+        self.assertIn("/tmp/somewhere:/results",
+                      [":".join(v.split(":")[:2]) if isinstance(v, str)
+                       else f"{v['source']}:{v['target']}"
+                       for v in config["services"]["evaluator"]["volumes"]])
+
+    def test_the_runtime_stage_installs_the_libraries_the_executables_need(self):
+        runtime = DOCKERFILE.read_text().split("AS runtime", 1)[1]
+        listed = set(re.findall(r"\b(lib[\w.+-]+|fastdds-tools)\b", runtime))
+        # What the listed packages pull in, and what every Debian image has.
+        provided = set(listed) | {"libc6", "libgcc-s1", "libstdc++6", "zlib1g"}
+        for package in listed:
+            depends = subprocess.run(["apt-cache", "depends", "--important", package],
+                                     capture_output=True, text=True).stdout
+            provided |= set(re.findall(r"Depends: ([\w.+-]+)", depends))
+        for name in STAGES:
+            executable = BIN_DIR / self.config["services"][name]["command"][0]
+            needed = re.findall(r"\(NEEDED\).*\[(.+)\]",
+                                subprocess.run(["readelf", "-d", executable], capture_output=True,
+                                               text=True).stdout)
+            for library in needed:
+                owner = ""
+                for folder in ("/usr/lib/x86_64-linux-gnu", "/lib/x86_64-linux-gnu"):
+                    owner = owner or subprocess.run(
+                        ["dpkg", "-S", f"{folder}/{library}"], capture_output=True,
+                        text=True).stdout.split(":")[0]
+                self.assertNotEqual(owner, "", f"no package owns {library}")
+                self.assertIn(owner, provided, f"{executable.name} needs {library} ({owner})")
+
+
+@skip_unless(WHY_NOT_RUN)
+class ComposeRunTest(PipelineTestCase):
+    """The compose file's services, run as it states them, one network namespace each."""
+
+    def setUp(self):
+        super().setUp()
+        self.config = compose_config(RELOC_RESULTS=str(self.tmp / "results"))
+        self.net = netns.TestNetwork(f"rc{DOMAIN}", ["discovery", *STAGES], f"10.232.{DOMAIN}")
+        self.addCleanup(self.net.destroy)
+        self.net.create()
+        self.net.name_hosts()
+
+    def environment(self, name):
+        service = self.config["services"][name]
+        env = {**os.environ, **{k: str(v) for k, v in service.get("environment", {}).items()},
+               "PATH": f"{BIN_DIR}:{os.environ['PATH']}"}
+        env.pop("RELOC_DDS_INTERFACE", None)
+        if "RELOC_HEALTH_FILE" in env:  # one per service: they share this machine's /tmp
+            env["RELOC_HEALTH_FILE"] = str(self.tmp / f"{name}.health")
+        return env
+
+    def command(self, name):
+        service = self.config["services"][name]
+        mounts = {}
+        for volume in service.get("volumes", []):
+            source, target = ((volume.split(":")[0], volume.split(":")[1])
+                              if isinstance(volume, str) else (volume["source"], volume["target"]))
+            mounts[target] = source
+        argv = []
+        for arg in service["command"]:
+            arg = in_build(arg) if arg.startswith(IMAGE_PREFIX) else arg
+            argv.append(mounts.get(arg, arg))
+        return argv
+
+    def healthy(self, name):
+        test = self.config["services"][name]["healthcheck"]["test"]
+        self.assertEqual(test[0], "CMD-SHELL")
+        script = test[1].replace("/tmp/reloc-health", str(self.tmp / f"{name}.health"))
+        done = subprocess.run([*self.net.exec_prefix(name), "sh", "-c", script],
+                              capture_output=True, timeout=10)
+        return done.returncode == 0
+
+    def start_service(self, name):
+        return self.start_command([*self.net.exec_prefix(name), *self.command(name)], name,
+                                  env=self.environment(name))
+
+    def wait_healthy(self, name, process, timeout_s):
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            if self.healthy(name):
+                return True
+            if process.proc.poll() is not None:
+                return False
+            time.sleep(0.2)
+        return False
+
+    def test_the_services_run_as_stated_complete_the_pipeline(self):
+        (self.tmp / "results").mkdir()
+        discovery = self.start_service("discovery")
+        self.assertTrue(self.wait_healthy("discovery", discovery, 20), discovery.output())
+        stages = {name: self.start_service(name) for name in STAGES}
+        for name in STAGES:
+            # Healthy while running (the healthcheck's 10 s window, refreshed every second).
+            self.assertTrue(self.wait_healthy(name, stages[name], 20),
+                            f"{name} never healthy:\n{stages[name].output()}")
+        evaluator = stages["evaluator"]
+        self.assertEqual(evaluator.wait(240), 0, evaluator.output())
+        for name in STAGES:
+            self.assertEqual(stages[name].wait(30), 0, stages[name].output())
+        ratio = self.config["services"]["simulator"]["command"]
+        ratio = ratio[ratio.index("--change-ratio") + 1]
+        self.assert_same_estimates(read_viewpoints(self.tmp / "results" / "viewpoints.csv"),
+                                   self.in_process_estimates(ratio))
+        self.assertTrue((self.tmp / "results" / "summary.json").exists())
+
+
+if __name__ == "__main__":
+    unittest.main()
