@@ -60,5 +60,6 @@ reloc_integration_test(integration.dds_profiles test_dds_profiles 21)
 reloc_integration_test(integration.multi_host test_multi_host 22)
 reloc_integration_test(integration.paper_regime test_paper_regime 23)
 reloc_integration_test(integration.compose test_compose 24)
+reloc_integration_test(integration.faults test_faults 25)
 # The shutdown test counts shared-memory files; nothing else may create them meanwhile.
 set_tests_properties(integration.shutdown PROPERTIES RUN_SERIAL TRUE)

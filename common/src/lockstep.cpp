@@ -34,4 +34,33 @@ std::vector<std::string> AckBook::Missing(std::uint64_t seq) const {
   return missing;
 }
 
+std::optional<ResumePoint> FindResumePoint(const std::vector<std::string>& expected,
+                                           const std::vector<HeardAck>& heard) {
+  // run -> consumer -> latest viewpoint acknowledged
+  std::map<std::uint64_t, std::map<std::string, std::uint64_t>> latest;
+  for (const auto& ack : heard) {
+    if (std::find(expected.begin(), expected.end(), ack.consumer) == expected.end()) continue;
+    auto& seq = latest[ack.run_id][ack.consumer];
+    seq = std::max(seq, ack.seq);
+  }
+  std::optional<ResumePoint> best;
+  std::size_t best_consumers = 0;
+  std::uint64_t best_furthest = 0;
+  for (const auto& [run, consumers] : latest) {
+    std::uint64_t furthest = 0;
+    std::uint64_t least = UINT64_MAX;
+    for (const auto& [name, seq] : consumers) {
+      furthest = std::max(furthest, seq);
+      least = std::min(least, seq);
+    }
+    if (!best || consumers.size() > best_consumers ||
+        (consumers.size() == best_consumers && furthest > best_furthest)) {
+      best = ResumePoint{run, least};
+      best_consumers = consumers.size();
+      best_furthest = furthest;
+    }
+  }
+  return best;
+}
+
 }  // namespace reloc

@@ -142,6 +142,11 @@ class PipelineTestCase(unittest.TestCase):
         self.processes.append(p)
         return p
 
+    def outputs(self, last_lines=40):
+        """The last lines of every process started, for a failure message."""
+        return "\n".join(f"--- {p.name}:\n" + "\n".join(p.output().splitlines()[-last_lines:])
+                         for p in self.processes)
+
     def run_tool(self, executable, *args, timeout_s=60):
         """Runs to completion without DDS options; returns (exit code, combined output)."""
         done = subprocess.run([str(BIN_DIR / executable), *map(str, args)], capture_output=True,

@@ -5,6 +5,40 @@
 namespace reloc {
 namespace {
 
+TEST(FindResumePoint, NothingHeardIsANewRun) {
+  EXPECT_FALSE(FindResumePoint({"seif"}, {}).has_value());
+  EXPECT_FALSE(FindResumePoint({"seif"}, {{7, "someone-else", 40}}).has_value());
+}
+
+TEST(FindResumePoint, TheRunOfMostConsumersFromTheSlowestOfThem) {
+  const std::vector<std::string> expected = {"detector", "seif", "hybrid"};
+  // The latest of each consumer counts, whatever order the history arrives in.
+  const auto point = FindResumePoint(expected,
+                                     {{7, "detector", 41},
+                                      {7, "detector", 42},
+                                      {7, "seif", 40},
+                                      {7, "seif", 39},
+                                      {7, "hybrid", 42},
+                                      {3, "hybrid", 400}});  // an older run's last ack
+  ASSERT_TRUE(point.has_value());
+  EXPECT_EQ(point->run_id, 7u);
+  EXPECT_EQ(point->last_done, 40u);
+}
+
+TEST(FindResumePoint, AConsumerNotHeardDoesNotHoldTheOthersBack) {
+  const auto point = FindResumePoint({"detector", "seif"}, {{9, "detector", 120}});
+  ASSERT_TRUE(point.has_value());
+  EXPECT_EQ(point->run_id, 9u);
+  EXPECT_EQ(point->last_done, 120u);
+}
+
+TEST(FindResumePoint, ATieBetweenRunsGoesToTheOneAcknowledgedFurthest) {
+  const auto point = FindResumePoint({"a", "b"}, {{1, "a", 5}, {2, "b", 9}});
+  ASSERT_TRUE(point.has_value());
+  EXPECT_EQ(point->run_id, 2u);
+  EXPECT_EQ(point->last_done, 9u);
+}
+
 TEST(AckBook, WaitsForEveryExpectedConsumer) {
   AckBook book({"seif", "detector"});
   EXPECT_FALSE(book.AllAcknowledged(0));

@@ -1294,6 +1294,38 @@ TEST(IncrementalRansacBadInput, TheSameMapAgainChangesNothingAndAnotherMapRestar
   ExpectRecovers(*e, problem);
 }
 
+// A mapper that restarts publishes a new map (new id, new frame, new feature ids): the relocator
+// must not mix its features with the old map's hypotheses, and relocates again from the new one.
+TEST(IncrementalRansacBadInput, ANewLocalMapIdStartsTheEstimationOver) {
+  const Problem& problem = EasyProblem();
+  IncrementalRansac relocator(Options(config::Relocator::HYBRID), 1);
+  std::string why;
+  ASSERT_TRUE(relocator.SetGlobalMap(problem.map, &why));
+  std::size_t v = 0;
+  for (; v < 20; ++v) {
+    LocalMap local = problem.local_maps[v];
+    local.map_id = 7;
+    relocator.Process(local);
+  }
+  ASSERT_GT(relocator.hypothesis_count(), 0u);
+  EXPECT_EQ(relocator.stats().local_map_restarts, 0u);
+  // The rest of the run under another map id: only what that map holds from now on counts.
+  std::optional<RelocatorEstimate> e;
+  for (; v < problem.local_maps.size(); ++v) {
+    LocalMap local = problem.local_maps[v];
+    local.map_id = 8;
+    e = relocator.Process(local);
+    if (v == 20) {
+      EXPECT_EQ(relocator.stats().local_map_restarts, 1u);
+      ASSERT_TRUE(e.has_value());
+      EXPECT_EQ(e->stamp.seq, local.stamp.seq);
+    }
+  }
+  EXPECT_EQ(relocator.stats().local_map_restarts, 1u);
+  ASSERT_TRUE(e.has_value());
+  ExpectRecovers(*e, problem);
+}
+
 TEST(IncrementalRansacBadInput, FewerThanThreeFeaturesMakeNoHypothesis) {
   // Every scheme (breadth-first once read hypothesis 0 of none here and crashed).
   for (const auto scheme : {config::Relocator::HYBRID,

@@ -98,6 +98,7 @@ Features FromIdl(const msg::Features& features) {
 msg::LocalMap ToIdl(const LocalMap& map) {
   msg::LocalMap out;
   out.header(ToIdl(map.stamp));
+  out.map_id(map.map_id);
   out.robot_in_local(ToIdl(map.robot_in_local));
   out.features().resize(map.features.size());
   for (std::size_t i = 0; i < map.features.size(); ++i) {
@@ -114,6 +115,7 @@ msg::LocalMap ToIdl(const LocalMap& map) {
 LocalMap FromIdl(const msg::LocalMap& map) {
   LocalMap out;
   out.stamp = FromIdl(map.header());
+  out.map_id = map.map_id();
   out.robot_in_local = FromIdl(map.robot_in_local());
   out.features.reserve(map.features().size());
   for (const auto& f : map.features()) {

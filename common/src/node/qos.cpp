@@ -9,6 +9,10 @@ template <class Qos>
 void ApplyPreset(QosPreset preset, int stream_limit, Qos& qos) {
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  // No data-sharing delivery (Fast DDS turns it on by itself for bounded types): its segments
+  // outlive a killed process and `fastdds shm clean` does not reclaim them. The shared-memory
+  // transport still carries the data between processes of one host.
+  qos.data_sharing().off();
   if (preset == QosPreset::kStream) {
     qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     qos.history().depth = kStreamHistoryDepth;

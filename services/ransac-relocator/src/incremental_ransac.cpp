@@ -332,6 +332,13 @@ std::optional<RelocatorEstimate> IncrementalRansac::Process(const LocalMap& loca
     ++stats_.rejected_viewpoints;
     return std::nullopt;
   }
+  if (any_viewpoint_ && local.map_id != map_id_) {
+    // The mapper started over: its features are in a new frame with new ids, so every
+    // hypothesis is void. Start over with the new map (the global map's index stays).
+    Reset();
+    ++stats_.local_map_restarts;
+  }
+  map_id_ = local.map_id;
   any_viewpoint_ = true;
   last_seq_ = local.stamp.seq;
   ++stats_.viewpoints;

@@ -161,7 +161,15 @@ class RelocatorNode {
       case SequenceTracker::Verdict::kNext:
         break;
     }
+    const auto restarts = relocator_->stats().local_map_restarts;
     const std::optional<RelocatorEstimate> estimate = relocator_->Process(reloc::FromIdl(m));
+    if (relocator_->stats().local_map_restarts != restarts) {
+      spdlog::warn(
+          "viewpoint {}: a new local map {:016x} (the mapper started over): relocation "
+          "starts over",
+          seq,
+          m.map_id());
+    }
     if (!estimate) return;  // the tracker above already turned repeats away
     estimate_.Write(ToIdl(*estimate, options_.name), [] { return !ShutdownRequested(); });
     ++published_;

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <random>
 
 #include "FeaturesPubSubTypes.h"
 #include "LocalMapPubSubTypes.h"
@@ -25,6 +26,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using FeaturePairer = ViewpointPairer<Features>;
+
+// A local map's id: new whenever this process starts a map (at start, at a new run), so that a
+// consumer tells a restarted mapper's map from the one it replaces.
+std::uint64_t NewMapId() {
+  std::random_device device;
+  return (static_cast<std::uint64_t>(device()) << 32) ^ device();
+}
 
 class SeifNode {
  public:
@@ -93,6 +101,7 @@ class SeifNode {
   void OnRunInfo(const msg::RunInfo& info) {
     if (!run_.OnRunInfo(info)) return;
     mapper_ = LocalMapper(options_.scenario.seif(), options_.scenario.laser());
+    map_id_ = NewMapId();
     pairer_.Reset();
     ready_sent_ = false;
     run_.Replay(&early_odometry_, [this](const msg::Odometry& o) { AddOdometry(o); });
@@ -128,7 +137,9 @@ class SeifNode {
       if (viewpoint.observation) stamp = viewpoint.observation->stamp;
       update = mapper_.LoseStep(stamp);
     }
-    local_map_.Write(ToIdl(ToLocalMap(update)), [] { return !ShutdownRequested(); });
+    LocalMap map = ToLocalMap(update);
+    map.map_id = map_id_;
+    local_map_.Write(ToIdl(map), [] { return !ShutdownRequested(); });
     ++published_;
     if (viewpoint.seq % 100 == 0) LogStats("progress");
     acks_.Send(*run_.run_id(), viewpoint.seq);
@@ -168,6 +179,7 @@ class SeifNode {
   dds::Writer<msg::LocalMapPubSubType> local_map_;
   dds::AckSender acks_;
   LocalMapper mapper_;
+  std::uint64_t map_id_ = NewMapId();
   FeaturePairer pairer_;
   ShutdownCallback on_shutdown_;
   dds::RunFollower run_;

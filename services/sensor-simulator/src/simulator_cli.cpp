@@ -25,6 +25,15 @@ void AddSimulatorOptions(CLI::App& app, SimulatorCli& cli) {
                  cli.node.wait_truth_readers,
                  "Realtime/free: first wait for this many matched readers of ground_truth")
       ->check(CLI::NonNegativeNumber);
+  app.add_flag("--resume",
+               cli.node.resume,
+               "Lockstep: continue the run the consumers are on (their acknowledgements), after "
+               "the last viewpoint they finished; same scenario and seed as that run");
+  app.add_option("--resume-wait-s",
+                 cli.node.resume_wait_s,
+                 "With --resume: how long to listen for the consumers' acknowledgements")
+      ->check(CLI::Range(0.1, 60.0))
+      ->capture_default_str();
   app.add_flag("--describe", cli.describe, "Print the world the scenario makes as JSON and exit");
   app.add_option("--map-csv",
                  cli.map_csv,

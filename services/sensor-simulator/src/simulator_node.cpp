@@ -2,8 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
+#include <optional>
 #include <random>
+#include <set>
 #include <thread>
 
 #include "AckPubSubTypes.h"
@@ -41,7 +44,7 @@ class SimulatorNode {
  public:
   explicit SimulatorNode(const SimulatorNodeOptions& options)
       : options_(options),
-        simulator_(options.scenario, NewRunId()),
+        simulator_(std::in_place, options.scenario, NewRunId()),
         participant_("sensor-simulator", options.common.domain, DdsSettingsOf(options.common)),
         run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched),
         global_map_(participant_, topics::kGlobalMap, dds::QosPreset::kLatched),
@@ -54,27 +57,28 @@ class SimulatorNode {
 
   int Run() {
     const auto& timing = options_.scenario.timing();
-    const auto n = simulator_.viewpoint_count();
+    const auto n = simulator_->viewpoint_count();
     spdlog::info("run {:016x}: scenario '{}', seed {}, change ratio {}, {} viewpoints, mode {}",
-                 simulator_.run_id(),
+                 simulator_->run_id(),
                  options_.scenario.name(),
                  options_.scenario.seed(),
                  options_.scenario.change().ratio(),
                  n,
                  TimingModeName(timing.mode()));
     spdlog::info("world: {} landmarks ({} changed), global map: {} landmarks, {} moving objects",
-                 simulator_.world().landmarks.size(),
-                 simulator_.world().changed_count,
-                 simulator_.world().global_map.landmarks.size(),
-                 simulator_.objects().size());
+                 simulator_->world().landmarks.size(),
+                 simulator_->world().changed_count,
+                 simulator_->world().global_map.landmarks.size(),
+                 simulator_->objects().size());
     spdlog::info("DDS profile: {}", participant_.profile_path());
 
+    const bool lockstep = timing.mode() == config::Timing::LOCKSTEP;
+    if (lockstep && options_.resume && !Resume()) return Stopped();
     const auto keep_trying = [] { return !ShutdownRequested(); };
-    if (!run_info_.Write(ToIdl(simulator_.run_info(false)), keep_trying)) return 1;
-    if (!global_map_.Write(ToIdl(simulator_.global_map()), keep_trying)) return 1;
+    if (!run_info_.Write(ToIdl(simulator_->run_info(false)), keep_trying)) return 1;
+    if (!global_map_.Write(ToIdl(simulator_->global_map()), keep_trying)) return 1;
     spdlog::info("published run_info and global map (latched)");
 
-    const bool lockstep = timing.mode() == config::Timing::LOCKSTEP;
     if (lockstep) {
       spdlog::info("lockstep: waiting for consumers: {}", Join(book_.expected()));
       if (!AwaitAcknowledgements(0)) return Stopped();
@@ -84,10 +88,10 @@ class SimulatorNode {
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
         timing.mode() == config::Timing::REALTIME ? 1.0 / timing.rate_hz() : 0.0));
     auto next_tick = Clock::now();
-    while (!simulator_.done()) {
+    while (!simulator_->done()) {
       Heartbeat();
       if (ShutdownRequested()) return Stopped();
-      const Viewpoint viewpoint = simulator_.Next();
+      const Viewpoint viewpoint = simulator_->Next();
       const auto seq = viewpoint.odometry.stamp.seq;
       if (!odometry_.Write(ToIdl(viewpoint.odometry), keep_trying) ||
           !scan_.Write(ToIdl(viewpoint.scan), keep_trying) ||
@@ -102,7 +106,7 @@ class SimulatorNode {
         std::this_thread::sleep_until(next_tick);
       }
     }
-    run_info_.Write(ToIdl(simulator_.run_info(true)), keep_trying);
+    run_info_.Write(ToIdl(simulator_->run_info(true)), keep_trying);
     // Nothing is lost at the end: wait until every matched reader has every sample.
     const auto timeout = std::chrono::milliseconds(5000);
     const bool delivered =
@@ -116,9 +120,56 @@ class SimulatorNode {
  private:
   int Stopped() {
     spdlog::info("stopped by signal at viewpoint {} of {}",
-                 simulator_.next_seq() - 1,
-                 simulator_.viewpoint_count());
+                 simulator_->next_seq() - 1,
+                 simulator_->viewpoint_count());
     return 1;
+  }
+
+  // Listens for the consumers' latest acknowledgements; when they are on a run, takes that run
+  // over: the same run id, the simulation advanced past the last viewpoint they finished (its
+  // draws are a function of the seed and the viewpoint, so the rest is what the killed simulator
+  // would have published). False on shutdown.
+  bool Resume() {
+    spdlog::info("resume: listening {:.1f} s for the consumers' acknowledgements",
+                 options_.resume_wait_s);
+    const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(options_.resume_wait_s));
+    std::vector<HeardAck> heard;
+    std::set<std::string> heard_from;
+    bool all_heard = false;
+    std::vector<msg::Ack> acks;
+    while (Clock::now() < until) {
+      if (ShutdownRequested()) return false;
+      acks.clear();
+      acks_.Take(&acks);
+      for (const auto& ack : acks) {
+        heard.push_back(HeardAck{ack.header().run_id(), ack.consumer(), ack.header().seq()});
+        heard_from.insert(ack.consumer());
+      }
+      // Every consumer heard: their histories are in (one more turn for stragglers). Resume
+      // quickly, before a consumer's pair timeout gives up on a viewpoint cut in half.
+      if (all_heard) break;
+      all_heard = std::all_of(book_.expected().begin(),
+                              book_.expected().end(),
+                              [&](const std::string& name) { return heard_from.count(name) > 0; });
+      Heartbeat();
+      wakeup_.WaitFor(std::chrono::milliseconds(100));
+    }
+    const std::optional<ResumePoint> point = FindResumePoint(book_.expected(), heard);
+    if (!point) {
+      spdlog::info("resume: no consumer is on a run; starting run {:016x}", simulator_->run_id());
+      return true;
+    }
+    simulator_.emplace(options_.scenario, point->run_id);
+    while (simulator_->next_seq() <= point->last_done && !simulator_->done()) simulator_->Next();
+    for (const auto& ack : heard) {
+      if (ack.run_id == point->run_id) book_.Record(ack.consumer, ack.seq);
+    }
+    spdlog::info("resume: run {:016x} continues after viewpoint {} of {}",
+                 point->run_id,
+                 point->last_done,
+                 simulator_->viewpoint_count());
+    return true;
   }
 
   // Waits for the matched readers wait_readers asks for; false on shutdown.
@@ -146,7 +197,7 @@ class SimulatorNode {
       acks.clear();
       acks_.Take(&acks);
       for (const auto& ack : acks) {
-        if (ack.header().run_id() != simulator_.run_id()) {
+        if (ack.header().run_id() != simulator_->run_id()) {
           ++foreign_acks_;
           continue;
         }
@@ -164,7 +215,7 @@ class SimulatorNode {
   }
 
   const SimulatorNodeOptions& options_;
-  Simulator simulator_;
+  std::optional<Simulator> simulator_;
   dds::Wakeup wakeup_;
   dds::Participant participant_;
   dds::Writer<msg::RunInfoPubSubType> run_info_;

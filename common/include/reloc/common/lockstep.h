@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,5 +31,27 @@ class AckBook {
   std::map<std::string, std::int64_t> last_acked_;  // -1: nothing heard yet
   std::uint64_t unexpected_acks_ = 0;
 };
+
+// One acknowledgement heard: `consumer` finished viewpoint `seq` of run `run_id`.
+struct HeardAck {
+  std::uint64_t run_id = 0;
+  std::string consumer;
+  std::uint64_t seq = 0;
+};
+
+// Where a restarted lockstep source picks up: the run its consumers are on and the last viewpoint
+// each of them has finished.
+struct ResumePoint {
+  std::uint64_t run_id = 0;
+  std::uint64_t last_done = 0;  // the source publishes from last_done + 1
+};
+
+// From the acknowledgements a restarted source hears (the consumers' writers keep their latest
+// ones for late joiners): the run most expected consumers acknowledged (ties: the one acknowledged
+// furthest), and the smallest of the expected consumers' latest viewpoints in it. A consumer not
+// heard (not running, or on another run) does not hold the others back: it takes what it gets
+// when it joins, as after any restart. std::nullopt when no expected consumer was heard.
+std::optional<ResumePoint> FindResumePoint(const std::vector<std::string>& expected,
+                                           const std::vector<HeardAck>& heard);
 
 }  // namespace reloc

@@ -55,6 +55,7 @@ struct LocalMapFeature {
 
 struct LocalMap {
   StampedSeq stamp;
+  std::uint64_t map_id = 0;  // changes when the mapper starts over (restart, new run)
   Pose2 robot_in_local;
   std::vector<LocalMapFeature> features;
   std::vector<std::uint32_t> observed_ids;  // covisibility: observed at this viewpoint

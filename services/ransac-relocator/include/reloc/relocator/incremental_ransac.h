@@ -121,6 +121,7 @@ struct RelocatorStats {
   std::uint64_t pairs_scored = 0;
   std::uint64_t unscorable_draws = 0;  // draws that found no informative pair (budget not met)
   std::uint64_t map_updates = 0;
+  std::uint64_t local_map_restarts = 0;  // a local map with a new map_id (the mapper restarted)
 };
 
 // One scored pair, recorded when a trace is set (tests, the paper's Fig. 6).
@@ -168,7 +169,9 @@ class IncrementalRansac {
   bool has_map() const { return index_ != nullptr; }
   const GlobalMapIndex* map_index() const { return index_.get(); }
 
-  // One viewpoint. std::nullopt for a viewpoint already processed or older (counted).
+  // One viewpoint. std::nullopt for a viewpoint already processed or older (counted). A local
+  // map with another map_id than the last one (the mapper started over) restarts the estimation
+  // first (counted in local_map_restarts).
   std::optional<RelocatorEstimate> Process(const LocalMap& local);
 
   const RelocatorStats& stats() const { return stats_; }
@@ -241,6 +244,7 @@ class IncrementalRansac {
   std::vector<ScoredPair>* trace_ = nullptr;
   std::uint64_t last_seq_ = 0;
   bool any_viewpoint_ = false;
+  std::uint64_t map_id_ = 0;  // of the local maps being processed
 
   std::vector<Feature> features_;
   std::unordered_map<std::uint32_t, std::uint32_t> slot_of_id_;

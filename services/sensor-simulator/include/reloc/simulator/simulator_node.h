@@ -25,6 +25,12 @@ struct SimulatorNodeOptions {
   // such wait: the acks gate it). Only evaluators read ground truth, so the counts differ.
   int wait_readers = 0;
   int wait_truth_readers = 0;
+  // Lockstep: before starting, listen this long for the consumers' acknowledgements; if they are
+  // on a run, continue that run after the last viewpoint they finished (FindResumePoint) instead
+  // of starting a new one. For a supervisor that restarts a killed simulator with the same
+  // command line: the scenario and seed must be the ones the run was started with.
+  bool resume = false;
+  double resume_wait_s = 3.0;
 };
 
 // Runs the whole simulation; returns the process exit status (0: every viewpoint published, and in

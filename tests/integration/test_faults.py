@@ -1,0 +1,83 @@
+"""Stages killed (SIGKILL) mid-run and restarted, on loopback in lockstep:
+- a simulator restarted with --resume continues the run its consumers are on: the estimates are
+  identical, viewpoint by viewpoint, to the in-process run (nothing lost, nothing different);
+- a restarted detector rebuilds its tracks from the scans its readers' history still holds;
+- a restarted SEIF starts a new local map (new map id): the relocators start over with it and
+  relocate again; the evaluator's record has every viewpoint."""
+
+import signal
+import time
+import unittest
+
+from harness import SCHEMES, PipelineTestCase, read_viewpoints
+
+RATIO = "0.3"
+# A participant restarted within the lease duration (3 s) of the one it replaces was seen, with
+# the shared-memory transport, never to be matched again (Fast DDS 2.9): wait it out.
+RESTART_DELAY_S = 3.5
+
+
+class FaultsTest(PipelineTestCase):
+
+    def start_all(self, out, schemes=SCHEMES):
+        expect = []
+        for name in ("landmark-detector", "seif", "evaluator", *schemes):
+            expect += ["--expect", name]
+        sim_args = ("--change-ratio", RATIO, *expect, "--resume", "--resume-wait-s", "2")
+        sim = self.start("sensor-simulator", *sim_args, name="simulator-1")
+        stages = {"simulator": sim,
+                  "detector": self.start("landmark-detector", "--exit-when-done"),
+                  "seif": self.start("seif", "--exit-when-done")}
+        for s in schemes:
+            stages[s] = self.start("ransac-relocator", "--scheme", s, "--exit-when-done", name=s)
+        evaluator = self.start("evaluator", "--schemes", *schemes, "--out", out, "--timeout-s",
+                               "150")
+        self.evaluator = evaluator
+        return stages, evaluator, sim_args
+
+    def kill_at(self, stages, target, seq):
+        """SIGKILLs stages[target] while the pipeline waits on a stopped evaluator after
+        viewpoint `seq` (so no viewpoint is half published), then lets the evaluator go on."""
+        stages["simulator"].wait_for_line(f"viewpoint {seq}/400 published", 60)
+        self.evaluator.signal(signal.SIGSTOP)
+        time.sleep(0.5)  # everyone else settles on the viewpoint the evaluator holds up
+        stages[target].signal(signal.SIGKILL)
+        stages[target].wait(10)
+        time.sleep(RESTART_DELAY_S)
+        self.evaluator.signal(signal.SIGCONT)
+
+    def test_a_killed_simulator_resumes_the_run_and_nothing_differs(self):
+        out = self.tmp / "multi"
+        stages, evaluator, sim_args = self.start_all(out)
+        self.kill_at(stages, "simulator", 150)
+        second = self.start("sensor-simulator", *sim_args, name="simulator-2")
+        self.assertEqual(evaluator.wait(180), 0, self.outputs())
+        self.assertEqual(second.wait(30), 0, second.output())
+        second.wait_for_line("continues after viewpoint", 1)
+        self.assert_same_estimates(read_viewpoints(out / "viewpoints.csv"),
+                                   self.in_process_estimates(RATIO))
+
+    def test_a_killed_detector_restarts_and_the_run_completes(self):
+        out = self.tmp / "multi"
+        stages, evaluator, _ = self.start_all(out, ("hybrid",))
+        self.kill_at(stages, "detector", 100)
+        self.start("landmark-detector", "--exit-when-done", name="detector-2")
+        self.assertEqual(evaluator.wait(180), 0, self.outputs())
+        summary = self.read_json(out / "summary.json")
+        self.assertLess(summary["schemes"]["hybrid"]["goal_error_m"], 2.0, summary)
+
+    def test_a_killed_seif_restarts_a_new_map_and_the_relocator_starts_over(self):
+        out = self.tmp / "multi"
+        stages, evaluator, _ = self.start_all(out, ("hybrid",))
+        self.kill_at(stages, "seif", 150)
+        self.start("seif", "--exit-when-done", name="seif-2")
+        self.assertEqual(evaluator.wait(180), 0, self.outputs())
+        stages["hybrid"].wait_for_line("relocation starts over", 1)
+        summary = self.read_json(out / "summary.json")
+        hybrid = summary["schemes"]["hybrid"]
+        self.assertEqual(hybrid["missing"], 0, summary)
+        self.assertLess(hybrid["goal_error_m"], 2.0, summary)
+
+
+if __name__ == "__main__":
+    unittest.main()
