@@ -20,7 +20,8 @@ endfunction()
 reloc_unit_test(common_test
   SOURCES unit/se2_test.cpp unit/rng_test.cpp unit/sequence_test.cpp unit/lockstep_test.cpp
           unit/point_index_test.cpp unit/scenario_test.cpp unit/viewpoint_pairer_test.cpp)
-reloc_unit_test(node_test SOURCES unit/convert_test.cpp unit/dds_settings_test.cpp LIBS reloc::node)
+reloc_unit_test(node_test SOURCES unit/convert_test.cpp unit/dds_settings_test.cpp
+          unit/latency_log_test.cpp LIBS reloc::node)
 reloc_unit_test(detector_test SOURCES unit/detector_test.cpp
   LIBS reloc::detector reloc::simulator)
 reloc_unit_test(seif_test SOURCES unit/seif_test.cpp unit/local_mapper_test.cpp
@@ -61,5 +62,10 @@ reloc_integration_test(integration.multi_host test_multi_host 22)
 reloc_integration_test(integration.paper_regime test_paper_regime 23)
 reloc_integration_test(integration.compose test_compose 24)
 reloc_integration_test(integration.faults test_faults 25)
+reloc_integration_test(integration.soak test_soak 28)
+reloc_integration_test(integration.throughput test_throughput 29)
+reloc_integration_test(integration.swap test_swap 30)
 # The shutdown test counts shared-memory files; nothing else may create them meanwhile.
 set_tests_properties(integration.shutdown PROPERTIES RUN_SERIAL TRUE)
+# The soak run checks that no shared-memory segment is left: nothing else may make any meanwhile.
+set_tests_properties(integration.soak PROPERTIES RUN_SERIAL TRUE)

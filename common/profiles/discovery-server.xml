@@ -37,8 +37,11 @@
             <clientAnnouncementPeriod>
               <nanosec>250000000</nanosec>
             </clientAnnouncementPeriod>
+            <!-- 10 s, not 3: a link that drops for a few seconds is ridden out by the reliable
+                 streams' retransmissions instead of tearing down every match and rediscovering
+                 (tests/integration/test_soak.py cuts a host's link for 5 s). -->
             <leaseDuration>
-              <sec>3</sec>
+              <sec>10</sec>
             </leaseDuration>
             <leaseAnnouncement>
               <sec>1</sec>

@@ -1,5 +1,8 @@
 #include "reloc/node/qos.h"
 
+#include <cstdint>
+#include <cstdlib>
+
 namespace reloc::dds {
 namespace {
 
@@ -25,13 +28,27 @@ void ApplyPreset(QosPreset preset, int stream_limit, Qos& qos) {
   }
 }
 
+eprosima::fastrtps::Duration_t HeartbeatPeriod() {
+  double ms = 100.0;
+  if (const char* env = std::getenv("RELOC_DDS_HEARTBEAT_MS")) {
+    char* end = nullptr;
+    const double value = std::strtod(env, &end);
+    if (end != env && *end == '\0' && value >= 1.0 && value <= 60000.0) ms = value;
+  }
+  const auto ns = static_cast<std::int64_t>(ms * 1e6);
+  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1000000000),
+                                        static_cast<std::uint32_t>(ns % 1000000000));
+}
+
 }  // namespace
 
 fdds::DataWriterQos MakeWriterQos(QosPreset preset, const fdds::DataWriterQos& base) {
   fdds::DataWriterQos qos = base;
   ApplyPreset(preset, kStreamHistoryDepth, qos);
-  // A 100 ms heartbeat instead of 3 s: a lost fragment is repaired in tens of milliseconds.
-  qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
+  // A 100 ms heartbeat instead of Fast DDS's 3 s: a lost sample or fragment is repaired within
+  // a few heartbeats (docs/operations.md, "Timing"). RELOC_DDS_HEARTBEAT_MS overrides it, for
+  // tuning experiments (scripts/bench-pipeline --net).
+  qos.reliable_writer_qos().times.heartbeatPeriod = HeartbeatPeriod();
   // Large samples (a global map) are sent by the middleware's own thread, fragmented as needed.
   qos.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;
   // How long one write may block on a full history before WriteBlocking checks for shutdown.

@@ -81,13 +81,18 @@ class Monitor {
         scan_(participant_, topics::kScan, dds::QosPreset::kStream, &wakeup_),
         ground_truth_(participant_, topics::kGroundTruth, dds::QosPreset::kStream, &wakeup_),
         on_shutdown_([this] { wakeup_.Notify(); }) {
+    odometry_.set_latency_log(&latency_["odometry"]);
+    scan_.set_latency_log(&latency_["scan"]);
+    ground_truth_.set_latency_log(&latency_["ground_truth"]);
     if (options.features) {
       features_ = std::make_unique<dds::Reader<msg::FeaturesPubSubType>>(
           participant_, topics::kFeatures, dds::QosPreset::kStream, &wakeup_);
+      features_->set_latency_log(&latency_["features"]);
     }
     if (options.local_map) {
       local_map_ = std::make_unique<dds::Reader<msg::LocalMapPubSubType>>(
           participant_, topics::kLocalMap, dds::QosPreset::kStream, &wakeup_);
+      local_map_->set_latency_log(&latency_["local_map"]);
     }
     if (options.ack) {
       acks_ = std::make_unique<dds::AckSender>(participant_, options.name);
@@ -95,6 +100,7 @@ class Monitor {
     if (!options.estimates.empty()) {
       estimate_ = std::make_unique<dds::Reader<msg::EstimatePubSubType>>(
           participant_, topics::kEstimate, dds::QosPreset::kStream, &wakeup_);
+      estimate_->set_latency_log(&latency_["estimate"]);
       for (const auto& name : options.estimates) {
         estimate_books_.emplace(
             name, EstimateBook{StreamBook{name.c_str(), SequenceTracker(1)}, msg::Estimate()});
@@ -129,6 +135,15 @@ class Monitor {
                        (!local_map_ || local_map_book_.clean()) && EstimatesClean();
     if (acks_) acks_->WaitForAcknowledgments(std::chrono::milliseconds(2000));
     WriteSummary(complete, clean);
+    for (const auto& [topic, log] : latency_) {
+      if (log.count() == 0) continue;
+      spdlog::info("latency {}: p50 {:.0f} us, p99 {:.0f} us ({} samples; {:.1f} viewpoints/s)",
+                   topic,
+                   log.QuantileUs(0.5),
+                   log.QuantileUs(0.99),
+                   log.count(),
+                   elapsed_s_ > 0 ? static_cast<double>(done_) / elapsed_s_ : 0.0);
+    }
     if (complete && !options_.map_only) {
       spdlog::info(
           "all {} viewpoints arrived: {} returns in all, {} from moving objects; "
@@ -350,12 +365,21 @@ class Monitor {
           << ", \"moving_returns\": " << quality_.moving_returns
           << ", \"viewpoints_scored\": " << quality_.viewpoints << "}";
     }
-    out << "}\n";
+    out << ", \"latency_us\": {";
+    bool first_topic = true;
+    for (const auto& [topic, log] : latency_) {
+      out << (first_topic ? "" : ", ") << "\"" << topic << "\": {\"count\": " << log.count()
+          << ", \"p50\": " << log.QuantileUs(0.5) << ", \"p99\": " << log.QuantileUs(0.99) << "}";
+      first_topic = false;
+    }
+    out << "}}\n";
   }
 
   const MonitorOptions& options_;
   dds::Wakeup wakeup_;
   dds::Participant participant_;
+  // Delivery latency per topic (reception minus source time), declared before the readers.
+  std::map<std::string, dds::LatencyLog> latency_;
   dds::Reader<msg::RunInfoPubSubType> run_info_;
   dds::Reader<msg::GlobalMapPubSubType> global_map_;
   dds::Reader<msg::OdometryPubSubType> odometry_;

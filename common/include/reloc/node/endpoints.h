@@ -12,6 +12,7 @@
 #include <functional>
 #include <vector>
 
+#include "reloc/node/latency_log.h"
 #include "reloc/node/participant.h"
 #include "reloc/node/wakeup.h"
 
@@ -134,6 +135,9 @@ class Reader {
     while (reader_->take_next_sample(&sample, &info) ==
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (latency_ != nullptr) {
+        latency_->Add(info.reception_timestamp.to_ns() - info.source_timestamp.to_ns());
+      }
       out->push_back(std::move(sample));
       sample = Sample();
       ++taken;
@@ -143,9 +147,12 @@ class Reader {
 
   int matched() const { return listener_.matched(); }
   int lost() const { return listener_.lost(); }
+  // Records every taken sample's delivery latency into `log` (nullptr: off).
+  void set_latency_log(LatencyLog* log) { latency_ = log; }
 
  private:
   Participant& participant_;
+  LatencyLog* latency_ = nullptr;
   internal::ReaderListener listener_;
   eprosima::fastdds::dds::DataReader* reader_;
 };

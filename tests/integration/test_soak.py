@@ -1,0 +1,49 @@
+"""The soak test, CI's short copy (scripts/soak --long for the long one): a zig-zag path of
+about 1300 viewpoints, one network namespace per stage over UDP (discovery-server profile);
+every stage but the evaluator SIGKILLed and restarted at a random moment (the simulator with
+--resume), one host's link cut for 5 s, 10 % of one host's packets dropped for a while.
+The pipeline completes; no viewpoint is missing from the evaluator's record (gaps by sequence
+number); the hybrid relocates again after its restart and after SEIF's; the simulator's and
+detector's resident memory stays flat; no shared-memory segment is left behind."""
+
+import os
+import unittest
+
+import netns
+import soak
+from harness import DOMAIN, PipelineTestCase, skip_unless
+
+WHY_NOT = netns.available()
+LEGS = int(os.environ.get("RELOC_SOAK_LEGS", "3"))
+SEED = int(os.environ.get("RELOC_SOAK_SEED", "1"))
+
+
+@skip_unless(WHY_NOT)
+class SoakTest(PipelineTestCase):
+
+    def test_the_pipeline_survives_kills_a_cut_link_and_packet_loss(self):
+        run = soak.Soak(self, f"rs{DOMAIN}", f"10.233.{DOMAIN}", legs=LEGS, drops=[0.10],
+                        kills=1, cut_s=5, seed=SEED)
+        self.addCleanup(run.net.destroy)
+        r = run.run(self.tmp / "out")
+        text = soak.format_report(r)
+        print(text)
+        self.assertEqual(r["exit_code"], 0, text + "\n" + self.outputs())
+        self.assertTrue(r["summary"]["complete"], text)
+        for scheme, s in r["summary"]["schemes"].items():
+            self.assertEqual(s["viewpoints"], r["viewpoints"], f"{scheme}\n{text}")
+            self.assertEqual(s["missing"], 0, f"{scheme}\n{text}")
+        hybrid = r["summary"]["schemes"]["hybrid"]
+        self.assertLess(hybrid["goal_error_m"], 2.0, text)
+        self.assertEqual(hybrid["final_state"], "relocated", text)
+        # Stages whose state is bounded stay flat; SEIF and the relocators keep their whole
+        # map by design (reported, not bounded here).
+        for stage in ("simulator", "detector"):
+            self.assertLess(abs(r["memory"][stage]["growth_mb"]), 5.0, f"{stage}\n{text}")
+        self.assertLess(r["memory"]["evaluator"]["growth_mb"], 20.0, text)
+        self.assertEqual(r["shm_left"], [], text)
+        self.assertEqual(run.net.leftovers(), [])
+
+
+if __name__ == "__main__":
+    unittest.main()

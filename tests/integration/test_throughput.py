@@ -1,0 +1,55 @@
+"""Multi-process latency and throughput on loopback (scripts/bench-pipeline prints the same):
+the pipeline with a topic-monitor recording every sample's delivery latency per topic, in
+lockstep (one viewpoint in flight) and in free mode (as fast as it goes). Figures are printed,
+not asserted against a time (the machines are shared); what is asserted: every topic measured
+for every viewpoint, free mode completes with nothing missing, latencies are positive."""
+
+import unittest
+
+from harness import PipelineTestCase
+
+TOPICS = ("odometry", "scan", "ground_truth", "features", "local_map", "estimate")
+
+
+class ThroughputTest(PipelineTestCase):
+
+    def run_mode(self, mode):
+        summary = self.tmp / f"{mode}.json"
+        self.start("landmark-detector", "--exit-when-done", "--log-level", "warn")
+        self.start("seif", "--exit-when-done", "--log-level", "warn")
+        self.start("ransac-relocator", "--scheme", "hybrid", "--exit-when-done", "--log-level",
+                   "warn")
+        mon = self.start("topic-monitor", "--name", "monitor", "--features", "--local-map",
+                         "--estimates", "hybrid", "--timeout-s", "150", "--summary", summary,
+                         *(["--ack"] if mode == "lockstep" else []))
+        if mode == "lockstep":
+            self.start("sensor-simulator", "--expect", "landmark-detector,seif,hybrid,monitor")
+        else:
+            self.start("sensor-simulator", "--mode", "free", "--wait-readers", "2",
+                       "--wait-truth-readers", "1")
+        self.assertEqual(mon.wait(180), 0, self.outputs())
+        for p in self.processes:
+            p.wait(30)
+        self.processes.clear()
+        s = self.read_json(summary)
+        self.assertTrue(s["complete"], s)
+        print(f"{mode}: {s['viewpoints_complete'] / s['elapsed_s']:.1f} viewpoints/s "
+              "(from the monitor's start)")
+        for topic in TOPICS:
+            latency = s["latency_us"][topic]
+            self.assertGreaterEqual(latency["count"], 400, f"{mode} {topic}")
+            self.assertGreater(latency["p50"], 0, f"{mode} {topic}")
+            self.assertGreaterEqual(latency["p99"], latency["p50"], f"{mode} {topic}")
+            print(f"{mode} {topic}: p50 {latency['p50']:.0f} us, p99 {latency['p99']:.0f} us")
+        return s
+
+    def test_lockstep_and_free_mode_latency_per_topic(self):
+        self.run_mode("lockstep")
+        free = self.run_mode("free")
+        for book in ("odometry", "scan", "ground_truth", "features", "local_map"):
+            self.assertEqual(free[book]["missing"], 0, book)
+        self.assertEqual(free["estimates"]["hybrid"]["stream"]["missing"], 0)
+
+
+if __name__ == "__main__":
+    unittest.main()
