@@ -8,7 +8,8 @@
 # discovery from fastdds-tools), no multicast. Each stage refreshes /tmp/reloc-health while its
 # loop runs (--health-file); the healthcheck tests that the file is fresh. A stage that fails is
 # restarted (restart: on-failure) and rejoins: a relocator resumes from the latched map and the
-# next local map. Stages exit 0 at the run's end (--exit-when-done) and stay down.
+# next local map; the simulator (--resume) continues the run after the last finished viewpoint.
+# Stages exit 0 at the run's end (--exit-when-done) and stay down.
 
 x-stage: &stage
   image: ${RELOC_IMAGE:-reloc:latest}
@@ -54,6 +55,8 @@ services:
       - ${RELOC_SEED:-1}
       - --expect
       - landmark-detector,seif,evaluator,${RELOC_SCHEMES:-hybrid,depth-first,breadth-first}
+      # A restarted simulator continues the run its consumers are on instead of a new one.
+      - --resume
 
   detector:
     <<: *stage

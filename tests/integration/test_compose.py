@@ -83,7 +83,8 @@ class ComposeFileTest(PipelineTestCase):
         self.check_commands(config)
         command = config["services"]["relocator-exhaustive"]["command"]
         self.assertEqual(command[command.index("--scheme") + 1], "exhaustive")
-        self.assertIn("exhaustive", config["services"]["simulator"]["command"][-1].split(","))
+        sim = config["services"]["simulator"]["command"]
+        self.assertIn("exhaustive", sim[sim.index("--expect") + 1].split(","))
         self.assertIn("exhaustive", config["services"]["evaluator"]["command"][2].split(","))
         self.assertEqual(config["services"]["relocator-exhaustive"]["healthcheck"],
                          config["services"]["relocator-hybrid"]["healthcheck"])
