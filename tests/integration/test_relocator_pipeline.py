@@ -6,6 +6,7 @@ resumes from the latched map and the local maps that follow."""
 
 import csv
 import signal
+import time
 import unittest
 
 from harness import PipelineTestCase
@@ -64,6 +65,9 @@ class RelocatorPipelineTest(PipelineTestCase):
         first.wait_for_line("viewpoint 100:", 60)
         first.signal(signal.SIGKILL)
         first.wait(10)
+        # Restart after the lease (3 s): a shared-memory participant restarted sooner was seen
+        # never to be matched again (Fast DDS 2.9; docs/operations.md).
+        time.sleep(3.5)
         second = self.start("ransac-relocator", "--scheme", "hybrid", "--exit-when-done",
                             name="hybrid-2")
         # Exit 1 when a stream was not clean: repeats of the restart are allowed, checked below.

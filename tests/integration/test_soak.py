@@ -37,10 +37,13 @@ class SoakTest(PipelineTestCase):
         self.assertLess(hybrid["goal_error_m"], 2.0, text)
         self.assertEqual(hybrid["final_state"], "relocated", text)
         # Stages whose state is bounded stay flat; SEIF and the relocators keep their whole
-        # map by design (reported, not bounded here).
+        # map by design.
         for stage in ("simulator", "detector"):
             self.assertLess(abs(r["memory"][stage]["growth_mb"]), 5.0, f"{stage}\n{text}")
         self.assertLess(r["memory"]["evaluator"]["growth_mb"], 20.0, text)
+        # SEIF's map grows, but its writer no longer keeps thousands of local maps (it grew by
+        # 15 MB over 300 viewpoints of this run when it did).
+        self.assertLess(r["memory"]["seif"]["growth_mb"], 10.0, text)
         self.assertEqual(r["shm_left"], [], text)
         self.assertEqual(run.net.leftovers(), [])
 

@@ -13,7 +13,16 @@ fdds::DataWriter* CreateWriter(Participant& participant,
                                QosPreset preset,
                                fdds::DataWriterListener* listener) {
   auto* publisher = participant.publisher();
-  const auto qos = MakeWriterQos(preset, publisher->get_default_datawriter_qos());
+  auto qos = MakeWriterQos(preset, publisher->get_default_datawriter_qos());
+  // An unkeyed stream has one instance, and Fast DDS bounds it by max_samples, not by the
+  // per-instance limit: without this a writer kept 4096 samples, and SEIF's growing local maps
+  // made its memory grow with the square of the run (166 MB over 1300 viewpoints in the soak).
+  const eprosima::fastdds::dds::TypeSupport type =
+      participant.get()->find_type(topic->get_type_name());
+  if (preset == QosPreset::kStream && !type.empty() && !type->m_isGetKeyDefined) {
+    qos.resource_limits().max_instances = 1;
+    qos.resource_limits().max_samples = kStreamHistoryDepth;
+  }
   auto* writer =
       publisher->create_datawriter(topic, qos, listener, fdds::StatusMask::publication_matched());
   if (writer == nullptr) throw DdsError("cannot create a writer on topic " + topic->get_name());
