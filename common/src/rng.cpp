@@ -20,4 +20,9 @@ RandomStream MakeRandomStream(std::uint64_t scenario_seed, std::string_view stre
   return RandomStream(seq);
 }
 
+std::uint64_t NewRandomId() {
+  std::random_device device;
+  return (static_cast<std::uint64_t>(device()) << 32) ^ device();
+}
+
 }  // namespace reloc

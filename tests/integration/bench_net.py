@@ -34,9 +34,7 @@ class NetBench(PipelineTestCase):
         net = netns.TestNetwork("rbn", HOSTS, "10.235.1")
         self.addCleanup(net.destroy)
         net.create()
-        server = self.start_command([*net.exec_prefix("discovery"), "fastdds", "discovery", "-i",
-                                     "0", "-l", net.address("discovery"), "-p", "11811"], "ds")
-        server.wait_for_line("Server is running", 20)
+        self.start_discovery_server(net.address("discovery"), prefix=net.exec_prefix("discovery"))
         os.environ["RELOC_DDS_HEARTBEAT_MS"] = str(heartbeat_ms)
         try:
             def start(host, executable, *args):

@@ -142,6 +142,14 @@ class PipelineTestCase(unittest.TestCase):
         self.processes.append(p)
         return p
 
+    def start_discovery_server(self, address, port=11811, prefix=()):
+        """A `fastdds discovery` server (id 0) listening on address:port, once it is up."""
+        server = self.start_command(
+            [*prefix, "fastdds", "discovery", "-i", "0", "-l", address, "-p", port],
+            "discovery-server")
+        server.wait_for_line("Server is running", 20)
+        return server
+
     def outputs(self, last_lines=40):
         """The last lines of every process started, for a failure message."""
         return "\n".join(f"--- {p.name}:\n" + "\n".join(p.output().splitlines()[-last_lines:])

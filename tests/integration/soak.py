@@ -116,10 +116,8 @@ class Soak:
         pathlib.Path(out).mkdir(parents=True, exist_ok=True)
         shm_before = shm_entries()
         self.net.create()
-        server = self.t.start_command(
-            [*self.net.exec_prefix("discovery"), "fastdds", "discovery", "-i", "0", "-l",
-             self.net.address("discovery"), "-p", "11811"], "discovery-server")
-        server.wait_for_line("Server is running", 20)
+        server = self.t.start_discovery_server(self.net.address("discovery"),
+                                               prefix=self.net.exec_prefix("discovery"))
         for stage in STAGES:
             self.launch(stage)
         watchers = [threading.Thread(target=self.watch_progress, daemon=True),

@@ -25,9 +25,7 @@ class DdsProfilesTest(PipelineTestCase):
     def test_discovery_server_profile_gives_the_same_estimates(self):
         # fastdds-tools is one of scripts/setup's packages: its absence is a failure.
         self.assertIsNotNone(shutil.which("fastdds"), "fastdds (fastdds-tools) is not installed")
-        server = self.start_command(["fastdds", "discovery", "-i", "0", "-l", "127.0.0.1", "-p",
-                                     SERVER_PORT], "discovery-server")
-        server.wait_for_line("Server is running", 20)
+        self.start_discovery_server("127.0.0.1", SERVER_PORT)
         # On this machine's loopback only: UDP restricted to 127.0.0.1 (the network rule).
         self.run_and_compare(["--dds-profile", "discovery-server", "--dds-discovery-server",
                               f"127.0.0.1:{SERVER_PORT}", "--dds-interface", "127.0.0.1"])

@@ -31,15 +31,9 @@ class MultiHostTest(PipelineTestCase):
                 "--dds-discovery-server", f"{self.net.address('discovery')}:11811",
                 "--dds-interface", self.net.address(host)]
 
-    def start_discovery_server(self):
-        server = self.start_command(
-            [*self.net.exec_prefix("discovery"), "fastdds", "discovery", "-i", "0",
-             "-l", self.net.address("discovery"), "-p", "11811"], "discovery-server")
-        server.wait_for_line("Server is running", 20)
-        return server
-
     def test_one_stage_per_host_gives_the_same_estimates(self):
-        self.start_discovery_server()
+        self.start_discovery_server(self.net.address("discovery"),
+                                    prefix=self.net.exec_prefix("discovery"))
         out = self.tmp / "multi"
         # Each stage's own address: start_pipeline passes one option list to all, so start here.
         evaluator = self.start_pipeline(

@@ -3,12 +3,12 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
-#include <random>
 
 #include "FeaturesPubSubTypes.h"
 #include "LocalMapPubSubTypes.h"
 #include "OdometryPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
+#include "reloc/common/rng.h"
 #include "reloc/common/scenario.h"
 #include "reloc/common/viewpoint_pairer.h"
 #include "reloc/node/ack_sender.h"
@@ -26,13 +26,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using FeaturePairer = ViewpointPairer<Features>;
-
-// A local map's id: new whenever this process starts a map (at start, at a new run), so that a
-// consumer tells a restarted mapper's map from the one it replaces.
-std::uint64_t NewMapId() {
-  std::random_device device;
-  return (static_cast<std::uint64_t>(device()) << 32) ^ device();
-}
 
 class SeifNode {
  public:
@@ -101,7 +94,7 @@ class SeifNode {
   void OnRunInfo(const msg::RunInfo& info) {
     if (!run_.OnRunInfo(info)) return;
     mapper_ = LocalMapper(options_.scenario.seif(), options_.scenario.laser());
-    map_id_ = NewMapId();
+    map_id_ = NewRandomId();  // a new map: consumers start over on it
     pairer_.Reset();
     ready_sent_ = false;
     run_.Replay(&early_odometry_, [this](const msg::Odometry& o) { AddOdometry(o); });
@@ -179,7 +172,7 @@ class SeifNode {
   dds::Writer<msg::LocalMapPubSubType> local_map_;
   dds::AckSender acks_;
   LocalMapper mapper_;
-  std::uint64_t map_id_ = NewMapId();
+  std::uint64_t map_id_ = NewRandomId();  // new whenever this process starts a map
   FeaturePairer pairer_;
   ShutdownCallback on_shutdown_;
   dds::RunFollower run_;

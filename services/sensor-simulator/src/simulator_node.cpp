@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <optional>
-#include <random>
 #include <set>
 #include <thread>
 
@@ -16,6 +15,7 @@
 #include "RunInfoPubSubTypes.h"
 #include "ScanPubSubTypes.h"
 #include "reloc/common/lockstep.h"
+#include "reloc/common/rng.h"
 #include "reloc/common/scenario.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
@@ -29,11 +29,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::uint64_t NewRunId() {
-  std::random_device device;
-  return (static_cast<std::uint64_t>(device()) << 32) ^ device();
-}
-
 std::string Join(const std::vector<std::string>& names) {
   std::string out;
   for (const auto& name : names) out += (out.empty() ? "" : ", ") + name;
@@ -44,7 +39,7 @@ class SimulatorNode {
  public:
   explicit SimulatorNode(const SimulatorNodeOptions& options)
       : options_(options),
-        simulator_(std::in_place, options.scenario, NewRunId()),
+        simulator_(std::in_place, options.scenario, NewRandomId()),
         participant_("sensor-simulator", options.common.domain, DdsSettingsOf(options.common)),
         run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched),
         global_map_(participant_, topics::kGlobalMap, dds::QosPreset::kLatched),

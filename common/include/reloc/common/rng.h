@@ -16,4 +16,8 @@ std::uint64_t StableHash(std::string_view text);
 
 RandomStream MakeRandomStream(std::uint64_t scenario_seed, std::string_view stream_name);
 
+// A 64-bit identifier from the system's entropy source, not from any seed: a run id, a local
+// map id, new in every process that makes one (never reproducible, on purpose).
+std::uint64_t NewRandomId();
+
 }  // namespace reloc
