@@ -23,6 +23,7 @@ add_library(reloc_node
     src/node/shutdown.cpp
     src/node/logging.cpp
     src/node/health.cpp
+    src/node/sample_file.cpp
     src/node/cli.cpp)
 add_library(reloc::node ALIAS reloc_node)
 reloc_target_defaults(reloc_node)

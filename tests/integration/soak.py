@@ -1,6 +1,6 @@
 """A soak run: a long multi-process pipeline, one network namespace per stage (the
 discovery-server profile over UDP, tests/integration/netns.py), while a fault injector SIGKILLs
-and restarts every stage at random moments, cuts one host's link for several seconds and drops a
+and restarts every stage (the evaluator too) at random moments, cuts one host's link for several seconds and drops a
 share of packets at random (iptables statistic match). Measures what the checks need: the
 evaluator's record, every stage's resident memory over the run, shared-memory segments.
 
@@ -186,14 +186,15 @@ class Soak:
         print(f"soak: viewpoint {self.progress}/{self.total}: {text}", flush=True)
 
     def inject_faults(self):
-        """Kills every stage but the evaluator (the instrument) `kills` times at random moments,
-        one link cut, then the drop phases; all between 10 % and 90 % of the run."""
+        """Kills every stage, the evaluator too (it continues its record from its journal),
+        `kills` times at random moments, one link cut, then the drop phases; all between 10 %
+        and 90 % of the run. The run's end is the last evaluator instance's exit."""
         while self.total is None and self.procs["evaluator"].proc.poll() is None:
             time.sleep(0.1)
         n = self.total
         plan = []
         for _ in range(self.kills):
-            for stage in STAGES[:-1]:
+            for stage in STAGES:
                 plan.append((self.rng.uniform(0.1, 0.8) * n, "kill", stage))
         plan.append((self.rng.uniform(0.1, 0.8) * n, "cut", self.rng.choice(STAGES[1:5])))
         phase = 0.8 / max(1, len(self.drops))

@@ -3,7 +3,9 @@
   identical, viewpoint by viewpoint, to the in-process run (nothing lost, nothing different);
 - a restarted detector rebuilds its tracks from the scans its readers' history still holds;
 - a restarted SEIF starts a new local map (new map id): the relocators start over with it and
-  relocate again; the evaluator's record has every viewpoint."""
+  relocate again; the evaluator's record has every viewpoint;
+- a restarted evaluator continues its record from its journal: nothing it acknowledged is lost,
+  and the record equals the in-process run's."""
 
 import signal
 import time
@@ -77,6 +79,21 @@ class FaultsTest(PipelineTestCase):
         hybrid = summary["schemes"]["hybrid"]
         self.assertEqual(hybrid["missing"], 0, summary)
         self.assertLess(hybrid["goal_error_m"], 2.0, summary)
+
+    def test_a_killed_evaluator_continues_its_record_from_its_journal(self):
+        out = self.tmp / "multi"
+        stages, evaluator, _ = self.start_all(out)
+        stages["simulator"].wait_for_line("viewpoint 150/400 published", 60)
+        evaluator.signal(signal.SIGKILL)  # at any moment: it is the last consumer
+        evaluator.wait(10)
+        self.assertFalse((out / "viewpoints.csv").exists())
+        time.sleep(RESTART_DELAY_S)
+        second = self.start("evaluator", "--schemes", *SCHEMES, "--out", out, "--timeout-s",
+                            "150", name="evaluator-2")
+        self.assertEqual(second.wait(180), 0, self.outputs())
+        second.wait_for_line("from its journal", 1)
+        self.assert_same_estimates(read_viewpoints(out / "viewpoints.csv"),
+                                   self.in_process_estimates(RATIO))
 
 
 if __name__ == "__main__":

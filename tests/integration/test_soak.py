@@ -1,7 +1,7 @@
 """The soak test, CI's short copy (scripts/soak --long for the long one): a zig-zag path of
 about 1300 viewpoints, one network namespace per stage over UDP (discovery-server profile);
-every stage but the evaluator SIGKILLed and restarted at a random moment (the simulator with
---resume), one host's link cut for 5 s, 10 % of one host's packets dropped for a while.
+every stage SIGKILLed and restarted at a random moment (the simulator with --resume, the
+evaluator continuing its record from its journal), one host's link cut for 5 s, 10 % of one host's packets dropped for a while.
 The pipeline completes; no viewpoint is missing from the evaluator's record (gaps by sequence
 number); the hybrid relocates again after its restart and after SEIF's; the simulator's and
 detector's resident memory stays flat; no shared-memory segment is left behind."""
@@ -33,6 +33,8 @@ class SoakTest(PipelineTestCase):
         for scheme, s in r["summary"]["schemes"].items():
             self.assertEqual(s["viewpoints"], r["viewpoints"], f"{scheme}\n{text}")
             self.assertEqual(s["missing"], 0, f"{scheme}\n{text}")
+        # The record is whole although the evaluator that wrote it is not the first one.
+        self.assertEqual(r["memory"]["evaluator"]["instances"], 2, text)
         hybrid = r["summary"]["schemes"]["hybrid"]
         self.assertLess(hybrid["goal_error_m"], 2.0, text)
         self.assertEqual(hybrid["final_state"], "relocated", text)

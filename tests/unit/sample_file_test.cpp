@@ -1,0 +1,127 @@
+#include "reloc/node/sample_file.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "GroundTruthPubSubTypes.h"
+
+namespace reloc::dds {
+namespace {
+
+std::string TempPath(const std::string& name) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("reloc-sample-file-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+msg::GroundTruth Truth(std::uint64_t seq) {
+  msg::GroundTruth t;
+  t.header().seq(seq);
+  t.header().run_id(0xabcdef);
+  t.robot_in_world().x_m(1.5 * seq);
+  t.robot_in_world().y_m(-2.0);
+  t.robot_in_world().theta_rad(0.25);
+  t.returns().resize(seq);  // records of different sizes
+  return t;
+}
+
+std::vector<msg::GroundTruth> ReadAll(const std::string& path, std::string* error) {
+  SampleFileReader reader(path);
+  std::vector<msg::GroundTruth> out;
+  SampleRecord record;
+  while (reader.Next(&record)) {
+    msg::GroundTruth t;
+    EXPECT_EQ(record.tag, 7u);
+    EXPECT_TRUE(SampleFileReader::Decode<msg::GroundTruthPubSubType>(record, &t));
+    out.push_back(t);
+  }
+  *error = reader.error();
+  return out;
+}
+
+TEST(SampleFile, SamplesComeBackAsTheyWereWritten) {
+  const std::string path = TempPath("round-trip.bin");
+  {
+    SampleFileWriter writer(path, false);
+    ASSERT_TRUE(writer.ok()) << writer.error();
+    for (std::uint64_t seq = 1; seq <= 5; ++seq) {
+      ASSERT_TRUE(writer.Write<msg::GroundTruthPubSubType>(7, Truth(seq)));
+    }
+    ASSERT_TRUE(writer.Flush());
+  }
+  std::string error;
+  const auto read = ReadAll(path, &error);
+  EXPECT_EQ(error, "");
+  ASSERT_EQ(read.size(), 5u);
+  for (std::uint64_t seq = 1; seq <= 5; ++seq) EXPECT_EQ(read[seq - 1], Truth(seq));
+  std::filesystem::remove(path);
+}
+
+TEST(SampleFile, ACutShortFileIsReadUpToTheDamageWhichIsNamedByOffset) {
+  const std::string path = TempPath("cut.bin");
+  {
+    SampleFileWriter writer(path, false);
+    for (std::uint64_t seq = 1; seq <= 3; ++seq) {
+      writer.Write<msg::GroundTruthPubSubType>(7, Truth(seq));
+    }
+  }
+  SampleFileReader whole(path);
+  SampleRecord record;
+  std::uint64_t third = 0;
+  for (int i = 0; i < 3 && whole.Next(&record); ++i) third = record.offset;
+  const auto size = std::filesystem::file_size(path);
+  std::filesystem::resize_file(path, size - 5);  // the third record loses its tail
+  std::string error;
+  const auto read = ReadAll(path, &error);
+  EXPECT_EQ(read.size(), 2u);
+  EXPECT_NE(error.find("record cut short at offset " + std::to_string(third)), std::string::npos)
+      << error;
+
+  // Appending cuts the damage off first: the file reads whole again, new record included.
+  {
+    SampleFileWriter writer(path, true);
+    ASSERT_TRUE(writer.ok()) << writer.error();
+    writer.Write<msg::GroundTruthPubSubType>(7, Truth(9));
+  }
+  const auto again = ReadAll(path, &error);
+  EXPECT_EQ(error, "");
+  ASSERT_EQ(again.size(), 3u);
+  EXPECT_EQ(again[2], Truth(9));
+  std::filesystem::remove(path);
+}
+
+TEST(SampleFile, GarbageIsRefusedWithAReasonNotRead) {
+  const std::string path = TempPath("garbage.bin");
+  std::ofstream(path) << "definitely not a sample file";
+  SampleFileReader reader(path);
+  EXPECT_FALSE(reader.ok());
+  EXPECT_NE(reader.error().find("not a sample file"), std::string::npos);
+  SampleRecord record;
+  EXPECT_FALSE(reader.Next(&record));
+
+  // A size field beyond any sample: damage at that record, not an allocation of gigabytes.
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << "RELOCSF1";
+    const unsigned char head[8] = {7, 0, 0, 0, 0xff, 0xff, 0xff, 0x7f};
+    out.write(reinterpret_cast<const char*>(head), sizeof(head));
+  }
+  SampleFileReader huge(path);
+  ASSERT_TRUE(huge.ok());
+  EXPECT_FALSE(huge.Next(&record));
+  EXPECT_NE(huge.error().find("implausible"), std::string::npos) << huge.error();
+  EXPECT_NE(huge.error().find("offset 8"), std::string::npos) << huge.error();
+
+  // Bytes that are a whole record but not a GroundTruth: Decode says so.
+  SampleRecord junk;
+  junk.bytes = {0, 1, 0, 0, 0xff, 0xff, 0xff, 0xff};
+  msg::GroundTruth t;
+  EXPECT_FALSE(SampleFileReader::Decode<msg::GroundTruthPubSubType>(junk, &t));
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace reloc::dds
