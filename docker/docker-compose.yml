@@ -35,7 +35,10 @@ services:
       context: ..
       dockerfile: docker/Dockerfile
     restart: unless-stopped
-    command: ["fastdds", "discovery", "-i", "0", "-l", "0.0.0.0", "-p", "11811"]
+    # `fastdds discovery` without its Python wrapper (which does not pass signals on); it
+    # shuts down cleanly on SIGINT only.
+    command: ["fast-discovery-server", "-i", "0", "-l", "0.0.0.0", "-p", "11811"]
+    stop_signal: SIGINT
     healthcheck:
       # UDP port 11811 (hex 2E23) is bound.
       test: ["CMD-SHELL", "grep -qi ':2E23 ' /proc/net/udp"]

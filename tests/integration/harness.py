@@ -124,7 +124,16 @@ class PipelineTestCase(unittest.TestCase):
         self.tmp = pathlib.Path(tempfile.mkdtemp(prefix="reloc-test-"))
 
     def tearDown(self):
+        # SIGINT first: a participant that exits cleanly removes its shared-memory segments
+        # (SIGKILL would leave them in /dev/shm); whatever still runs after 3 s is killed.
         for p in self.processes:
+            p.signal(signal.SIGINT)
+        deadline = time.monotonic() + 3.0
+        for p in self.processes:
+            try:
+                p.proc.wait(timeout=max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                pass
             p.kill()
 
     def start(self, executable, *args, name=None, domain=True, prefix=()):
@@ -143,9 +152,12 @@ class PipelineTestCase(unittest.TestCase):
         return p
 
     def start_discovery_server(self, address, port=11811, prefix=()):
-        """A `fastdds discovery` server (id 0) listening on address:port, once it is up."""
+        """A discovery server (id 0) listening on address:port, once it is up: the executable
+        behind `fastdds discovery` (fastdds-tools), without its Python wrapper, which does not
+        pass a signal on: the server then dies by SIGKILL and leaves its shared-memory segments.
+        Stop it with SIGINT (it cleans up; on SIGTERM it does not)."""
         server = self.start_command(
-            [*prefix, "fastdds", "discovery", "-i", "0", "-l", address, "-p", port],
+            [*prefix, "fast-discovery-server", "-i", "0", "-l", address, "-p", port],
             "discovery-server")
         server.wait_for_line("Server is running", 20)
         return server

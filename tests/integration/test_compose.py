@@ -1,7 +1,7 @@
 """docker/docker-compose.yml, checked without a Docker engine (these machines have none).
 
 Statically: `docker-compose config` accepts it; every service runs an executable the build makes
-(or fastdds) with flags that executable accepts, on files the image ships; every stage has a
+(or fast-discovery-server) with flags that executable accepts, on files the image ships; every stage has a
 healthcheck and a restart policy; the environment variables choose scenario, change ratio and
 seed; the runtime stage of docker/Dockerfile installs the libraries the executables need.
 
@@ -23,6 +23,7 @@ import netns
 from harness import BIN_DIR, DOMAIN, SOURCE_DIR, PipelineTestCase, read_viewpoints, skip_unless
 
 COMPOSE = SOURCE_DIR / "docker" / "docker-compose.yml"
+COMPOSE_LAN = SOURCE_DIR / "docker" / "compose.lan.yml"
 DOCKERFILE = SOURCE_DIR / "docker" / "Dockerfile"
 IMAGE_PREFIX = "/opt/reloc"  # where the Dockerfile puts bin/ and share/
 STAGES = ("simulator", "detector", "seif", "relocator-hybrid", "relocator-depth-first",
@@ -89,11 +90,31 @@ class ComposeFileTest(PipelineTestCase):
         self.assertEqual(config["services"]["relocator-exhaustive"]["healthcheck"],
                          config["services"]["relocator-hybrid"]["healthcheck"])
 
+    def test_the_lan_override_puts_every_stage_on_its_hosts_network_with_the_lan_profile(self):
+        config = compose_config(COMPOSE_LAN, RELOC_DDS_INTERFACE="192.0.2.7")
+        self.check_commands(config)
+        for name in STAGES:
+            service = config["services"][name]
+            self.assertEqual(service["network_mode"], "host", name)
+            self.assertEqual(service["ipc"], "host", name)  # shared memory between containers
+            env = service["environment"]
+            self.assertEqual(env["RELOC_DDS_PROFILE"], "lan", name)
+            self.assertEqual(env["RELOC_DDS_INTERFACE"], "192.0.2.7", name)
+            self.assertEqual(env["RELOC_DDS_DISCOVERY_SERVER"], "", name)
+        # Without the interface the file does not resolve: the LAN profile needs it.
+        env = {k: v for k, v in os.environ.items() if k != "RELOC_DDS_INTERFACE"}
+        done = subprocess.run(["docker-compose", "-f", str(COMPOSE), "-f", str(COMPOSE_LAN),
+                               "config", "-q"], capture_output=True, text=True, timeout=60,
+                              env=env)
+        self.assertNotEqual(done.returncode, 0)
+        self.assertIn("RELOC_DDS_INTERFACE", done.stderr)
+
     def check_commands(self, config):
         for name, service in config["services"].items():
             command = service["command"]
-            if command[0] == "fastdds":
-                self.assertIsNotNone(shutil.which("fastdds"), name)
+            if command[0] == "fast-discovery-server":  # fastdds-tools
+                self.assertIsNotNone(shutil.which(command[0]), name)
+                self.assertEqual(service.get("stop_signal"), "SIGINT", name)
                 continue
             executable = BIN_DIR / command[0]
             self.assertTrue(executable.exists(), f"{name}: {command[0]} is not built")
@@ -171,6 +192,7 @@ class ComposeRunTest(PipelineTestCase):
     def setUp(self):
         super().setUp()
         self.config = compose_config(RELOC_RESULTS=str(self.tmp / "results"))
+        self.lan = False  # the LAN override: each host's own address as RELOC_DDS_INTERFACE
         self.net = netns.TestNetwork(f"rc{DOMAIN}", ["discovery", *STAGES], f"10.232.{DOMAIN}")
         self.addCleanup(self.net.destroy)
         self.net.create()
@@ -181,6 +203,8 @@ class ComposeRunTest(PipelineTestCase):
         env = {**os.environ, **{k: str(v) for k, v in service.get("environment", {}).items()},
                "PATH": f"{BIN_DIR}:{os.environ['PATH']}"}
         env.pop("RELOC_DDS_INTERFACE", None)
+        if self.lan:
+            env["RELOC_DDS_INTERFACE"] = self.net.address(name)
         if "RELOC_HEALTH_FILE" in env:  # one per service: they share this machine's /tmp
             env["RELOC_HEALTH_FILE"] = str(self.tmp / f"{name}.health")
         return env
@@ -221,9 +245,21 @@ class ComposeRunTest(PipelineTestCase):
         return False
 
     def test_the_services_run_as_stated_complete_the_pipeline(self):
-        (self.tmp / "results").mkdir()
         discovery = self.start_service("discovery")
         self.assertTrue(self.wait_healthy("discovery", discovery, 20), discovery.output())
+        self.run_stages()
+
+    def test_with_the_lan_override_they_complete_it_over_multicast_without_the_server(self):
+        # One namespace per service stands for one host each (host networking, its address
+        # as the interface); `up --no-deps`: no discovery service.
+        self.config = compose_config(COMPOSE_LAN, RELOC_DDS_INTERFACE="192.0.2.7",
+                                     RELOC_RESULTS=str(self.tmp / "results"))
+        self.lan = True
+        self.run_stages()
+        self.assertGreater(self.net.sent_bytes("simulator"), 1_000_000)
+
+    def run_stages(self):
+        (self.tmp / "results").mkdir()
         stages = {name: self.start_service(name) for name in STAGES}
         for name in STAGES:
             # Healthy while running (the healthcheck's 10 s window, refreshed every second).

@@ -24,7 +24,7 @@ class DdsProfilesTest(PipelineTestCase):
 
     def test_discovery_server_profile_gives_the_same_estimates(self):
         # fastdds-tools is one of scripts/setup's packages: its absence is a failure.
-        self.assertIsNotNone(shutil.which("fastdds"), "fastdds (fastdds-tools) is not installed")
+        self.assertIsNotNone(shutil.which("fast-discovery-server"), "fastdds (fastdds-tools) is not installed")
         self.start_discovery_server("127.0.0.1", SERVER_PORT)
         # On this machine's loopback only: UDP restricted to 127.0.0.1 (the network rule).
         self.run_and_compare(["--dds-profile", "discovery-server", "--dds-discovery-server",

@@ -13,7 +13,7 @@ from harness import DOMAIN, SCHEMES, PipelineTestCase, read_viewpoints, skip_unl
 RATIO = "0.3"
 HOSTS = ("discovery", "simulator", "detector", "seif", *SCHEMES, "evaluator")
 WHY_NOT = netns.available() or (
-    "fastdds (fastdds-tools) is not installed" if shutil.which("fastdds") is None else None)
+    "fastdds (fastdds-tools) is not installed" if shutil.which("fast-discovery-server") is None else None)
 
 
 @skip_unless(WHY_NOT)
