@@ -13,6 +13,25 @@ TOPICS = ("odometry", "scan", "ground_truth", "features", "local_map", "estimate
 
 class ThroughputTest(PipelineTestCase):
 
+    def test_dds_ping_measures_every_size_on_both_loopback_profiles(self):
+        for profile in ("localhost", "localhost-udp"):
+            json_path = self.tmp / f"ping-{profile}.json"
+            pong = self.start("dds-ping", "--role", "pong", "--dds-profile", profile,
+                              name=f"pong-{profile}")
+            ping = self.start("dds-ping", "--role", "ping", "--dds-profile", profile, "--count",
+                              "50", "--warmup", "5", "--sizes", "64,16384", "--json", json_path,
+                              name=f"ping-{profile}")
+            self.assertEqual(ping.wait(60), 0, self.outputs())
+            self.assertEqual(pong.wait(10), 0, pong.output())  # leaves once ping is gone
+            result = self.read_json(json_path)
+            print(profile, ping.output())
+            self.assertEqual([s["bytes"] for s in result["sizes"]], [64, 16384])
+            for s in result["sizes"]:
+                self.assertEqual(s["samples"], 50)
+                self.assertGreater(s["p50_us"], 0)
+                self.assertLessEqual(s["p50_us"], s["p99_us"])
+                self.assertLessEqual(s["p99_us"], s["max_us"])
+
     def run_mode(self, mode):
         summary = self.tmp / f"{mode}.json"
         self.start("landmark-detector", "--exit-when-done", "--log-level", "warn")
