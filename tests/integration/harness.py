@@ -12,6 +12,7 @@ import tempfile
 import threading
 import time
 import unittest
+import unittest.mock
 
 BIN_DIR = pathlib.Path(os.environ.get("RELOC_BIN_DIR", "../../build/bin")).resolve()
 SOURCE_DIR = pathlib.Path(os.environ.get("RELOC_SOURCE_DIR", "../..")).resolve()
@@ -19,6 +20,20 @@ DOMAIN = os.environ.get("RELOC_TEST_DOMAIN", "42")
 
 
 SCHEMES = ("hybrid", "depth-first", "breadth-first")
+# Tests that kill and restart a stage on loopback run over UDP only (the localhost-udp profile,
+# given to every process by RELOC_DDS_PROFILE) and restart after the lease (3 s). With the
+# shared-memory transport (Fast DDS 2.9) a restarted participant was at times never matched again
+# by some of the others: within the lease (2 of 6 runs), at 3.5 s once under a full suite's load,
+# at 6 s in 2 of 3 runs (docs/operations.md). UDP showed no such failure.
+RESTART_PROFILE = "localhost-udp"
+RESTART_DELAY_S = 3.5
+
+
+def restart_profile(testcase):
+    """Gives every process the test starts the restart profile (see RESTART_PROFILE)."""
+    patch = unittest.mock.patch.dict(os.environ, {"RELOC_DDS_PROFILE": RESTART_PROFILE})
+    patch.start()
+    testcase.addCleanup(patch.stop)
 # Everything the relocators decide (timings excluded: they are measured, not computed).
 ESTIMATE_COLUMNS = (
     "state", "valid", "x_m", "y_m", "theta_rad", "psi_x_m", "psi_y_m", "psi_theta_rad",
@@ -179,22 +194,27 @@ class PipelineTestCase(unittest.TestCase):
         return json.loads(out)
 
     def start_pipeline(self, ratio, out, schemes=SCHEMES, dds=(), dds_per_stage=None,
-                       prefixes=None):
+                       prefixes=None, scenario=None, source="sensor-simulator"):
         """The whole pipeline in lockstep, one process per stage, the evaluator writing to `out`.
         `dds`: DDS options for every process, or `dds_per_stage[stage]` per stage;
         `prefixes[stage]`: a command prefix per stage (stages: simulator, detector, seif,
-        evaluator, and each scheme). Returns the evaluator."""
+        evaluator, and each scheme); `scenario`: a scenario file for every stage (default: the
+        default scenario), played by `source` (sensor-simulator or dataset-player). Returns the
+        evaluator."""
         prefixes = prefixes or {}
         dds_per_stage = dds_per_stage or {}
+        scenario_args = ("--scenario", scenario) if scenario else ()
 
         def start(stage, executable, *args, **kwargs):
+            if stage != "evaluator":
+                args = (*args, *scenario_args)
             return self.start(executable, *args, *dds_per_stage.get(stage, dds),
                               prefix=prefixes.get(stage, ()), **kwargs)
 
         expect = []
         for name in ("landmark-detector", "seif", "evaluator", *schemes):
             expect += ["--expect", name]
-        start("simulator", "sensor-simulator", "--change-ratio", ratio, *expect)
+        start("simulator", source, "--change-ratio", ratio, *expect)
         start("detector", "landmark-detector", "--exit-when-done")
         start("seif", "seif", "--exit-when-done")
         for s in schemes:
@@ -202,16 +222,19 @@ class PipelineTestCase(unittest.TestCase):
         return start("evaluator", "evaluator", "--schemes", *schemes, "--out", out,
                      "--timeout-s", "150")
 
-    def in_process_estimates(self, ratio, schemes=SCHEMES):
-        """reloc-eval's estimates of the default scenario at `ratio`: {(scheme, seq): row}."""
+    def in_process_estimates(self, ratio, schemes=SCHEMES, scenario=None):
+        """reloc-eval's estimates of a scenario (default: the default one) at `ratio`:
+        {(scheme, seq): row}."""
         single = self.tmp / f"single-{ratio}"
+        scenario_args = ("--scenario", scenario) if scenario else ()
         code, text = self.run_tool("reloc-eval", "--ratios", ratio, "--schemes", ",".join(schemes),
-                                   "--jobs", "1", "--viewpoints", "--out", single, timeout_s=120)
+                                   "--jobs", "1", "--viewpoints", "--out", single, *scenario_args,
+                                   timeout_s=120)
         self.assertEqual(code, 0, text)
         return read_viewpoints(single / "viewpoints.csv")
 
-    def assert_same_estimates(self, multi_rows, single_rows, schemes=SCHEMES):
-        self.assertEqual(len(single_rows), 400 * len(schemes))
+    def assert_same_estimates(self, multi_rows, single_rows, schemes=SCHEMES, viewpoints=400):
+        self.assertEqual(len(single_rows), viewpoints * len(schemes))
         self.assertEqual(sorted(multi_rows), sorted(single_rows))
         for key, expected in single_rows.items():
             for column in ESTIMATE_COLUMNS:

@@ -1,4 +1,6 @@
-"""Stages killed (SIGKILL) mid-run and restarted, on loopback in lockstep:
+"""Stages killed (SIGKILL) mid-run and restarted, on loopback in lockstep, over UDP only
+(harness.RESTART_PROFILE: the shared-memory transport does not always rematch a restarted
+participant in Fast DDS 2.9):
 - a simulator restarted with --resume continues the run its consumers are on: the estimates are
   identical, viewpoint by viewpoint, to the in-process run (nothing lost, nothing different);
 - a restarted detector rebuilds its tracks from the scans its readers' history still holds;
@@ -11,15 +13,17 @@ import signal
 import time
 import unittest
 
-from harness import SCHEMES, PipelineTestCase, read_viewpoints
+from harness import (RESTART_DELAY_S, SCHEMES, PipelineTestCase, read_viewpoints,
+                     restart_profile)
 
 RATIO = "0.3"
-# A participant restarted within the lease duration (3 s) of the one it replaces was seen, with
-# the shared-memory transport, never to be matched again (Fast DDS 2.9): wait it out.
-RESTART_DELAY_S = 3.5
 
 
 class FaultsTest(PipelineTestCase):
+
+    def setUp(self):
+        super().setUp()
+        restart_profile(self)
 
     def start_all(self, out, schemes=SCHEMES):
         expect = []

@@ -9,7 +9,7 @@ import signal
 import time
 import unittest
 
-from harness import PipelineTestCase
+from harness import RESTART_DELAY_S, PipelineTestCase, restart_profile
 
 SCHEMES = ("hybrid", "depth-first", "breadth-first")
 
@@ -57,6 +57,7 @@ class RelocatorPipelineTest(PipelineTestCase):
         self.assertLess(s["estimates"]["hybrid"]["error_m"], 2.0)
 
     def test_a_killed_relocator_restarts_and_resumes(self):
+        restart_profile(self)
         self.start_pipeline(("hybrid",))
         first = self.start("ransac-relocator", "--scheme", "hybrid", name="hybrid-1")
         summary = self.tmp / "mon.json"
@@ -65,9 +66,7 @@ class RelocatorPipelineTest(PipelineTestCase):
         first.wait_for_line("viewpoint 100:", 60)
         first.signal(signal.SIGKILL)
         first.wait(10)
-        # Restart after the lease (3 s): a shared-memory participant restarted sooner was seen
-        # never to be matched again (Fast DDS 2.9; docs/operations.md).
-        time.sleep(3.5)
+        time.sleep(RESTART_DELAY_S)  # after the lease; over UDP (harness.RESTART_PROFILE)
         second = self.start("ransac-relocator", "--scheme", "hybrid", "--exit-when-done",
                             name="hybrid-2")
         # Exit 1 when a stream was not clean: repeats of the restart are allowed, checked below.

@@ -11,17 +11,20 @@ namespace fdds = eprosima::fastdds::dds;
 fdds::DataWriter* CreateWriter(Participant& participant,
                                fdds::Topic* topic,
                                QosPreset preset,
-                               fdds::DataWriterListener* listener) {
+                               fdds::DataWriterListener* listener,
+                               int stream_history) {
   auto* publisher = participant.publisher();
   auto qos = MakeWriterQos(preset, publisher->get_default_datawriter_qos());
   // An unkeyed stream has one instance, and Fast DDS bounds it by max_samples, not by the
   // per-instance limit: without this a writer kept 4096 samples, and SEIF's growing local maps
   // made its memory grow with the square of the run (166 MB over 1300 viewpoints in the soak).
+  // Each writer says how many it keeps (kStreamWriterHistory unless it says otherwise).
   const eprosima::fastdds::dds::TypeSupport type =
       participant.get()->find_type(topic->get_type_name());
   if (preset == QosPreset::kStream && !type.empty() && !type->m_isGetKeyDefined) {
     qos.resource_limits().max_instances = 1;
-    qos.resource_limits().max_samples = kStreamHistoryDepth;
+    qos.resource_limits().max_samples = stream_history;
+    qos.resource_limits().max_samples_per_instance = stream_history;
   }
   auto* writer =
       publisher->create_datawriter(topic, qos, listener, fdds::StatusMask::publication_matched());

@@ -58,11 +58,13 @@ class ReaderListener : public eprosima::fastdds::dds::DataReaderListener {
   std::atomic<int> lost_{0};
 };
 
+// `stream_history`: how many samples an unkeyed stream's writer keeps (kStream only).
 eprosima::fastdds::dds::DataWriter* CreateWriter(
     Participant& participant,
     eprosima::fastdds::dds::Topic* topic,
     QosPreset preset,
-    eprosima::fastdds::dds::DataWriterListener* listener);
+    eprosima::fastdds::dds::DataWriterListener* listener,
+    int stream_history);
 eprosima::fastdds::dds::DataReader* CreateReader(
     Participant& participant,
     eprosima::fastdds::dds::Topic* topic,
@@ -82,10 +84,20 @@ class Writer {
  public:
   using Sample = typename PubSubType::type;
 
-  Writer(Participant& participant, const std::string& topic, QosPreset preset)
+  // `stream_history` (kStream): the samples the writer keeps for late joiners and
+  // retransmission; a full history blocks Write until the oldest is acknowledged. Fast DDS keeps
+  // a buffer per slot as large as the largest sample it held, so a stream of large, growing
+  // samples (the local map) should keep few.
+  Writer(Participant& participant,
+         const std::string& topic,
+         QosPreset preset,
+         int stream_history = kStreamWriterHistory)
       : participant_(participant),
-        writer_(internal::CreateWriter(
-            participant, participant.GetTopic<PubSubType>(topic), preset, &listener_)) {}
+        writer_(internal::CreateWriter(participant,
+                                       participant.GetTopic<PubSubType>(topic),
+                                       preset,
+                                       &listener_,
+                                       stream_history)) {}
   ~Writer() { participant_.publisher()->delete_datawriter(writer_); }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;

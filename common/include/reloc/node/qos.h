@@ -23,6 +23,11 @@ eprosima::fastdds::dds::DataReaderQos MakeReaderQos(
 
 // History bound of the stream preset (samples per instance).
 inline constexpr int kStreamHistoryDepth = 64;
+// Samples an unkeyed stream's writer keeps (the default of Writer's stream_history): what a
+// reader that matches late still receives (transient-local), and what a restarted one replays.
+// 64 lost the first features of a free-mode run to a monitor whose reader matched the detector
+// after 64 viewpoints; the bound that matters for memory is per topic (SEIF's local map keeps 8).
+inline constexpr int kStreamWriterHistory = 256;
 // Readers of streams keep everything until the node takes it. A bounded keep-all reader that
 // fills up (e.g. samples arriving before run_info lets the node take them) was seen to stall
 // the stream for good on Fast DDS 2.9, so the bound that backpressures is the writer's.
