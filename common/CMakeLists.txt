@@ -24,6 +24,8 @@ add_library(reloc_node
     src/node/logging.cpp
     src/node/health.cpp
     src/node/sample_file.cpp
+    src/node/source_node.cpp
+    src/node/source_cli.cpp
     src/node/cli.cpp)
 add_library(reloc::node ALIAS reloc_node)
 reloc_target_defaults(reloc_node)

@@ -31,6 +31,8 @@ reloc_unit_test(batch_reference_test SOURCES unit/batch_reference_test.cpp
 reloc_unit_test(simulator_test
   SOURCES unit/world_test.cpp unit/trajectory_test.cpp unit/simulator_test.cpp
   LIBS reloc::simulator)
+reloc_unit_test(dataset_test SOURCES unit/dataset_test.cpp LIBS reloc::dataset)
+reloc_unit_test(run_record_test SOURCES unit/run_record_test.cpp LIBS reloc::evaluation)
 reloc_unit_test(relocator_test SOURCES unit/relocator_test.cpp LIBS reloc::relocator reloc::pipeline)
 
 # reloc-inject: a scripted fake sensor source for the bad-input integration tests.
@@ -65,6 +67,7 @@ reloc_integration_test(integration.faults test_faults 25)
 reloc_integration_test(integration.soak test_soak 28)
 reloc_integration_test(integration.throughput test_throughput 29)
 reloc_integration_test(integration.swap test_swap 30)
+reloc_integration_test(integration.dataset_player test_dataset_player 31)
 # The shutdown test counts shared-memory files; nothing else may create them meanwhile.
 set_tests_properties(integration.shutdown PROPERTIES RUN_SERIAL TRUE)
 # The soak run checks that no shared-memory segment is left: nothing else may make any meanwhile.

@@ -124,51 +124,67 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
   Problems p;
   p.Require(!s.name().empty(), "name", "required (a short identifier of the scenario)");
 
-  p.Require(s.world().has_bounds(), "world.bounds", "required");
-  p.Box(s.world().bounds(), "world.bounds");
-  p.Require(s.world().landmark_count() > 0 && s.world().landmark_count() <= 10000000,
-            "world.landmark_count",
-            "is " + std::to_string(s.world().landmark_count()) + ", allowed [1, 10000000]");
-
-  p.Require(s.has_mapped_area(), "mapped_area", "required");
-  p.Box(s.mapped_area(), "mapped_area");
-  p.Require(BoxContains(s.world().bounds(), s.mapped_area()),
-            "mapped_area",
-            "must lie inside world.bounds");
-
   p.InRange(s.change().ratio(), 0.0, 1.0, true, "change.ratio", "[0, 1)");
+  if (s.has_dataset()) {
+    // A dataset replaces the world and the path (services/dataset-player).
+    const auto& d = s.dataset();
+    p.Require(!d.directory().empty(), "dataset.directory", "required");
+    p.Require(d.robot() >= 1 && d.robot() <= 5,
+              "dataset.robot",
+              "is " + std::to_string(d.robot()) + ", MR.CLAM has robots 1 to 5");
+    p.NonNegative(d.start_s(), "dataset.start_s");
+    p.NonNegative(d.duration_s(), "dataset.duration_s");
+    p.InRange(d.frame_tolerance_s(), 0.0, 1.0, false, "dataset.frame_tolerance_s", "[0, 1] s");
+    p.NonNegative(d.min_period_s(), "dataset.min_period_s");
+    p.NonNegative(d.min_travel_m(), "dataset.min_travel_m");
+    p.NonNegative(d.map_margin_m(), "dataset.map_margin_m");
+    if (s.has_mapped_area()) p.Box(s.mapped_area(), "mapped_area");
+  } else {
+    p.Require(s.world().has_bounds(), "world.bounds", "required");
+    p.Box(s.world().bounds(), "world.bounds");
+    p.Require(s.world().landmark_count() > 0 && s.world().landmark_count() <= 10000000,
+              "world.landmark_count",
+              "is " + std::to_string(s.world().landmark_count()) + ", allowed [1, 10000000]");
 
-  const auto& path = s.path();
-  p.Require(path.has_start(), "path.start", "required");
-  p.Require(path.has_goal(), "path.goal", "required");
-  p.Require(
-      BoxContains(s.world().bounds(), path.start()), "path.start", "must lie inside world.bounds");
-  p.Require(
-      BoxContains(s.world().bounds(), path.goal()), "path.goal", "must lie inside world.bounds");
-  for (int i = 0; i < path.waypoints_size(); ++i) {
-    p.Require(BoxContains(s.world().bounds(), path.waypoints(i)),
-              "path.waypoints[" + std::to_string(i) + "]",
+    p.Require(s.has_mapped_area(), "mapped_area", "required");
+    p.Box(s.mapped_area(), "mapped_area");
+    p.Require(BoxContains(s.world().bounds(), s.mapped_area()),
+              "mapped_area",
               "must lie inside world.bounds");
-  }
-  p.Positive(path.step_m(), "path.step_m");
-  p.Positive(path.speed_mps(), "path.speed_mps");
-  // The time between viewpoints: stamps must advance, and a tracker predicts across it.
-  const double interval_s = path.step_m() / path.speed_mps();
-  if (path.step_m() > 0.0 && path.speed_mps() > 0.0) {
-    p.InRange(interval_s,
-              1e-3,
-              10.0,
-              false,
-              "path.step_m / path.speed_mps",
-              "[0.001, 10] s between viewpoints");
-  }
-  if (path.step_m() > 0.0 && std::isfinite(path.step_m())) {
-    const double length = PathLength(path);
-    p.Require(std::isfinite(length) && length >= path.step_m(),
-              "path",
-              "must be at least one path.step_m long");
-    p.Require(!(length / path.step_m() > 1e7), "path", "has more than 10^7 viewpoints");
-    p.Require(!(length / path.speed_mps() > 1e9), "path", "takes more than 10^9 s");
+
+    const auto& path = s.path();
+    p.Require(path.has_start(), "path.start", "required");
+    p.Require(path.has_goal(), "path.goal", "required");
+    p.Require(BoxContains(s.world().bounds(), path.start()),
+              "path.start",
+              "must lie inside world.bounds");
+    p.Require(
+        BoxContains(s.world().bounds(), path.goal()), "path.goal", "must lie inside world.bounds");
+    for (int i = 0; i < path.waypoints_size(); ++i) {
+      p.Require(BoxContains(s.world().bounds(), path.waypoints(i)),
+                "path.waypoints[" + std::to_string(i) + "]",
+                "must lie inside world.bounds");
+    }
+    p.Positive(path.step_m(), "path.step_m");
+    p.Positive(path.speed_mps(), "path.speed_mps");
+    // The time between viewpoints: stamps must advance, and a tracker predicts across it.
+    const double interval_s = path.step_m() / path.speed_mps();
+    if (path.step_m() > 0.0 && path.speed_mps() > 0.0) {
+      p.InRange(interval_s,
+                1e-3,
+                10.0,
+                false,
+                "path.step_m / path.speed_mps",
+                "[0.001, 10] s between viewpoints");
+    }
+    if (path.step_m() > 0.0 && std::isfinite(path.step_m())) {
+      const double length = PathLength(path);
+      p.Require(std::isfinite(length) && length >= path.step_m(),
+                "path",
+                "must be at least one path.step_m long");
+      p.Require(!(length / path.step_m() > 1e7), "path", "has more than 10^7 viewpoints");
+      p.Require(!(length / path.speed_mps() > 1e9), "path", "takes more than 10^9 s");
+    }
   }
 
   p.Positive(s.laser().max_range_m(), "laser.max_range_m");

@@ -10,7 +10,6 @@ target_link_libraries(reloc_simulator PUBLIC reloc::common)
 
 add_library(reloc_simulator_node
     src/simulator_node.cpp
-    src/simulator_cli.cpp
     src/describe.cpp)
 add_library(reloc::simulator_node ALIAS reloc_simulator_node)
 reloc_target_defaults(reloc_simulator_node)

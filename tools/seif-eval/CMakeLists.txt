@@ -8,4 +8,4 @@ target_include_directories(reloc_batch_reference PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(reloc_batch_reference PUBLIC reloc::common)
 
 reloc_executable(seif_eval OUTPUT_NAME seif-eval SOURCES src/main.cpp
-                 LIBS reloc::batch_reference reloc::simulator reloc::detector reloc::seif reloc::node)
+                 LIBS reloc::batch_reference reloc::pipeline reloc::detector reloc::seif reloc::node)

@@ -1,10 +1,9 @@
-#include "reloc/simulator/simulator_cli.h"
-
 #include "reloc/common/scenario.h"
+#include "reloc/node/source_node.h"
 
-namespace reloc::sim {
+namespace reloc {
 
-void AddSimulatorOptions(CLI::App& app, SimulatorCli& cli) {
+void AddSourceOptions(CLI::App& app, SourceCli& cli) {
   app.add_option(
       "--scenario", cli.scenario_path, "Scenario file (default: scenarios/paper.textproto)");
   app.add_option("--change-ratio", cli.change_ratio, "Override change.ratio, in [0, 1)");
@@ -34,14 +33,10 @@ void AddSimulatorOptions(CLI::App& app, SimulatorCli& cli) {
                  "With --resume: how long to listen for the consumers' acknowledgements")
       ->check(CLI::Range(0.1, 60.0))
       ->capture_default_str();
-  app.add_flag("--describe", cli.describe, "Print the world the scenario makes as JSON and exit");
-  app.add_option("--map-csv",
-                 cli.map_csv,
-                 "With --describe: write the global map as CSV (x_m,y_m,changed), for pictures");
   AddCommonOptions(app, cli.node.common);
 }
 
-void ApplySimulatorOptions(SimulatorCli& cli) {
+void ApplySourceOptions(SourceCli& cli, bool needs_consumers) {
   const std::string path = cli.scenario_path.empty() ? DefaultScenarioPath() : cli.scenario_path;
   config::Scenario scenario = ReadScenarioFile(path);
   if (cli.change_ratio) scenario.mutable_change()->set_ratio(*cli.change_ratio);
@@ -58,7 +53,7 @@ void ApplySimulatorOptions(SimulatorCli& cli) {
     for (const auto& name : cli.expect) scenario.mutable_timing()->add_lockstep_consumers(name);
   }
   CheckScenario(scenario, path + " (with command-line overrides)");
-  if (!cli.describe && scenario.timing().mode() == config::Timing::LOCKSTEP &&
+  if (needs_consumers && scenario.timing().mode() == config::Timing::LOCKSTEP &&
       scenario.timing().lockstep_consumers_size() == 0) {
     throw ConfigError(
         "lockstep mode needs the consumers to wait for: pass --expect NAME (repeatable) or set "
@@ -70,4 +65,4 @@ void ApplySimulatorOptions(SimulatorCli& cli) {
                                      cli.node.scenario.timing().lockstep_consumers().end());
 }
 
-}  // namespace reloc::sim
+}  // namespace reloc

@@ -1,9 +1,10 @@
-#include "reloc/simulator/simulator_node.h"
+#include "reloc/node/source_node.h"
 
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <set>
 #include <thread>
@@ -22,9 +23,8 @@
 #include "reloc/node/health.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
-#include "reloc/simulator/simulator.h"
 
-namespace reloc::sim {
+namespace reloc {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -35,12 +35,14 @@ std::string Join(const std::vector<std::string>& names) {
   return out;
 }
 
-class SimulatorNode {
+class SourceNode {
  public:
-  explicit SimulatorNode(const SimulatorNodeOptions& options)
+  SourceNode(const SourceNodeOptions& options, SourceFactory factory)
       : options_(options),
-        simulator_(std::in_place, options.scenario, NewRandomId()),
-        participant_("sensor-simulator", options.common.domain, DdsSettingsOf(options.common)),
+        factory_(std::move(factory)),
+        source_(factory_(NewRandomId())),
+        participant_(
+            options.participant_name, options.common.domain, DdsSettingsOf(options.common)),
         run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched),
         global_map_(participant_, topics::kGlobalMap, dds::QosPreset::kLatched),
         odometry_(participant_, topics::kOdometry, dds::QosPreset::kStream),
@@ -52,26 +54,22 @@ class SimulatorNode {
 
   int Run() {
     const auto& timing = options_.scenario.timing();
-    const auto n = simulator_->viewpoint_count();
+    const auto n = source_->viewpoint_count();
     spdlog::info("run {:016x}: scenario '{}', seed {}, change ratio {}, {} viewpoints, mode {}",
-                 simulator_->run_id(),
+                 source_->run_id(),
                  options_.scenario.name(),
                  options_.scenario.seed(),
                  options_.scenario.change().ratio(),
                  n,
                  TimingModeName(timing.mode()));
-    spdlog::info("world: {} landmarks ({} changed), global map: {} landmarks, {} moving objects",
-                 simulator_->world().landmarks.size(),
-                 simulator_->world().changed_count,
-                 simulator_->world().global_map.landmarks.size(),
-                 simulator_->objects().size());
+    spdlog::info("{}", source_->Describe());
     spdlog::info("DDS profile: {}", participant_.profile_path());
 
     const bool lockstep = timing.mode() == config::Timing::LOCKSTEP;
     if (lockstep && options_.resume && !Resume()) return Stopped();
     const auto keep_trying = [] { return !ShutdownRequested(); };
-    if (!run_info_.Write(ToIdl(simulator_->run_info(false)), keep_trying)) return 1;
-    if (!global_map_.Write(ToIdl(simulator_->global_map()), keep_trying)) return 1;
+    if (!run_info_.Write(ToIdl(source_->run_info(false)), keep_trying)) return 1;
+    if (!global_map_.Write(ToIdl(source_->global_map()), keep_trying)) return 1;
     spdlog::info("published run_info and global map (latched)");
 
     if (lockstep) {
@@ -83,10 +81,10 @@ class SimulatorNode {
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
         timing.mode() == config::Timing::REALTIME ? 1.0 / timing.rate_hz() : 0.0));
     auto next_tick = Clock::now();
-    while (!simulator_->done()) {
+    while (!source_->done()) {
       Heartbeat();
       if (ShutdownRequested()) return Stopped();
-      const Viewpoint viewpoint = simulator_->Next();
+      const SensorViewpoint viewpoint = source_->Next();
       const auto seq = viewpoint.odometry.stamp.seq;
       if (!odometry_.Write(ToIdl(viewpoint.odometry), keep_trying) ||
           !scan_.Write(ToIdl(viewpoint.scan), keep_trying) ||
@@ -101,7 +99,7 @@ class SimulatorNode {
         std::this_thread::sleep_until(next_tick);
       }
     }
-    run_info_.Write(ToIdl(simulator_->run_info(true)), keep_trying);
+    run_info_.Write(ToIdl(source_->run_info(true)), keep_trying);
     // Nothing is lost at the end: wait until every matched reader has every sample.
     const auto timeout = std::chrono::milliseconds(5000);
     const bool delivered =
@@ -115,15 +113,15 @@ class SimulatorNode {
  private:
   int Stopped() {
     spdlog::info("stopped by signal at viewpoint {} of {}",
-                 simulator_->next_seq() - 1,
-                 simulator_->viewpoint_count());
+                 source_->next_seq() - 1,
+                 source_->viewpoint_count());
     return 1;
   }
 
   // Listens for the consumers' latest acknowledgements; when they are on a run, takes that run
-  // over: the same run id, the simulation advanced past the last viewpoint they finished (its
-  // draws are a function of the seed and the viewpoint, so the rest is what the killed simulator
-  // would have published). False on shutdown.
+  // over: the same run id, the source advanced past the last viewpoint they finished (the
+  // simulator's draws are a function of the seed and the viewpoint, a dataset is fixed: the rest
+  // is what the killed source would have published). False on shutdown.
   bool Resume() {
     spdlog::info("resume: listening {:.1f} s for the consumers' acknowledgements",
                  options_.resume_wait_s);
@@ -152,18 +150,18 @@ class SimulatorNode {
     }
     const std::optional<ResumePoint> point = FindResumePoint(book_.expected(), heard);
     if (!point) {
-      spdlog::info("resume: no consumer is on a run; starting run {:016x}", simulator_->run_id());
+      spdlog::info("resume: no consumer is on a run; starting run {:016x}", source_->run_id());
       return true;
     }
-    simulator_.emplace(options_.scenario, point->run_id);
-    while (simulator_->next_seq() <= point->last_done && !simulator_->done()) simulator_->Next();
+    source_ = factory_(point->run_id);
+    while (source_->next_seq() <= point->last_done && !source_->done()) source_->Next();
     for (const auto& ack : heard) {
       if (ack.run_id == point->run_id) book_.Record(ack.consumer, ack.seq);
     }
     spdlog::info("resume: run {:016x} continues after viewpoint {} of {}",
                  point->run_id,
                  point->last_done,
-                 simulator_->viewpoint_count());
+                 source_->viewpoint_count());
     return true;
   }
 
@@ -192,7 +190,7 @@ class SimulatorNode {
       acks.clear();
       acks_.Take(&acks);
       for (const auto& ack : acks) {
-        if (ack.header().run_id() != simulator_->run_id()) {
+        if (ack.header().run_id() != source_->run_id()) {
           ++foreign_acks_;
           continue;
         }
@@ -209,8 +207,9 @@ class SimulatorNode {
     }
   }
 
-  const SimulatorNodeOptions& options_;
-  std::optional<Simulator> simulator_;
+  const SourceNodeOptions& options_;
+  SourceFactory factory_;
+  std::unique_ptr<SensorSource> source_;  // the simulator or a dataset player
   dds::Wakeup wakeup_;
   dds::Participant participant_;
   dds::Writer<msg::RunInfoPubSubType> run_info_;
@@ -226,9 +225,9 @@ class SimulatorNode {
 
 }  // namespace
 
-int RunSimulatorNode(const SimulatorNodeOptions& options) {
-  SimulatorNode node(options);
+int RunSourceNode(const SourceNodeOptions& options, SourceFactory factory) {
+  SourceNode node(options, std::move(factory));
   return node.Run();
 }
 
-}  // namespace reloc::sim
+}  // namespace reloc

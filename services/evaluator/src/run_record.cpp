@@ -92,6 +92,15 @@ std::vector<SchemeSummary> RunRecord::Summaries(std::uint64_t last_seq) const {
     for (std::uint64_t seq = last_seq; seq >= 1 && errors[seq] < success_m_; --seq) {
       s.relocated_at = static_cast<std::int64_t>(seq);
     }
+    if (s.relocated_at > 0) {
+      std::vector<double> after(errors.begin() + s.relocated_at, errors.end());
+      std::sort(after.begin(), after.end());
+      s.error_after_median_m = after[after.size() / 2];
+      s.error_after_p90_m = after[std::min(after.size() - 1, after.size() * 9 / 10)];
+      s.relocated_at_s = static_cast<double>(
+                             by_seq.at(static_cast<std::uint64_t>(s.relocated_at)).stamp.stamp_ns) *
+                         1e-9;
+    }
     for (std::uint64_t seq = last_seq; seq >= 1 && relocated[seq]; --seq) {
       s.state_relocated_at = static_cast<std::int64_t>(seq);
     }

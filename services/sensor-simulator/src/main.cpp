@@ -6,6 +6,7 @@
 #include "reloc/node/shutdown.h"
 #include "reloc/simulator/describe.h"
 #include "reloc/simulator/simulator_cli.h"
+#include "reloc/simulator/simulator_node.h"
 
 int main(int argc, char** argv) {
   reloc::InstallShutdownHandler();

@@ -75,6 +75,19 @@ RunInfo Simulator::run_info(bool finished) const {
   return info;
 }
 
+std::map<int, Eigen::Vector2d> Simulator::world_landmarks() const {
+  std::map<int, Eigen::Vector2d> out;
+  for (const auto& l : world_.landmarks) out[static_cast<int>(l.id)] = l.position_m;
+  return out;
+}
+
+std::string Simulator::Describe() const {
+  return "world: " + std::to_string(world_.landmarks.size()) + " landmarks (" +
+         std::to_string(world_.changed_count) +
+         " changed), global map: " + std::to_string(world_.global_map.landmarks.size()) +
+         " landmarks, " + std::to_string(objects_.size()) + " moving objects";
+}
+
 Viewpoint Simulator::Next() {
   const std::uint64_t k = next_++;
   MoveObjects(dt_s_);

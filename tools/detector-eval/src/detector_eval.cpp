@@ -4,17 +4,17 @@
 #include <chrono>
 
 #include "reloc/detector/detector.h"
-#include "reloc/simulator/simulator.h"
+#include "reloc/pipeline/pipeline.h"
 
 namespace reloc::eval {
 
 DetectorRun RunDetector(const config::Scenario& scenario) {
-  sim::Simulator simulator(scenario, 1);
+  const auto source = pipeline::MakeSensorSource(scenario, 1);
   detector::LandmarkDetector detector(scenario.detector(), scenario.laser());
   DetectorRun run;
-  run.cost_us.reserve(simulator.viewpoint_count());
-  while (!simulator.done()) {
-    const sim::Viewpoint v = simulator.Next();
+  run.cost_us.reserve(source->viewpoint_count());
+  while (!source->done()) {
+    const SensorViewpoint v = source->Next();
     const auto start = std::chrono::steady_clock::now();
     const detector::Detection detection = detector.Process(v.odometry, v.scan);
     run.cost_us.push_back(

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "reloc/dataset/dataset_source.h"
 #include "reloc/detector/detector.h"
 #include "reloc/seif/local_mapper.h"
 #include "reloc/simulator/simulator.h"
@@ -11,10 +12,10 @@ namespace reloc::pipeline {
 struct InProcessPipeline::Impl {
   Impl(const config::Scenario& s, std::vector<config::Relocator> schemes)
       : scenario(s),
-        simulator(s, 1),
+        source(MakeSensorSource(s, 1)),
         detector(s.detector(), s.laser()),
         mapper(s.seif(), s.laser()),
-        map(simulator.global_map()) {
+        map(source->global_map()) {
     for (const auto& options : schemes) {
       relocators.emplace_back(options, s.seed());
       std::string why;
@@ -22,7 +23,7 @@ struct InProcessPipeline::Impl {
     }
   }
   config::Scenario scenario;
-  sim::Simulator simulator;
+  std::unique_ptr<SensorSource> source;
   detector::LandmarkDetector detector;
   seif::LocalMapper mapper;
   GlobalMap map;
@@ -35,10 +36,10 @@ InProcessPipeline::InProcessPipeline(const config::Scenario& scenario,
 
 InProcessPipeline::~InProcessPipeline() = default;
 
-bool InProcessPipeline::done() const { return impl_->simulator.done(); }
+bool InProcessPipeline::done() const { return impl_->source->done(); }
 
 std::uint32_t InProcessPipeline::viewpoint_count() const {
-  return impl_->simulator.viewpoint_count();
+  return impl_->source->viewpoint_count();
 }
 
 const GlobalMap& InProcessPipeline::global_map() const { return impl_->map; }
@@ -48,7 +49,7 @@ const relocator::IncrementalRansac& InProcessPipeline::relocator(std::size_t k) 
 }
 
 const std::vector<Pose2>& InProcessPipeline::true_poses() const {
-  return impl_->simulator.true_poses();
+  return impl_->source->true_poses();
 }
 
 namespace {
@@ -60,7 +61,7 @@ double MsSince(std::chrono::steady_clock::time_point start) {
 
 ViewpointResult InProcessPipeline::Next() {
   const auto sim_start = std::chrono::steady_clock::now();
-  const sim::Viewpoint v = impl_->simulator.Next();
+  const SensorViewpoint v = impl_->source->Next();
   const double simulator_ms = MsSince(sim_start);
   const auto detector_start = std::chrono::steady_clock::now();
   const auto detection = impl_->detector.Process(v.odometry, v.scan);
@@ -86,6 +87,17 @@ ViewpointResult InProcessPipeline::Next() {
   }
   return result;
 }
+
+std::unique_ptr<SensorSource> MakeSensorSource(const config::Scenario& scenario,
+                                               std::uint64_t run_id) {
+  if (scenario.has_dataset()) {
+    return std::make_unique<dataset::DatasetSource>(
+        scenario, dataset::ResolveDatasetDirectory(scenario), run_id);
+  }
+  return std::make_unique<sim::Simulator>(scenario, run_id);
+}
+
+const SensorSource& InProcessPipeline::source() const { return *impl_->source; }
 
 config::Relocator SchemeOptions(const config::Scenario& scenario,
                                 config::Relocator::Scheme scheme) {

@@ -377,7 +377,8 @@ int main(int argc, char** argv) {
         "change_ratio,seed,scheme,np,goal_error_m,goal_error_raw_m,goal_heading_error_rad,"
         "relocated_at_viewpoint,"
         "state_relocated_at_viewpoint,final_state,mean_ransac_ms,p99_ransac_ms,"
-        "mean_generation_ms,mean_seif_ms,hypotheses_final,features_final,pairs_total";
+        "mean_generation_ms,mean_seif_ms,hypotheses_final,features_final,pairs_total,"
+        "relocated_at_s,error_after_median_m,error_after_p90_m";
     std::ostringstream csv;
     csv << std::setprecision(10) << header << '\n';
     std::printf("%6s %5s %22s %7s %9s %8s %8s %15s %8s %8s %9s\n",
@@ -401,7 +402,8 @@ int main(int argc, char** argv) {
             << r.goal_heading_error_rad << ',' << r.relocated_at << ',' << r.state_relocated_at
             << ',' << state << ',' << r.mean_ms << ',' << r.p99_ms << ',' << r.mean_generation_ms
             << ',' << run.mean_seif_ms << ',' << r.hypotheses_final << ',' << r.features_final
-            << ',' << r.pairs_total << '\n';
+            << ',' << r.pairs_total << ',' << r.relocated_at_s << ',' << r.error_after_median_m
+            << ',' << r.error_after_p90_m << '\n';
         std::printf("%6.2f %5llu %22s %7u %9.3f %8lld %8lld %15s %8.3f %8.3f %9llu\n",
                     run.spec.change_ratio,
                     static_cast<unsigned long long>(run.spec.seed),

@@ -11,7 +11,7 @@
 #include "reloc/detector/detector.h"
 #include "reloc/node/cli.h"
 #include "reloc/seif/local_mapper.h"
-#include "reloc/simulator/simulator.h"
+#include "reloc/pipeline/pipeline.h"
 
 namespace {
 
@@ -33,11 +33,12 @@ struct Result {
 
 Result Evaluate(const reloc::config::Scenario& scenario, bool batch) {
   using namespace reloc;
-  sim::Simulator simulator(scenario, 1);
+  const auto source = pipeline::MakeSensorSource(scenario, 1);
+  SensorSource& simulator = *source;
   detector::LandmarkDetector detector(scenario.detector(), scenario.laser());
   seif::LocalMapper mapper(scenario.seif(), scenario.laser());
   std::map<int, Eigen::Vector2d> world;  // landmark id -> world position
-  for (const auto& l : simulator.world().landmarks) world[l.id] = l.position_m;
+  world = simulator.world_landmarks();
   const Pose2 local_from_world = simulator.true_poses().front().Inverse();
 
   std::vector<int> owner;  // per SEIF landmark: the true landmark id that created it (-1: mover)
@@ -53,7 +54,7 @@ Result Evaluate(const reloc::config::Scenario& scenario, bool batch) {
   problem.min_translation_sigma_m = scenario.seif().min_translation_sigma_m();
   problem.min_rotation_sigma_rad = scenario.seif().min_rotation_sigma_rad();
   while (!simulator.done()) {
-    const sim::Viewpoint v = simulator.Next();
+    const SensorViewpoint v = simulator.Next();
     dead_reckoning = dead_reckoning * v.odometry.prev_from_current;
     const auto detection = detector.Process(v.odometry, v.scan);
     Features features;

@@ -6,7 +6,8 @@
 //
 // Definitions: error = |robot_in_global - true robot| (infinite while no hypothesis); goal error =
 // the error at the run's last viewpoint; relocated at = the first viewpoint from which the error
-// stays under success_m (2 m) to the end (-1: never); state relocated at = the same for the
+// stays under success_m (2 m) to the end (-1: never), and the error's median and p90 from there on
+// (position after relocation); state relocated at = the same for the
 // state `relocated`; missing = viewpoints with truth but no estimate of that scheme.
 
 #include <cstdint>
@@ -36,6 +37,9 @@ struct SchemeSummary {
   double goal_error_m = -1.0;  // -1: no valid estimate at the last viewpoint
   double goal_heading_error_rad = 0.0;
   std::int64_t relocated_at = -1;
+  double relocated_at_s = -1.0;  // the relocated_at viewpoint's time from the run's start
+  // The position error over the viewpoints from relocated_at to the end (-1: never relocated).
+  double error_after_median_m = -1.0, error_after_p90_m = -1.0;
   std::int64_t state_relocated_at = -1;
   relocator::RelocationState final_state = relocator::RelocationState::kWaitingForMap;
   double mean_ms = 0.0, p99_ms = 0.0, mean_generation_ms = 0.0;

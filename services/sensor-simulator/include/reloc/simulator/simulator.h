@@ -16,6 +16,7 @@
 
 #include "reloc/common/point_index.h"
 #include "reloc/common/rng.h"
+#include "reloc/common/sensor_source.h"
 #include "reloc/common/types.h"
 #include "reloc/simulator/world.h"
 #include "scenario.pb.h"
@@ -28,35 +29,30 @@ struct MovingObject {
   double speed_mps = 0.0;
 };
 
-struct Viewpoint {
-  OdometryStep odometry;
-  Scan scan;
-  GroundTruth truth;
-};
+using Viewpoint = SensorViewpoint;
 
-class Simulator {
+class Simulator : public SensorSource {
  public:
   // The scenario must be valid (reloc::CheckScenario). `run_id` goes into every header.
   Simulator(const config::Scenario& scenario, std::uint64_t run_id);
 
   const World& world() const { return world_; }
-  std::uint64_t run_id() const { return run_id_; }
-  // The global map with this run's header (seq 0).
-  GlobalMap global_map() const;
-  RunInfo run_info(bool finished) const;
-
-  std::uint32_t viewpoint_count() const { return static_cast<std::uint32_t>(poses_.size() - 1); }
-  // Seq of the next viewpoint Next() returns (1-based); > viewpoint_count() when done.
-  std::uint64_t next_seq() const { return next_; }
-  bool done() const { return next_ > viewpoint_count(); }
-
+  std::uint64_t run_id() const override { return run_id_; }
+  GlobalMap global_map() const override;
+  RunInfo run_info(bool finished) const override;
+  std::uint32_t viewpoint_count() const override {
+    return static_cast<std::uint32_t>(poses_.size() - 1);
+  }
+  std::uint64_t next_seq() const override { return next_; }
   // Advances the robot and the moving objects to the next viewpoint and senses. Requires !done().
-  Viewpoint Next();
+  Viewpoint Next() override;
+  std::string Describe() const override;
 
   // The scan part alone at an arbitrary pose with the objects' current positions (benchmarks).
   void SenseAt(const Pose2& robot_in_world, Scan* scan, GroundTruth* truth);
 
-  const std::vector<Pose2>& true_poses() const { return poses_; }
+  const std::vector<Pose2>& true_poses() const override { return poses_; }
+  std::map<int, Eigen::Vector2d> world_landmarks() const override;
   const std::vector<MovingObject>& objects() const { return objects_; }
 
  private:

@@ -1,28 +1,19 @@
 #pragma once
-// The sensor-simulator's command line: a scenario file plus overrides of its run parameters.
+// The sensor-simulator's command line: the sources' (a scenario file plus overrides of its run
+// parameters) and --describe.
 
-#include <optional>
 #include <string>
-#include <vector>
 
-#include "reloc/simulator/simulator_node.h"
+#include "reloc/node/source_node.h"
 
 namespace reloc::sim {
 
-struct SimulatorCli {
-  SimulatorNodeOptions node;
-  std::string scenario_path;  // empty: scenarios/paper.textproto
-  std::optional<double> change_ratio;
-  std::optional<std::uint64_t> seed;
-  std::optional<std::string> mode;
-  std::optional<double> rate_hz;
-  std::vector<std::string> expect;
+struct SimulatorCli : SourceCli {
   bool describe = false;
   std::string map_csv;  // with --describe: the global map's landmarks and whether each changed
 };
 
 void AddSimulatorOptions(CLI::App& app, SimulatorCli& cli);
-
 // Loads the scenario, applies the overrides and validates the result into cli.node.
 // Throws ConfigError naming the file, the field or the flag.
 void ApplySimulatorOptions(SimulatorCli& cli);

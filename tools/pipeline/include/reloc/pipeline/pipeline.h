@@ -1,12 +1,13 @@
 #pragma once
-// The in-process pipeline: the same cores as the DDS nodes (simulator, landmark detector, SEIF
-// local mapper, one incremental RANSAC per scheme), wired by function calls, one viewpoint at a
-// time. The evaluation sweep and the tests run it; given one scenario and seed it gives the
+// The in-process pipeline: the same cores as the DDS nodes (simulator or dataset player, landmark
+// detector, SEIF local mapper, one incremental RANSAC per scheme), wired by function calls, one
+// viewpoint at a time. The evaluation sweep and the tests run it; given one scenario and seed it gives the
 // estimates the multi-process pipeline gives in lockstep.
 
 #include <memory>
 #include <vector>
 
+#include "reloc/common/sensor_source.h"
 #include "reloc/common/types.h"
 #include "reloc/relocator/incremental_ransac.h"
 #include "scenario.pb.h"
@@ -37,11 +38,17 @@ class InProcessPipeline {
   const GlobalMap& global_map() const;
   const relocator::IncrementalRansac& relocator(std::size_t k) const;
   const std::vector<Pose2>& true_poses() const;  // start, then every viewpoint
+  const SensorSource& source() const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The scenario's sensor source: the dataset player when it names a dataset (found as
+// ResolveDatasetDirectory finds it), else the simulator. Throws ConfigError.
+std::unique_ptr<SensorSource> MakeSensorSource(const config::Scenario& scenario,
+                                               std::uint64_t run_id);
 
 // The scenario's relocator options with `scheme` set.
 config::Relocator SchemeOptions(const config::Scenario& scenario, config::Relocator::Scheme scheme);

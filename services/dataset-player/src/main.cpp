@@ -1,0 +1,62 @@
+// dataset-player: publishes a recorded dataset (UTIAS MR.CLAM) on the sensor topics, in place of
+// the sensor-simulator: the same topics, lockstep protocol, run info and --resume.
+#include <iostream>
+#include <optional>
+
+#include "reloc/common/config_error.h"
+#include "reloc/common/scenario.h"
+#include "reloc/dataset/dataset_source.h"
+#include "reloc/node/logging.h"
+#include "reloc/node/shutdown.h"
+#include "reloc/node/source_node.h"
+
+int main(int argc, char** argv) {
+  reloc::InstallShutdownHandler();
+  CLI::App app{"dataset-player: a recorded dataset (MR.CLAM) on the pipeline's sensor topics"};
+  reloc::SourceCli cli;
+  std::string dataset_dir;
+  std::optional<unsigned> robot;
+  bool describe = false;
+  std::string map_csv;
+  reloc::AddSourceOptions(app, cli);
+  app.add_flag("--describe", describe, "Print what the dataset plays as JSON and exit");
+  app.add_option("--map-csv",
+                 map_csv,
+                 "With --describe: write the global map as CSV (x_m,y_m,changed), for pictures");
+  app.add_option(
+      "--dataset-dir", dataset_dir, "The dataset's folder (overrides dataset.directory)");
+  app.add_option("--robot", robot, "Override dataset.robot (MR.CLAM: 1 to 5)");
+  if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
+  try {
+    reloc::SetupCommon("dataset-player", cli.node.common);
+    reloc::ApplySourceOptions(cli, !describe);
+    if (!cli.node.scenario.has_dataset()) {
+      throw reloc::ConfigError(
+          "the scenario has no dataset section (the sensor-simulator plays "
+          "simulated scenarios)");
+    }
+    if (robot) {
+      cli.node.scenario.mutable_dataset()->set_robot(*robot);
+      reloc::CheckScenario(cli.node.scenario, "--robot");
+    }
+    const std::string dir = reloc::dataset::ResolveDatasetDirectory(cli.node.scenario, dataset_dir);
+    if (describe) {
+      return reloc::dataset::PrintDescription(cli.node.scenario, dir, std::cout, map_csv);
+    }
+    cli.node.participant_name = "dataset-player";
+    // Read and cut once (the files are checked here, before any DDS): a resume makes the same
+    // viewpoints under the run id it takes over.
+    const reloc::dataset::DatasetSource first(cli.node.scenario, dir, 0);
+    return reloc::RunSourceNode(cli.node, [&](std::uint64_t run_id) {
+      auto source = std::make_unique<reloc::dataset::DatasetSource>(first);
+      source->set_run_id(run_id);
+      return source;
+    });
+  } catch (const reloc::ConfigError& e) {
+    std::cerr << "dataset-player: " << e.what() << "\n";
+    return reloc::kConfigErrorExit;
+  } catch (const std::exception& e) {
+    std::cerr << "dataset-player: " << e.what() << "\n";
+    return 1;
+  }
+}

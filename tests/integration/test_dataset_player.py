@@ -1,0 +1,62 @@
+"""The dataset player (services/dataset-player) in place of the simulator, on real data: UTIAS
+MR.CLAM Dataset 6, robot 1 (scenarios/mrclam6-robot1.textproto). The data is not in the
+repository; it is read from $RELOC_DATA_DIR or ../shared/data, and these tests are skipped when
+it is not there (it is outside the repository, unlike a tool scripts/setup installs).
+- the whole pipeline, one process per stage in lockstep, gives the in-process estimates,
+  viewpoint by viewpoint, for every scheme;
+- a malformed data file stops the player before any DDS, with the file and line named;
+- a missing dataset says where it was looked for."""
+
+import os
+import pathlib
+import shutil
+import unittest
+
+from harness import SOURCE_DIR, PipelineTestCase, read_viewpoints
+
+SCENARIO = SOURCE_DIR / "scenarios" / "mrclam6-robot1.textproto"
+DATA = pathlib.Path(os.environ.get("RELOC_DATA_DIR", SOURCE_DIR.parent / "shared" / "data"))
+DATASET = DATA / "mrclam" / "MRCLAM_Dataset6"
+SCHEMES = ("hybrid", "depth-first")
+CONFIG_ERROR_EXIT = 2
+
+
+@unittest.skipUnless((DATASET / "Barcodes.dat").exists(), f"no MR.CLAM Dataset 6 at {DATASET}")
+class DatasetPlayerTest(PipelineTestCase):
+
+    def test_the_pipeline_on_real_data_gives_the_in_process_estimates(self):
+        out = self.tmp / "multi"
+        evaluator = self.start_pipeline("0.2", out, schemes=SCHEMES, scenario=SCENARIO,
+                                        source="dataset-player")
+        self.assertEqual(evaluator.wait(200), 0, self.outputs())
+        player = self.processes[0]
+        self.assertEqual(player.wait(30), 0, player.output())
+        player.wait_for_line("robot 1:", 1)
+        single = self.in_process_estimates("0.2", SCHEMES, scenario=SCENARIO)
+        viewpoints = len(single) // len(SCHEMES)
+        self.assertGreater(viewpoints, 1000)
+        self.assert_same_estimates(read_viewpoints(out / "viewpoints.csv"), single, SCHEMES,
+                                   viewpoints=viewpoints)
+
+    def test_a_malformed_file_is_named_by_file_and_line(self):
+        copy = self.tmp / "dataset"
+        shutil.copytree(DATASET, copy)
+        path = copy / "Robot1_Odometry.dat"
+        lines = path.read_text().splitlines(keepends=True)
+        lines[100] = "1248444190.5 0.086 oops\n"
+        path.write_text("".join(lines))
+        code, text = self.run_tool("dataset-player", "--scenario", SCENARIO, "--dataset-dir", copy,
+                                   "--expect", "nobody")
+        self.assertEqual(code, CONFIG_ERROR_EXIT, text)
+        self.assertIn("Robot1_Odometry.dat:101: 'oops' is not a number", text)
+
+    def test_a_missing_dataset_says_where_it_looked(self):
+        code, text = self.run_tool("dataset-player", "--scenario", SCENARIO, "--dataset-dir",
+                                   self.tmp / "nothing-here", "--expect", "nobody")
+        self.assertEqual(code, CONFIG_ERROR_EXIT, text)
+        self.assertIn("not found", text)
+        self.assertIn(str(self.tmp / "nothing-here"), text)
+
+
+if __name__ == "__main__":
+    unittest.main()
