@@ -6,6 +6,8 @@
 #include <fstream>
 
 #include "GroundTruthPubSubTypes.h"
+#include "reloc/common/config_error.h"
+#include "reloc/node/recording.h"
 
 namespace reloc::dds {
 namespace {
@@ -120,6 +122,50 @@ TEST(SampleFile, GarbageIsRefusedWithAReasonNotRead) {
   junk.bytes = {0, 1, 0, 0, 0xff, 0xff, 0xff, 0xff};
   msg::GroundTruth t;
   EXPECT_FALSE(SampleFileReader::Decode<msg::GroundTruthPubSubType>(junk, &t));
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace reloc::dds
+
+namespace reloc::dds {
+namespace {
+
+TEST(Recording, IsReadUpToItsDamageAndRefusedWhenItIsNotOne) {
+  const std::string path = TempPath("run.relocrec");
+  {
+    SampleFileWriter writer(path, false);
+    const std::string format = kRecordingFormat, scenario = "name: \"x\"\n";
+    writer.WriteRecord(kTagFormat,
+                       reinterpret_cast<const unsigned char*>(format.data()),
+                       static_cast<std::uint32_t>(format.size()));
+    writer.WriteRecord(kTagScenario,
+                       reinterpret_cast<const unsigned char*>(scenario.data()),
+                       static_cast<std::uint32_t>(scenario.size()));
+    for (std::uint64_t seq = 1; seq <= 3; ++seq) {
+      writer.Write<msg::GroundTruthPubSubType>(kTagGroundTruth, Truth(seq));
+    }
+    const unsigned char junk[3] = {1, 2, 3};
+    writer.WriteRecord(kTagOdometry, junk, sizeof(junk));  // whole, but not an Odometry
+    writer.WriteRecord(999, junk, sizeof(junk));           // a tag of a later format
+  }
+  Recording whole = ReadRecording(path);
+  EXPECT_EQ(whole.scenario_text, "name: \"x\"\n");
+  EXPECT_EQ(whole.viewpoints.size(), 3u);
+  EXPECT_EQ(whole.undecodable, 1u);
+  EXPECT_EQ(whole.unknown_tags, 1u);
+  EXPECT_EQ(whole.damage, "");
+
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) - 30);
+  const Recording cut = ReadRecording(path);
+  EXPECT_EQ(cut.viewpoints.size(), 2u);
+  EXPECT_NE(cut.damage.find("at offset"), std::string::npos) << cut.damage;
+
+  {
+    SampleFileWriter writer(path, false);
+    writer.Write<msg::GroundTruthPubSubType>(kTagGroundTruth, Truth(1));
+  }
+  EXPECT_THROW(ReadRecording(path), ConfigError);
   std::filesystem::remove(path);
 }
 

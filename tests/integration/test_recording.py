@@ -1,0 +1,105 @@
+"""The recorder and the player (tools/recorder, tools/player; docs/recording.md):
+- a live run in lockstep is recorded whole (every topic, the scenario embedded);
+- replayed from the local maps to a new relocator, and from the sensors to a new detector, SEIF
+  and relocator, in lockstep, it gives the live run's estimates, viewpoint by viewpoint;
+- a recording cut short is played up to its last whole viewpoint, the damage's offset named;
+  a file that is not a recording is refused with a reason (exit 2), nothing crashes."""
+
+import unittest
+
+from harness import ESTIMATE_COLUMNS, PipelineTestCase, read_viewpoints
+
+CONFIG_ERROR_EXIT = 2
+
+
+class RecordingTest(PipelineTestCase):
+
+    def record_live_run(self):
+        live = self.tmp / "live"
+        rec = self.tmp / "rec"
+        self.start("sensor-simulator", "--change-ratio", "0.3", "--expect",
+                   "landmark-detector,seif,hybrid,evaluator,recorder")
+        self.start("landmark-detector", "--exit-when-done")
+        self.start("seif", "--exit-when-done")
+        self.start("ransac-relocator", "--scheme", "hybrid", "--exit-when-done")
+        evaluator = self.start("evaluator", "--schemes", "hybrid", "--out", live, "--timeout-s",
+                               "150")
+        recorder = self.start("recorder", "--out", rec, "--schemes", "hybrid", "--timeout-s",
+                              "150")
+        self.assertEqual(evaluator.wait(180), 0, self.outputs())
+        self.assertEqual(recorder.wait(60), 0, recorder.output())
+        for p in self.processes:
+            p.wait(30)
+        self.processes.clear()
+        files = list(rec.glob("*.relocrec"))
+        self.assertEqual(len(files), 1, files)
+        return read_viewpoints(live / "viewpoints.csv"), files[0]
+
+    def assert_equal_estimates(self, replay, live):
+        self.assertEqual(sorted(replay), sorted(live))
+        for key, expected in live.items():
+            for column in ESTIMATE_COLUMNS:
+                self.assertEqual(replay[key][column], expected[column], f"{key} {column}")
+
+    def replay(self, recording, start_from, out, stages):
+        self.start("player", "--recording", recording, "--from", start_from, "--expect",
+                   ",".join((*stages, "hybrid", "evaluator")))
+        if "landmark-detector" in stages:
+            self.start("landmark-detector", "--exit-when-done")
+            self.start("seif", "--exit-when-done")
+        self.start("ransac-relocator", "--scheme", "hybrid", "--exit-when-done")
+        evaluator = self.start("evaluator", "--schemes", "hybrid", "--out", out, "--timeout-s",
+                               "150")
+        self.assertEqual(evaluator.wait(180), 0, self.outputs())
+        for p in self.processes:
+            self.assertEqual(p.wait(30), 0, p.output())
+        self.processes.clear()
+        return read_viewpoints(out / "viewpoints.csv")
+
+    def test_a_replay_from_the_local_maps_or_the_sensors_gives_the_live_estimates(self):
+        live, recording = self.record_live_run()
+        self.assertEqual(len(live), 400)
+        code, text = self.run_tool("player", "--recording", recording, "--print-scenario")
+        self.assertEqual(code, 0, text)
+        self.assertIn('name: "paper"', text)
+        from_maps = self.replay(recording, "local-map", self.tmp / "from-maps", ())
+        self.assert_equal_estimates(from_maps, live)
+        from_sensors = self.replay(recording, "sensors", self.tmp / "from-sensors",
+                                   ("landmark-detector", "seif"))
+        self.assert_equal_estimates(from_sensors, live)
+
+        # Cut short in the middle: played up to the last whole viewpoint, the offset named.
+        data = recording.read_bytes()
+        cut = self.tmp / "cut.relocrec"
+        cut.write_bytes(data[:len(data) // 2])
+        player = self.start("player", "--recording", cut, "--from", "local-map", "--expect",
+                            "hybrid,evaluator")
+        self.start("ransac-relocator", "--scheme", "hybrid", "--exit-when-done")
+        evaluator = self.start("evaluator", "--schemes", "hybrid", "--out", self.tmp / "cut",
+                               "--timeout-s", "150")
+        self.assertEqual(evaluator.wait(180), 0, self.outputs())
+        self.assertEqual(player.wait(30), 0, player.output())
+        line = player.wait_for_line("at offset", 1)
+        self.assertIn("cut short", line)
+        played = read_viewpoints(self.tmp / "cut" / "viewpoints.csv")
+        self.assertGreater(len(played), 50)
+        self.assertLess(len(played), 400)
+        for key, row in played.items():  # what is played is what was recorded
+            for column in ESTIMATE_COLUMNS:
+                self.assertEqual(row[column], live[key][column], f"{key} {column}")
+
+    def test_a_file_that_is_not_a_recording_is_refused(self):
+        junk = self.tmp / "junk.relocrec"
+        junk.write_bytes(b"RELOCSF1" + b"\x07\x00\x00\x00\x03\x00\x00\x00abc")
+        code, text = self.run_tool("player", "--recording", junk, "--from", "sensors",
+                                   "--expect", "x")
+        self.assertEqual(code, CONFIG_ERROR_EXIT, text)
+        self.assertIn("not a recording", text)
+        junk.write_bytes(b"hello")
+        code, text = self.run_tool("player", "--recording", junk, "--expect", "x")
+        self.assertEqual(code, CONFIG_ERROR_EXIT, text)
+        self.assertIn("not a sample file", text)
+
+
+if __name__ == "__main__":
+    unittest.main()

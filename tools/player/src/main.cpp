@@ -1,0 +1,235 @@
+// player: publishes a recording (tools/recorder; reloc/node/recording.h) back onto the
+// pipeline's topics from a chosen stage onward, so that a stage can be evaluated on a run
+// without re-running what comes before it:
+//   --from sensors     run_info, global_map, odometry, scan, ground_truth: what the simulator or
+//                      the dataset player published (the source node: lockstep, realtime, free)
+//   --from local-map   run_info, global_map, ground_truth, local_map: a relocator's inputs, for
+//                      a new relocator without the simulator, detector and SEIF
+// In lockstep (the default) it waits for every --expect consumer per viewpoint, as a source
+// does; replayed in lockstep, the stages downstream give the live run's results. A recording
+// damaged or cut short is played up to its last whole viewpoint (the damage's offset is logged).
+// --print-scenario writes the embedded scenario, for the stages' --scenario.
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <iostream>
+
+#include "AckPubSubTypes.h"
+#include "GlobalMapPubSubTypes.h"
+#include "GroundTruthPubSubTypes.h"
+#include "LocalMapPubSubTypes.h"
+#include "RunInfoPubSubTypes.h"
+#include "reloc/common/config_error.h"
+#include "reloc/common/lockstep.h"
+#include "reloc/common/rng.h"
+#include "reloc/common/scenario.h"
+#include "reloc/node/cli.h"
+#include "reloc/node/convert.h"
+#include "reloc/node/endpoints.h"
+#include "reloc/node/health.h"
+#include "reloc/node/logging.h"
+#include "reloc/node/recording.h"
+#include "reloc/node/shutdown.h"
+#include "reloc/node/source_node.h"
+#include "reloc/node/topics.h"
+
+namespace reloc {
+namespace {
+
+// The viewpoints 1..n that hold `has` (consecutive from the first: a recording cut short ends
+// at its last whole viewpoint).
+template <class Has>
+std::uint32_t WholeViewpoints(const dds::Recording& r, const Has& has) {
+  std::uint32_t n = 0;
+  for (std::uint64_t seq = 1;; ++seq) {
+    const auto it = r.viewpoints.find(seq);
+    if (it == r.viewpoints.end() || !has(it->second)) break;
+    n = static_cast<std::uint32_t>(seq);
+  }
+  return n;
+}
+
+// The recorded sensors as a source: the source node publishes them as the simulator would.
+class RecordingSource : public SensorSource {
+ public:
+  RecordingSource(const dds::Recording& r, std::uint32_t count, std::uint64_t run_id)
+      : recording_(r), count_(count), run_id_(run_id) {
+    poses_.push_back(Pose2());
+    for (std::uint64_t seq = 1; seq <= count_; ++seq) {
+      poses_.push_back(FromIdl(recording_.viewpoints.at(seq).truth->robot_in_world()));
+    }
+  }
+  std::uint64_t run_id() const override { return run_id_; }
+  GlobalMap global_map() const override {
+    GlobalMap map = FromIdl(*recording_.global_map);
+    map.stamp.run_id = run_id_;
+    return map;
+  }
+  RunInfo run_info(bool finished) const override {
+    RunInfo info = FromIdl(*recording_.run_info);
+    info.stamp.run_id = run_id_;
+    info.viewpoint_count = count_;
+    info.finished = finished;
+    return info;
+  }
+  std::uint32_t viewpoint_count() const override { return count_; }
+  std::uint64_t next_seq() const override { return next_; }
+  SensorViewpoint Next() override {
+    const auto& v = recording_.viewpoints.at(next_++);
+    SensorViewpoint out{FromIdl(*v.odometry), FromIdl(*v.scan), FromIdl(*v.truth)};
+    out.odometry.stamp.run_id = out.scan.stamp.run_id = out.truth.stamp.run_id = run_id_;
+    return out;
+  }
+  const std::vector<Pose2>& true_poses() const override { return poses_; }
+  std::map<int, Eigen::Vector2d> world_landmarks() const override { return {}; }
+  std::string Describe() const override {
+    return "recording: " + std::to_string(count_) + " viewpoints of run " +
+           std::to_string(recording_.run_info->header().run_id());
+  }
+
+ private:
+  const dds::Recording& recording_;
+  std::uint32_t count_;
+  std::uint64_t run_id_;
+  std::vector<Pose2> poses_;
+  std::uint64_t next_ = 1;
+};
+
+// --from local-map: the relocators' inputs, viewpoint by viewpoint, in lockstep.
+int PlayLocalMaps(const dds::Recording& r, std::uint32_t count, const SourceNodeOptions& options) {
+  dds::Wakeup wakeup;
+  dds::Participant participant("player", options.common.domain, DdsSettingsOf(options.common));
+  dds::Writer<msg::RunInfoPubSubType> run_info(
+      participant, topics::kRunInfo, dds::QosPreset::kLatched);
+  dds::Writer<msg::GlobalMapPubSubType> global_map(
+      participant, topics::kGlobalMap, dds::QosPreset::kLatched);
+  dds::Writer<msg::GroundTruthPubSubType> truth(
+      participant, topics::kGroundTruth, dds::QosPreset::kStream);
+  dds::Writer<msg::LocalMapPubSubType> local_map(
+      participant, topics::kLocalMap, dds::QosPreset::kStream, 8);
+  dds::Reader<msg::AckPubSubType> acks(participant, topics::kAck, dds::QosPreset::kStream, &wakeup);
+  ShutdownCallback on_shutdown([&] { wakeup.Notify(); });
+  AckBook book(options.lockstep_consumers);
+  const std::uint64_t run_id = NewRandomId();
+  const auto keep_trying = [] { return !ShutdownRequested(); };
+  auto await = [&](std::uint64_t seq) {
+    std::vector<msg::Ack> got;
+    while (!ShutdownRequested()) {
+      got.clear();
+      acks.Take(&got);
+      for (const auto& a : got) {
+        if (a.header().run_id() == run_id) book.Record(a.consumer(), a.header().seq());
+      }
+      if (book.AllAcknowledged(seq)) return true;
+      Heartbeat();
+      wakeup.WaitFor(std::chrono::milliseconds(200));
+    }
+    return false;
+  };
+  msg::RunInfo info = *r.run_info;
+  info.header().run_id(run_id);
+  info.viewpoint_count(count);
+  info.finished(false);
+  msg::GlobalMap map = *r.global_map;
+  map.header().run_id(run_id);
+  if (!run_info.Write(info, keep_trying) || !global_map.Write(map, keep_trying)) return 1;
+  spdlog::info("run {:016x}: {} local maps; waiting for {}",
+               run_id,
+               count,
+               fmt::join(book.expected(), ", "));
+  if (!await(0)) return 1;
+  for (std::uint64_t seq = 1; seq <= count; ++seq) {
+    auto v = r.viewpoints.at(seq);
+    v.truth->header().run_id(run_id);
+    v.local_map->header().run_id(run_id);
+    if (!truth.Write(*v.truth, keep_trying) || !local_map.Write(*v.local_map, keep_trying))
+      return 1;
+    if (seq % 50 == 0 || seq == count) spdlog::info("viewpoint {}/{} published", seq, count);
+    if (!await(seq)) return 1;
+  }
+  info.finished(true);
+  run_info.Write(info, keep_trying);
+  local_map.WaitForAcknowledgments(std::chrono::milliseconds(5000));
+  truth.WaitForAcknowledgments(std::chrono::milliseconds(5000));
+  spdlog::info("done: {} viewpoints published", count);
+  return 0;
+}
+
+}  // namespace
+}  // namespace reloc
+
+int main(int argc, char** argv) {
+  reloc::InstallShutdownHandler();
+  CLI::App app{"player: a recording published back onto DDS from a chosen stage onward"};
+  std::string path, from = "sensors", mode;
+  std::vector<std::string> expect;
+  bool print_scenario = false;
+  reloc::SourceNodeOptions options;
+  options.participant_name = "player";
+  app.add_option("--recording", path, "The recording (recorder's .relocrec file)")->required();
+  app.add_option(
+         "--from", from, "sensors (the source's topics) or local-map (a relocator's inputs)")
+      ->check(CLI::IsMember({"sensors", "local-map"}))
+      ->capture_default_str();
+  app.add_option("--expect", expect, "Lockstep consumers to wait for (comma-separated)")
+      ->delimiter(',');
+  app.add_option("--mode", mode, "--from sensors: lockstep (default), realtime or free")
+      ->check(CLI::IsMember({"lockstep", "realtime", "free"}));
+  app.add_flag("--print-scenario", print_scenario, "Print the embedded scenario and exit");
+  reloc::AddCommonOptions(app, options.common);
+  if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
+  try {
+    reloc::SetupCommon("player", options.common);
+    const reloc::dds::Recording recording = reloc::dds::ReadRecording(path);
+    if (print_scenario) {
+      std::cout << recording.scenario_text;
+      return 0;
+    }
+    if (!recording.damage.empty()) spdlog::warn("{}", recording.damage);
+    if (recording.undecodable > 0) {
+      spdlog::warn("{} records not understood, skipped", recording.undecodable);
+    }
+    if (!recording.run_info || !recording.global_map) {
+      throw reloc::ConfigError(path + ": no run_info or global_map recorded");
+    }
+    options.scenario = reloc::ParseScenarioText(recording.scenario_text, path + " (embedded)");
+    if (!mode.empty()) {
+      options.scenario.mutable_timing()->set_mode(mode == "free" ? reloc::config::Timing::FREE
+                                                  : mode == "realtime"
+                                                      ? reloc::config::Timing::REALTIME
+                                                      : reloc::config::Timing::LOCKSTEP);
+    }
+    options.lockstep_consumers = expect;
+    const bool lockstep = options.scenario.timing().mode() == reloc::config::Timing::LOCKSTEP;
+    if ((lockstep || from == "local-map") && expect.empty()) {
+      throw reloc::ConfigError("lockstep needs the consumers to wait for: --expect NAME,...");
+    }
+    const std::uint32_t recorded = recording.run_info->viewpoint_count();
+    std::uint32_t count = 0;
+    if (from == "sensors") {
+      count = reloc::WholeViewpoints(recording, [](const reloc::dds::RecordedViewpoint& v) {
+        return v.odometry && v.scan && v.truth;
+      });
+    } else {
+      count = reloc::WholeViewpoints(
+          recording, [](const reloc::dds::RecordedViewpoint& v) { return v.local_map && v.truth; });
+    }
+    spdlog::info("{}: {} records, {} of {} viewpoints whole for --from {}",
+                 path,
+                 recording.records,
+                 count,
+                 recorded,
+                 from);
+    if (count == 0) throw reloc::ConfigError(path + ": no whole viewpoint to play from " + from);
+    if (from == "local-map") return reloc::PlayLocalMaps(recording, count, options);
+    return reloc::RunSourceNode(options, [&](std::uint64_t run_id) {
+      return std::make_unique<reloc::RecordingSource>(recording, count, run_id);
+    });
+  } catch (const reloc::ConfigError& e) {
+    std::cerr << "player: " << e.what() << "\n";
+    return reloc::kConfigErrorExit;
+  } catch (const std::exception& e) {
+    std::cerr << "player: " << e.what() << "\n";
+    return 1;
+  }
+}
