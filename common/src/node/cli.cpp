@@ -25,20 +25,44 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options) {
                  options.dds_discovery_server,
                  "Discovery servers host:port;host:port, position = server id (the "
                  "discovery-server profile needs it; default: $RELOC_DDS_DISCOVERY_SERVER)");
+  app.add_option("--dds-security",
+                 options.dds_security,
+                 "DDS Security keystore (scripts/make-keystore): authenticate, encrypt, enforce "
+                 "permissions (default: $RELOC_DDS_SECURITY, else off)");
+  app.add_option("--dds-identity",
+                 options.dds_identity,
+                 "With --dds-security: the keystore identity to run as (default: "
+                 "$RELOC_DDS_IDENTITY, else the executable's own)");
   app.add_option("--health-file",
                  options.health_file,
                  "Refresh this file every second while the main loop runs, for healthchecks "
                  "(default: $RELOC_HEALTH_FILE, else none)");
 }
 
+namespace {
+std::string& ProgramName() {
+  static std::string name;
+  return name;
+}
+}  // namespace
+
 void SetupCommon(const std::string& program_name, const CommonOptions& options) {
+  ProgramName() = program_name;
   SetupLogging(program_name, options.log_level);
   ConfigureHealthFile(options.health_file, program_name);
 }
 
 dds::DdsSettings DdsSettingsOf(const CommonOptions& options) {
-  return dds::ResolveDdsSettings(
-      options.dds_profile, options.dds_interface, options.dds_discovery_server);
+  dds::DdsSettings settings = dds::ResolveDdsSettings(options.dds_profile,
+                                                      options.dds_interface,
+                                                      options.dds_discovery_server,
+                                                      options.dds_security,
+                                                      options.dds_identity);
+  // Under DDS Security a process runs as its executable's identity unless told otherwise.
+  if (settings.identity.empty() && !ProgramName().empty()) {
+    settings.identity = dds::DefaultIdentity(ProgramName());
+  }
+  return settings;
 }
 
 void AddStageOptions(CLI::App& app, StageOptions& options) {

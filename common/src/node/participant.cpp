@@ -48,9 +48,20 @@ const std::vector<std::string>& ProfileNames() {
   return names;
 }
 
+std::string DefaultIdentity(const std::string& participant_name) {
+  const std::string first = participant_name.substr(0, participant_name.find('/'));
+  if (first == "sensor-simulator" || first == "dataset-player" || first == "player") {
+    return "source";
+  }
+  if (first == "plain-ransac-relocator") return "ransac-relocator";
+  return first;
+}
+
 DdsSettings ResolveDdsSettings(const std::string& profile,
                                const std::string& interface_address,
-                               const std::string& discovery_servers) {
+                               const std::string& discovery_servers,
+                               const std::string& security_dir,
+                               const std::string& identity) {
   const auto pick = [](const std::string& flag, const char* variable) -> std::string {
     if (!flag.empty()) return flag;
     const char* env = std::getenv(variable);
@@ -68,6 +79,8 @@ DdsSettings ResolveDdsSettings(const std::string& profile,
   }
   settings.interface_address = pick(interface_address, "RELOC_DDS_INTERFACE");
   settings.discovery_servers = pick(discovery_servers, "RELOC_DDS_DISCOVERY_SERVER");
+  settings.security_dir = pick(security_dir, "RELOC_DDS_SECURITY");
+  settings.identity = pick(identity, "RELOC_DDS_IDENTITY");
   return settings;
 }
 
@@ -94,6 +107,40 @@ void RestrictToInterface(DomainParticipantQos& qos, const std::string& address) 
 }
 
 }  // namespace
+
+// DDS Security with Fast DDS's builtin plugins (authentication PKI-DH, access control
+// Permissions, cryptography AES-GCM-GMAC) and the keystore's files for this identity.
+void Participant::EnableSecurity(DomainParticipantQos& qos,
+                                 const DdsSettings& settings,
+                                 const std::string& name) {
+  namespace fs = std::filesystem;
+  security_identity_ = settings.identity.empty() ? DefaultIdentity(name) : settings.identity;
+  const fs::path ks = fs::absolute(settings.security_dir);
+  const fs::path id = ks / security_identity_;
+  const std::vector<fs::path> needed = {ks / "ca" / "identity_ca.pem",
+                                        ks / "ca" / "permissions_ca.pem",
+                                        ks / "governance.p7s",
+                                        id / "cert.pem",
+                                        id / "key.pem",
+                                        id / "permissions.p7s"};
+  for (const auto& f : needed) {
+    if (!fs::exists(f)) {
+      throw ConfigError("DDS Security: " + f.string() + " is missing (identity '" +
+                        security_identity_ + "'; make the keystore with scripts/make-keystore)");
+    }
+  }
+  auto file = [](const fs::path& p) { return "file://" + p.string(); };
+  auto& props = qos.properties().properties();
+  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file(needed[0]));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(needed[3]));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(needed[4]));
+  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file(needed[1]));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file(needed[2]));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(needed[5]));
+  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
 
 Participant::Participant(const std::string& name, int domain, const DdsSettings& settings)
     : name_(name), profile_path_(settings.profile_path) {
@@ -135,8 +182,16 @@ Participant::Participant(const std::string& name, int domain, const DdsSettings&
                       " needs the discovery servers: --dds-discovery-server HOST:PORT or "
                       "RELOC_DDS_DISCOVERY_SERVER");
   }
+  if (!settings.security_dir.empty()) EnableSecurity(qos, settings, name);
   qos.name(name);
   participant_ = factory->create_participant(domain, qos);
+  if (participant_ == nullptr && !settings.security_dir.empty()) {
+    throw ConfigError("DDS Security refused to start participant '" + name + "' as identity '" +
+                      security_identity_ + "' with keystore " + settings.security_dir +
+                      ": a certificate not signed by the keystore's identity CA, a governance or "
+                      "permissions document not signed by its permissions CA (or altered since), "
+                      "or permissions for another subject (Fast DDS's log above says which)");
+  }
   if (participant_ == nullptr) {
     throw DdsError("cannot create a DDS participant on domain " + std::to_string(domain) +
                    " with profile " + profile_path_);

@@ -7,6 +7,10 @@
 //   --dds-discovery-server LIST   $RELOC_DDS_DISCOVERY_SERVER
 //                                 the discovery servers, "host:port;host:port" (position = server
 //                                 id, as `fastdds discovery -i ID` numbers them)
+//   --dds-security KEYSTORE       $RELOC_DDS_SECURITY      DDS Security (docs/security.md): the
+//                                 keystore scripts/make-keystore made; off when empty
+//   --dds-identity NAME           $RELOC_DDS_IDENTITY      the keystore identity to run as
+//                                 (default: the executable's, DefaultIdentity)
 // A flag wins over its variable. The project's profiles, by name (common/profiles/NAME.xml):
 //   localhost         shared memory and UDP on 127.0.0.1 (the default: nothing leaves the host)
 //   localhost-udp     UDP on 127.0.0.1 only (no shared memory)
@@ -23,7 +27,16 @@ struct DdsSettings {
   std::string profile_path;       // the XML file
   std::string interface_address;  // empty: as the profile says
   std::string discovery_servers;  // empty: as the profile says
+  std::string security_dir;       // empty: no DDS Security
+  std::string identity;           // empty: DefaultIdentity(participant name)
 };
+
+// The keystore identity an executable runs as by default (DdsSettingsOf: from the program name
+// SetupCommon was given; else from the participant name's first part):
+// sensor-simulator, dataset-player and player are the "source"; plain-ransac-relocator runs as
+// "ransac-relocator"; anything else as itself (landmark-detector, seif, ransac-relocator,
+// evaluator, topic-monitor, recorder).
+std::string DefaultIdentity(const std::string& participant_name);
 
 // The project's profile names, in the order of the help text.
 const std::vector<std::string>& ProfileNames();
@@ -32,6 +45,8 @@ const std::vector<std::string>& ProfileNames();
 // throws; a missing file is reported when the participant is made.
 DdsSettings ResolveDdsSettings(const std::string& profile,
                                const std::string& interface_address,
-                               const std::string& discovery_servers);
+                               const std::string& discovery_servers,
+                               const std::string& security_dir = "",
+                               const std::string& identity = "");
 
 }  // namespace reloc::dds

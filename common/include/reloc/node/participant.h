@@ -53,13 +53,20 @@ class Participant {
   eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
   const std::string& name() const { return name_; }
   const std::string& profile_path() const { return profile_path_; }
+  // The keystore identity it runs as under DDS Security (empty: security off).
+  const std::string& security_identity() const { return security_identity_; }
 
  private:
   eprosima::fastdds::dds::Topic* GetTopic(
       const std::string& name, const std::function<eprosima::fastdds::dds::TopicDataType*()>& make);
 
+  void EnableSecurity(eprosima::fastdds::dds::DomainParticipantQos& qos,
+                      const DdsSettings& settings,
+                      const std::string& name);
+
   std::string name_;
   std::string profile_path_;
+  std::string security_identity_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
