@@ -113,3 +113,19 @@ TEST_F(DdsSettingsTest, AMissingProfileFileIsNamed) {
 
 }  // namespace
 }  // namespace reloc::dds
+
+namespace reloc::dds {
+namespace {
+
+TEST(DefaultIdentity, EveryExecutableRunsAsItsKeystoreIdentity) {
+  EXPECT_EQ(DefaultIdentity("sensor-simulator"), "source");
+  EXPECT_EQ(DefaultIdentity("dataset-player"), "source");
+  EXPECT_EQ(DefaultIdentity("player"), "source");
+  EXPECT_EQ(DefaultIdentity("plain-ransac-relocator"), "ransac-relocator");
+  EXPECT_EQ(DefaultIdentity("ransac-relocator/hybrid"), "ransac-relocator");
+  EXPECT_EQ(DefaultIdentity("evaluator/evaluator"), "evaluator");
+  EXPECT_EQ(DefaultIdentity("seif"), "seif");
+}
+
+}  // namespace
+}  // namespace reloc::dds
