@@ -335,4 +335,19 @@ std::string TimingModeName(config::Timing::Mode mode) {
   return "unknown";
 }
 
+RunInfo MakeRunInfo(const config::Scenario& scenario,
+                    std::uint64_t run_id,
+                    std::uint32_t viewpoint_count,
+                    bool finished) {
+  RunInfo info;
+  info.stamp = StampedSeq{run_id, 0, 0};
+  info.scenario_name = scenario.name();
+  info.seed = scenario.seed();
+  info.change_ratio = scenario.change().ratio();
+  info.viewpoint_count = viewpoint_count;
+  info.mode = TimingModeName(scenario.timing().mode());
+  info.finished = finished;
+  return info;
+}
+
 }  // namespace reloc

@@ -209,15 +209,7 @@ GlobalMap DatasetSource::global_map() const {
 }
 
 RunInfo DatasetSource::run_info(bool finished) const {
-  RunInfo info;
-  info.stamp = StampedSeq{run_id_, 0, 0};
-  info.scenario_name = scenario_.name();
-  info.seed = scenario_.seed();
-  info.change_ratio = scenario_.change().ratio();
-  info.viewpoint_count = viewpoint_count();
-  info.mode = TimingModeName(scenario_.timing().mode());
-  info.finished = finished;
-  return info;
+  return MakeRunInfo(scenario_, run_id_, viewpoint_count(), finished);
 }
 
 SensorViewpoint DatasetSource::Next() {

@@ -64,15 +64,7 @@ GlobalMap Simulator::global_map() const {
 }
 
 RunInfo Simulator::run_info(bool finished) const {
-  RunInfo info;
-  info.stamp = StampedSeq{run_id_, 0, 0};
-  info.scenario_name = scenario_.name();
-  info.seed = scenario_.seed();
-  info.change_ratio = scenario_.change().ratio();
-  info.viewpoint_count = viewpoint_count();
-  info.mode = TimingModeName(scenario_.timing().mode());
-  info.finished = finished;
-  return info;
+  return MakeRunInfo(scenario_, run_id_, viewpoint_count(), finished);
 }
 
 std::map<int, Eigen::Vector2d> Simulator::world_landmarks() const {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "reloc/common/config_error.h"
+#include "reloc/common/types.h"
 #include "scenario.pb.h"
 
 namespace reloc {
@@ -34,5 +35,11 @@ double PathLength(const config::Path& path);
 std::uint32_t ViewpointCount(const config::Path& path);
 
 std::string TimingModeName(config::Timing::Mode mode);
+// A source's run description: the scenario's name, seed, change ratio and timing mode, with this
+// run's id and viewpoint count.
+RunInfo MakeRunInfo(const config::Scenario& scenario,
+                    std::uint64_t run_id,
+                    std::uint32_t viewpoint_count,
+                    bool finished);
 
 }  // namespace reloc
