@@ -17,7 +17,7 @@ namespace reloc::dds {
 
 class RunFollower {
  public:
-  static constexpr std::size_t kMaxEarlySamples = 256;  // a writer's history is 64 deep
+  static constexpr std::size_t kMaxEarlySamples = 256;  // a stream writer keeps 256
 
   // True when `info` starts a new run: the caller resets its per-run state, then Replays.
   bool OnRunInfo(const msg::RunInfo& info) {
