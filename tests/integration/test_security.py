@@ -2,7 +2,7 @@
 per service, signed governance and permissions), every stage run with --dds-security.
 - the whole secure pipeline gives the in-process estimates, viewpoint by viewpoint;
 - an outsider cannot get in: a participant without a certificate, and one with a certificate
-  from another CA, receive nothing of a secure run on the same domain;
+  from another CA, receive nothing of a secure run on the same domain while it goes on;
 - a valid service publishing a topic its permissions do not grant is refused (the writer is not
   created: exit 1, the topic named);
 - a permissions document re-signed by the wrong key is rejected at start with a clear message
@@ -44,20 +44,24 @@ class SecurityTest(PipelineTestCase):
                           "--estimates", "hybrid", "--timeout-s", "12", "--summary", summary,
                           *args, name=name), summary
 
-    def test_the_secure_pipeline_gives_the_estimates_and_lets_no_outsider_in(self):
-        keystore = self.make_keystore("keystore")
-        other = self.make_keystore("other-ca")
-        # Outsiders first (no RELOC_DDS_SECURITY in their environment yet): no certificate, and
-        # a certificate of another CA.
-        plain, plain_summary = self.outsider("plain")
-        foreign, foreign_summary = self.outsider("foreign", "--dds-security", other,
-                                                 "--dds-identity", "topic-monitor")
-        self.secure(keystore)
+    def test_the_secure_pipeline_gives_the_in_process_estimates(self):
+        self.secure(self.make_keystore("keystore"))
         out = self.tmp / "secure"
         evaluator = self.start_pipeline("0.3", out, schemes=SCHEMES)
         self.assertEqual(evaluator.wait(180), 0, self.outputs())
         self.assert_same_estimates(read_viewpoints(out / "viewpoints.csv"),
                                    self.in_process_estimates("0.3", SCHEMES), SCHEMES)
+
+    def test_no_outsider_gets_anything_of_a_secure_run(self):
+        keystore = self.make_keystore("keystore")
+        other = self.make_keystore("other-ca")
+        # Outsiders first (no RELOC_DDS_SECURITY in their environment yet): no certificate, and
+        # a certificate of another CA. They listen for 12 s while the secure run goes on.
+        plain, plain_summary = self.outsider("plain")
+        foreign, foreign_summary = self.outsider("foreign", "--dds-security", other,
+                                                 "--dds-identity", "topic-monitor")
+        self.secure(keystore)
+        self.start_pipeline("0.3", self.tmp / "secure", schemes=SCHEMES)
         for p, summary in ((plain, plain_summary), (foreign, foreign_summary)):
             p.wait(30)
             s = self.read_json(summary)
