@@ -54,9 +54,19 @@ def plot_run_picture(out, by_scheme, world, map_rows):
         valid = [r for r in rows if r["valid"] == "1"]
         ax.scatter([float(r["x_m"]) for r in valid], [float(r["y_m"]) for r in valid], s=4,
                    color=COLOURS.get(scheme, None), label=f"{scheme} estimate")
+    # The trajectory's neighbourhood (and the mapped area when it is of the trajectory's size,
+    # as in a room), not the whole world.
+    xs = [float(r["true_x_m"]) for r in any_rows]
     ys = [float(r["true_y_m"]) for r in any_rows]
-    ax.set_xlim(-60, 60)
-    ax.set_ylim(min(ys) - 10, max(ys) + 10)
+    lo_x, hi_x, lo_y, hi_y = min(xs), max(xs), min(ys), max(ys)
+    extent = max(hi_x - lo_x, hi_y - lo_y, 1.0)
+    if x1 - x0 <= 2 * extent and y1 - y0 <= 2 * extent:
+        lo_x, hi_x, lo_y, hi_y = min(lo_x, x0), max(hi_x, x1), min(lo_y, y0), max(hi_y, y1)
+    margin = max(0.5, 0.1 * extent)
+    half = max((hi_x - lo_x) / 2 + margin, 0.3 * (hi_y - lo_y + 2 * margin))
+    centre = (lo_x + hi_x) / 2
+    ax.set_xlim(centre - half, centre + half)
+    ax.set_ylim(lo_y - margin, hi_y + margin)
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
