@@ -25,6 +25,7 @@ add_library(reloc_node
     src/node/health.cpp
     src/node/sample_file.cpp
     src/node/recording.cpp
+    src/node/lockstep_gate.cpp
     src/node/source_node.cpp
     src/node/source_cli.cpp
     src/node/cli.cpp)

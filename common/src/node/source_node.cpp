@@ -21,6 +21,7 @@
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
 #include "reloc/node/health.h"
+#include "reloc/node/lockstep_gate.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
 
@@ -48,9 +49,10 @@ class SourceNode {
         odometry_(participant_, topics::kOdometry, dds::QosPreset::kStream),
         scan_(participant_, topics::kScan, dds::QosPreset::kStream),
         ground_truth_(participant_, topics::kGroundTruth, dds::QosPreset::kStream),
-        acks_(participant_, topics::kAck, dds::QosPreset::kStream, &wakeup_),
-        book_(options.lockstep_consumers),
-        on_shutdown_([this] { wakeup_.Notify(); }) {}
+        gate_(participant_,
+              options.lockstep_consumers,
+              options.scenario.timing().lockstep_warn_after_s()),
+        on_shutdown_([this] { gate_.wakeup().Notify(); }) {}
 
   int Run() {
     const auto& timing = options_.scenario.timing();
@@ -67,14 +69,15 @@ class SourceNode {
 
     const bool lockstep = timing.mode() == config::Timing::LOCKSTEP;
     if (lockstep && options_.resume && !Resume()) return Stopped();
+    gate_.set_run(source_->run_id());
     const auto keep_trying = [] { return !ShutdownRequested(); };
     if (!run_info_.Write(ToIdl(source_->run_info(false)), keep_trying)) return 1;
     if (!global_map_.Write(ToIdl(source_->global_map()), keep_trying)) return 1;
     spdlog::info("published run_info and global map (latched)");
 
     if (lockstep) {
-      spdlog::info("lockstep: waiting for consumers: {}", Join(book_.expected()));
-      if (!AwaitAcknowledgements(0)) return Stopped();
+      spdlog::info("lockstep: waiting for consumers: {}", Join(gate_.book().expected()));
+      if (!gate_.Await(0)) return Stopped();
     } else if (!AwaitReaders(options_.wait_readers, options_.wait_truth_readers)) {
       return Stopped();
     }
@@ -93,7 +96,7 @@ class SourceNode {
       }
       spdlog::debug("viewpoint {}/{}: {} returns", seq, n, viewpoint.scan.returns.size());
       if (seq % 50 == 0 || seq == n) spdlog::info("viewpoint {}/{} published", seq, n);
-      if (lockstep && !AwaitAcknowledgements(seq)) return Stopped();
+      if (lockstep && !gate_.Await(seq)) return Stopped();
       if (timing.mode() == config::Timing::REALTIME) {
         next_tick += period;
         std::this_thread::sleep_until(next_tick);
@@ -134,7 +137,7 @@ class SourceNode {
     while (Clock::now() < until) {
       if (ShutdownRequested()) return false;
       acks.clear();
-      acks_.Take(&acks);
+      gate_.acks().Take(&acks);
       for (const auto& ack : acks) {
         heard.push_back(HeardAck{ack.header().run_id(), ack.consumer(), ack.header().seq()});
         heard_from.insert(ack.consumer());
@@ -142,13 +145,14 @@ class SourceNode {
       // Every consumer heard: their histories are in (one more turn for stragglers). Resume
       // quickly, before a consumer's pair timeout gives up on a viewpoint cut in half.
       if (all_heard) break;
-      all_heard = std::all_of(book_.expected().begin(),
-                              book_.expected().end(),
-                              [&](const std::string& name) { return heard_from.count(name) > 0; });
+      const auto& expected = gate_.book().expected();
+      all_heard = std::all_of(expected.begin(), expected.end(), [&](const std::string& name) {
+        return heard_from.count(name) > 0;
+      });
       Heartbeat();
-      wakeup_.WaitFor(std::chrono::milliseconds(100));
+      gate_.wakeup().WaitFor(std::chrono::milliseconds(100));
     }
-    const std::optional<ResumePoint> point = FindResumePoint(book_.expected(), heard);
+    const std::optional<ResumePoint> point = FindResumePoint(gate_.book().expected(), heard);
     if (!point) {
       spdlog::info("resume: no consumer is on a run; starting run {:016x}", source_->run_id());
       return true;
@@ -156,7 +160,7 @@ class SourceNode {
     source_ = factory_(point->run_id);
     while (source_->next_seq() <= point->last_done && !source_->done()) source_->Next();
     for (const auto& ack : heard) {
-      if (ack.run_id == point->run_id) book_.Record(ack.consumer, ack.seq);
+      if (ack.run_id == point->run_id) gate_.book().Record(ack.consumer, ack.seq);
     }
     spdlog::info("resume: run {:016x} continues after viewpoint {} of {}",
                  point->run_id,
@@ -175,51 +179,21 @@ class SourceNode {
            ground_truth_.matched() < truth_readers) {
       if (ShutdownRequested()) return false;
       Heartbeat();
-      wakeup_.WaitFor(std::chrono::milliseconds(50));
+      gate_.wakeup().WaitFor(std::chrono::milliseconds(50));
     }
     return true;
-  }
-
-  // Waits until every expected consumer acknowledged `seq` of this run; false on shutdown.
-  bool AwaitAcknowledgements(std::uint64_t seq) {
-    const auto warn_after = std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(options_.scenario.timing().lockstep_warn_after_s()));
-    auto warn_at = Clock::now() + warn_after;
-    std::vector<msg::Ack> acks;
-    while (true) {
-      acks.clear();
-      acks_.Take(&acks);
-      for (const auto& ack : acks) {
-        if (ack.header().run_id() != source_->run_id()) {
-          ++foreign_acks_;
-          continue;
-        }
-        book_.Record(ack.consumer(), ack.header().seq());
-      }
-      if (book_.AllAcknowledged(seq)) return true;
-      if (ShutdownRequested()) return false;
-      if (Clock::now() >= warn_at) {
-        spdlog::warn("lockstep: viewpoint {} still waits for: {}", seq, Join(book_.Missing(seq)));
-        warn_at = Clock::now() + warn_after;
-      }
-      Heartbeat();
-      wakeup_.WaitFor(std::chrono::milliseconds(200));
-    }
   }
 
   const SourceNodeOptions& options_;
   SourceFactory factory_;
   std::unique_ptr<SensorSource> source_;  // the simulator or a dataset player
-  dds::Wakeup wakeup_;
   dds::Participant participant_;
   dds::Writer<msg::RunInfoPubSubType> run_info_;
   dds::Writer<msg::GlobalMapPubSubType> global_map_;
   dds::Writer<msg::OdometryPubSubType> odometry_;
   dds::Writer<msg::ScanPubSubType> scan_;
   dds::Writer<msg::GroundTruthPubSubType> ground_truth_;
-  dds::Reader<msg::AckPubSubType> acks_;
-  AckBook book_;
-  std::uint64_t foreign_acks_ = 0;
+  dds::LockstepGate gate_;
   ShutdownCallback on_shutdown_;
 };
 

@@ -24,13 +24,6 @@
 namespace reloc::seif {
 namespace {
 
-// Local maps the writer keeps. Each is the whole map, and Fast DDS keeps, per history slot, a
-// buffer as large as the largest sample it held: with the streams' 64 slots SEIF's memory was 64
-// maps deep. A relocator needs the maps since its last acknowledged viewpoint (one or two in
-// lockstep), and a restarted one re-converges from the newest; in free mode a full history makes
-// SEIF wait for the slowest relocator (nothing is dropped).
-constexpr int kLocalMapHistory = 8;
-
 using Clock = std::chrono::steady_clock;
 using FeaturePairer = ViewpointPairer<Features>;
 
@@ -42,8 +35,8 @@ class SeifNode {
         run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched, &wakeup_),
         odometry_(participant_, topics::kOdometry, dds::QosPreset::kStream, &wakeup_),
         features_(participant_, topics::kFeatures, dds::QosPreset::kStream, &wakeup_),
-        // Each local map is the whole map, so the writer keeps few (kLocalMapHistory).
-        local_map_(participant_, topics::kLocalMap, dds::QosPreset::kStream, kLocalMapHistory),
+        local_map_(
+            participant_, topics::kLocalMap, dds::QosPreset::kStream, dds::kLocalMapWriterHistory),
         acks_(participant_, options.stage.name),
         mapper_(options.scenario.seif(), options.scenario.laser()),
         pairer_(options.stage.pair_timeout_s),

@@ -14,19 +14,18 @@
 #include <chrono>
 #include <iostream>
 
-#include "AckPubSubTypes.h"
 #include "GlobalMapPubSubTypes.h"
 #include "GroundTruthPubSubTypes.h"
 #include "LocalMapPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
 #include "reloc/common/config_error.h"
-#include "reloc/common/lockstep.h"
 #include "reloc/common/rng.h"
 #include "reloc/common/scenario.h"
 #include "reloc/node/cli.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
 #include "reloc/node/health.h"
+#include "reloc/node/lockstep_gate.h"
 #include "reloc/node/logging.h"
 #include "reloc/node/recording.h"
 #include "reloc/node/shutdown.h"
@@ -97,7 +96,6 @@ class RecordingSource : public SensorSource {
 
 // --from local-map: the relocators' inputs, viewpoint by viewpoint, in lockstep.
 int PlayLocalMaps(const dds::Recording& r, std::uint32_t count, const SourceNodeOptions& options) {
-  dds::Wakeup wakeup;
   dds::Participant participant("player", options.common.domain, DdsSettingsOf(options.common));
   dds::Writer<msg::RunInfoPubSubType> run_info(
       participant, topics::kRunInfo, dds::QosPreset::kLatched);
@@ -106,26 +104,13 @@ int PlayLocalMaps(const dds::Recording& r, std::uint32_t count, const SourceNode
   dds::Writer<msg::GroundTruthPubSubType> truth(
       participant, topics::kGroundTruth, dds::QosPreset::kStream);
   dds::Writer<msg::LocalMapPubSubType> local_map(
-      participant, topics::kLocalMap, dds::QosPreset::kStream, 8);
-  dds::Reader<msg::AckPubSubType> acks(participant, topics::kAck, dds::QosPreset::kStream, &wakeup);
-  ShutdownCallback on_shutdown([&] { wakeup.Notify(); });
-  AckBook book(options.lockstep_consumers);
+      participant, topics::kLocalMap, dds::QosPreset::kStream, dds::kLocalMapWriterHistory);
+  dds::LockstepGate gate(
+      participant, options.lockstep_consumers, options.scenario.timing().lockstep_warn_after_s());
+  ShutdownCallback on_shutdown([&] { gate.wakeup().Notify(); });
   const std::uint64_t run_id = NewRandomId();
+  gate.set_run(run_id);
   const auto keep_trying = [] { return !ShutdownRequested(); };
-  auto await = [&](std::uint64_t seq) {
-    std::vector<msg::Ack> got;
-    while (!ShutdownRequested()) {
-      got.clear();
-      acks.Take(&got);
-      for (const auto& a : got) {
-        if (a.header().run_id() == run_id) book.Record(a.consumer(), a.header().seq());
-      }
-      if (book.AllAcknowledged(seq)) return true;
-      Heartbeat();
-      wakeup.WaitFor(std::chrono::milliseconds(200));
-    }
-    return false;
-  };
   msg::RunInfo info = *r.run_info;
   info.header().run_id(run_id);
   info.viewpoint_count(count);
@@ -136,8 +121,8 @@ int PlayLocalMaps(const dds::Recording& r, std::uint32_t count, const SourceNode
   spdlog::info("run {:016x}: {} local maps; waiting for {}",
                run_id,
                count,
-               fmt::join(book.expected(), ", "));
-  if (!await(0)) return 1;
+               fmt::join(gate.book().expected(), ", "));
+  if (!gate.Await(0)) return 1;
   for (std::uint64_t seq = 1; seq <= count; ++seq) {
     auto v = r.viewpoints.at(seq);
     v.truth->header().run_id(run_id);
@@ -145,7 +130,7 @@ int PlayLocalMaps(const dds::Recording& r, std::uint32_t count, const SourceNode
     if (!truth.Write(*v.truth, keep_trying) || !local_map.Write(*v.local_map, keep_trying))
       return 1;
     if (seq % 50 == 0 || seq == count) spdlog::info("viewpoint {}/{} published", seq, count);
-    if (!await(seq)) return 1;
+    if (!gate.Await(seq)) return 1;
   }
   info.finished(true);
   run_info.Write(info, keep_trying);

@@ -28,6 +28,12 @@ inline constexpr int kStreamHistoryDepth = 64;
 // 64 lost the first features of a free-mode run to a monitor whose reader matched the detector
 // after 64 viewpoints; the bound that matters for memory is per topic (SEIF's local map keeps 8).
 inline constexpr int kStreamWriterHistory = 256;
+// Local maps a writer keeps (SEIF, the player). Each is the whole map, and Fast DDS keeps, per
+// history slot, a buffer as large as the largest sample it held: with 64 slots SEIF's memory was
+// 64 maps deep. A relocator needs the maps since its last acknowledged viewpoint (one or two in
+// lockstep), and a restarted one re-converges from the newest; in free mode a full history makes
+// the writer wait for the slowest relocator (nothing is dropped).
+inline constexpr int kLocalMapWriterHistory = 8;
 // Readers of streams keep everything until the node takes it. A bounded keep-all reader that
 // fills up (e.g. samples arriving before run_info lets the node take them) was seen to stall
 // the stream for good on Fast DDS 2.9, so the bound that backpressures is the writer's.
