@@ -6,7 +6,7 @@ reloc_target_defaults(reloc_evaluation)
 target_include_directories(reloc_evaluation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(reloc_evaluation PUBLIC reloc::relocator)
 
-add_library(reloc_evaluator_node src/evaluator_node.cpp)
+add_library(reloc_evaluator_node src/evaluator_node.cpp src/record_journal.cpp)
 add_library(reloc::evaluator_node ALIAS reloc_evaluator_node)
 reloc_target_defaults(reloc_evaluator_node)
 target_link_libraries(reloc_evaluator_node PUBLIC reloc::evaluation reloc::relocator_node

@@ -14,6 +14,7 @@
 #include "EstimatePubSubTypes.h"
 #include "GroundTruthPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
+#include "record_journal.h"
 #include "reloc/common/sequence.h"
 #include "reloc/evaluation/run_record.h"
 #include "reloc/node/ack_sender.h"
@@ -21,7 +22,6 @@
 #include "reloc/node/endpoints.h"
 #include "reloc/node/health.h"
 #include "reloc/node/run_follower.h"
-#include "reloc/node/sample_file.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
 #include "reloc/relocator/estimate_convert.h"
@@ -42,7 +42,9 @@ class Evaluator {
         estimates_(participant_, topics::kEstimate, dds::QosPreset::kStream, &wakeup_),
         acks_(participant_, options.name),
         on_shutdown_([this] { wakeup_.Notify(); }) {
-    if (!options_.out_dir.empty()) LoadJournal();
+    if (!options_.out_dir.empty()) {
+      journal_ = std::make_unique<RecordJournal>(options_.out_dir + "/journal.bin");
+    }
   }
 
   int Run() {
@@ -113,90 +115,14 @@ class Evaluator {
     acked_ = 0;
     ready_sent_ = false;
     unexpected_ = 0;
-    if (!options_.out_dir.empty()) ContinueOrStartJournal(info);
+    if (journal_) {
+      journal_->Begin(
+          info,
+          [this](const msg::GroundTruth& t) { AddTruth(t); },
+          [this](const msg::Estimate& e) { AddEstimate(e); });
+    }
     run_.Replay(&early_truth_, [this](const msg::GroundTruth& t) { AddTruth(t); });
     run_.Replay(&early_estimates_, [this](const msg::Estimate& e) { AddEstimate(e); });
-  }
-
-  // The journal (DIR/journal.bin): the run's RunInfo, then every truth and estimate taken into
-  // the record, in arrival order, flushed before the viewpoints they complete are acknowledged.
-  // A restarted evaluator of the same run replays it, so its record loses nothing it acknowledged
-  // (what came after is still in the writers' histories, which the simulator's lockstep window
-  // keeps within reach).
-  enum JournalTag : std::uint32_t { kJournalRunInfo = 1, kJournalTruth = 2, kJournalEstimate = 3 };
-
-  std::string JournalPath() const { return options_.out_dir + "/journal.bin"; }
-
-  void LoadJournal() {
-    if (!std::filesystem::exists(JournalPath())) return;
-    dds::SampleFileReader reader(JournalPath());
-    dds::SampleRecord record;
-    while (reader.Next(&record)) journaled_.push_back(record);
-    if (!reader.error().empty()) spdlog::warn("journal: {}", reader.error());
-    msg::RunInfo info;
-    if (journaled_.empty() || journaled_.front().tag != kJournalRunInfo ||
-        !dds::SampleFileReader::Decode<msg::RunInfoPubSubType>(journaled_.front(), &info)) {
-      spdlog::warn("journal {}: no run description at its start; not used", JournalPath());
-      journaled_.clear();
-      return;
-    }
-    journal_run_ = info.header().run_id();
-    spdlog::info(
-        "journal {}: run {:016x}, {} samples", JournalPath(), journal_run_, journaled_.size() - 1);
-  }
-
-  void ContinueOrStartJournal(const msg::RunInfo& info) {
-    const bool same_run = !journaled_.empty() && journal_run_ == info.header().run_id();
-    std::filesystem::create_directories(options_.out_dir);
-    journal_ = std::make_unique<dds::SampleFileWriter>(JournalPath(), same_run);
-    if (!journal_->ok()) {
-      spdlog::error("journal: {}; the record is kept in memory only", journal_->error());
-      journal_.reset();
-    }
-    if (!same_run) {
-      if (!journaled_.empty()) {
-        spdlog::info("journal of run {:016x} replaced (this is run {:016x})",
-                     journal_run_,
-                     info.header().run_id());
-      }
-      journaled_.clear();
-      if (journal_) journal_->Write<msg::RunInfoPubSubType>(kJournalRunInfo, info);
-      journal_dirty_ = true;
-      return;
-    }
-    replaying_ = true;
-    std::uint64_t rejected = 0;
-    for (std::size_t i = 1; i < journaled_.size(); ++i) {
-      const auto& record = journaled_[i];
-      msg::GroundTruth t;
-      msg::Estimate e;
-      if (record.tag == kJournalTruth &&
-          dds::SampleFileReader::Decode<msg::GroundTruthPubSubType>(record, &t)) {
-        AddTruth(t);
-      } else if (record.tag == kJournalEstimate &&
-                 dds::SampleFileReader::Decode<msg::EstimatePubSubType>(record, &e)) {
-        AddEstimate(e);
-      } else {
-        ++rejected;
-      }
-    }
-    replaying_ = false;
-    if (rejected > 0) spdlog::warn("journal: {} records not understood, skipped", rejected);
-    spdlog::info("continuing the record of run {:016x} from its journal ({} samples)",
-                 journal_run_,
-                 journaled_.size() - 1 - rejected);
-    journaled_.clear();
-  }
-
-  template <class PubSubType>
-  void Journal(JournalTag tag, const typename PubSubType::type& sample) {
-    if (!journal_ || replaying_) return;
-    if (!journal_->Write<PubSubType>(tag, sample)) {
-      spdlog::error("journal: {}; the record is kept in memory only", journal_->error());
-      journal_.reset();
-      return;
-    }
-    journal_dirty_ = true;
   }
 
   void AddTruth(const msg::GroundTruth& t) {
@@ -215,7 +141,7 @@ class Evaluator {
     }
     record_.AddTruth(t.header().seq(), FromIdl(t.robot_in_world()));
     ++have_[t.header().seq()];
-    Journal<msg::GroundTruthPubSubType>(kJournalTruth, t);
+    if (journal_) journal_->Add(t);
   }
 
   void AddEstimate(const msg::Estimate& e) {
@@ -238,7 +164,7 @@ class Evaluator {
     record_.AddEstimate(e.scheme(), relocator::FromIdl(e));
     if (!fresh) return;
     ++have_[e.header().seq()];
-    Journal<msg::EstimatePubSubType>(kJournalEstimate, e);
+    if (journal_) journal_->Add(e);
   }
 
   // Acknowledges, in order, every viewpoint whose truth and estimates have all arrived, or whose
@@ -246,13 +172,7 @@ class Evaluator {
   // reliable and ordered, so a gap stays a gap; the trackers count it as missing).
   void Advance() {
     const std::size_t needed = 1 + options_.schemes.size();
-    if (journal_ && journal_dirty_) {
-      if (!journal_->Flush()) {
-        spdlog::error("journal: {}; the record is kept in memory only", journal_->error());
-        journal_.reset();
-      }
-      journal_dirty_ = false;
-    }
+    if (journal_) journal_->Flush();  // nothing is acknowledged before it is journaled
     while (true) {
       const std::uint64_t next = acked_ + 1;
       const auto it = have_.find(next);
@@ -380,11 +300,7 @@ class Evaluator {
   std::uint64_t acked_ = 0;
   std::uint64_t unexpected_ = 0;
   bool ready_sent_ = false;
-  std::vector<dds::SampleRecord> journaled_;  // loaded at start, until the run is known
-  std::uint64_t journal_run_ = 0;
-  std::unique_ptr<dds::SampleFileWriter> journal_;
-  bool journal_dirty_ = false;
-  bool replaying_ = false;
+  std::unique_ptr<RecordJournal> journal_;  // with --out
   ShutdownCallback on_shutdown_;
 };
 
