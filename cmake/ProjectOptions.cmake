@@ -1,6 +1,21 @@
 # One place for the language standard, warnings and sanitizers of every project target.
 option(RELOC_WERROR "Treat compiler warnings as errors" OFF)
 set(RELOC_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+option(RELOC_FUZZ "Build the fuzz targets with libFuzzer (clang only; tests/fuzz)" OFF)
+
+# Sanitizers and fuzzing instrument every target, the generated topic and scenario code included
+# (it is what parses a peer's bytes), so they are set for the whole tree, not per target.
+if(RELOC_SANITIZE)
+  add_compile_options(-fsanitize=${RELOC_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${RELOC_SANITIZE})
+endif()
+if(RELOC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RELOC_FUZZ needs clang (libFuzzer): configure with CMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 function(reloc_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_17)
@@ -8,10 +23,6 @@ function(reloc_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
   if(RELOC_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
-  endif()
-  if(RELOC_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=${RELOC_SANITIZE} -fno-omit-frame-pointer)
-    target_link_options(${target} PRIVATE -fsanitize=${RELOC_SANITIZE})
   endif()
 endfunction()
 

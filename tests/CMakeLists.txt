@@ -9,12 +9,16 @@ target_include_directories(reloc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_compile_definitions(reloc_test_support PUBLIC RELOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(reloc_test_support PUBLIC reloc::common GTest::gtest)
 
+# Every unit-test and fuzz-target executable, for builds that need only those (scripts/fuzz).
+add_custom_target(reloc_unit_tests)
+
 function(reloc_unit_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   reloc_target_defaults(${name})
-  target_link_libraries(${name} PRIVATE reloc::test_support ${ARG_LIBS} GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE reloc::test_support ${ARG_LIBS} GTest::gmock GTest::gtest_main)
   gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+  add_dependencies(reloc_unit_tests ${name})
 endfunction()
 
 reloc_unit_test(common_test
@@ -74,3 +78,5 @@ reloc_integration_test(integration.security test_security 33)
 set_tests_properties(integration.shutdown PROPERTIES RUN_SERIAL TRUE)
 # The soak run checks that no shared-memory segment is left: nothing else may make any meanwhile.
 set_tests_properties(integration.soak PROPERTIES RUN_SERIAL TRUE)
+
+add_subdirectory(fuzz)

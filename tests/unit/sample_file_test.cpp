@@ -169,5 +169,27 @@ TEST(Recording, IsReadUpToItsDamageAndRefusedWhenItIsNotOne) {
   std::filesystem::remove(path);
 }
 
+// Found by tests/fuzz/recording_fuzz.cpp (kept as corpus/recording/damaged-before-format): a
+// file whose first record is damaged was read as a recording of nothing.
+TEST(Recording, DamageBeforeTheFormatRecordIsNotARecording) {
+  const std::string path = TempPath("damaged.relocrec");
+  {
+    SampleFileWriter writer(path, false);
+    const std::string format = kRecordingFormat;
+    writer.WriteRecord(kTagFormat,
+                       reinterpret_cast<const unsigned char*>(format.data()),
+                       static_cast<std::uint32_t>(format.size()));
+  }
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) - 1);
+  try {
+    ReadRecording(path);
+    ADD_FAILURE() << "read as a recording";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a recording: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("offset 8"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace reloc::dds

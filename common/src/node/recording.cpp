@@ -91,7 +91,11 @@ Recording ReadRecording(const std::string& path) {
         ++out.unknown_tags;
     }
   }
-  if (!format_seen && reader.error().empty()) throw ConfigError(path + ": an empty recording");
+  if (!format_seen) {
+    // Damage before the format record leaves nothing that says this is a recording.
+    throw ConfigError(path + (reader.error().empty() ? ": an empty recording"
+                                                     : ": not a recording: " + reader.error()));
+  }
   out.damage = reader.error();
   return out;
 }

@@ -1,0 +1,20 @@
+// Fuzz target: the scenario text parser and validator (common/src/scenario.cpp). Any text must
+// either parse or fail with a ConfigError, and a parsed scenario must validate without crashing;
+// a valid one must give a path length and a viewpoint count.
+#include <cstdint>
+#include <string>
+
+#include "reloc/common/scenario.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    const auto scenario = reloc::ParseScenarioText(text, "fuzz");
+    if (reloc::ValidateScenario(scenario).empty()) {
+      (void)reloc::PathLength(scenario.path());
+      (void)reloc::ViewpointCount(scenario.path());
+    }
+  } catch (const reloc::ConfigError&) {
+  }
+  return 0;
+}
