@@ -17,6 +17,10 @@ void AckBook::Record(const std::string& consumer, std::uint64_t seq) {
     ++unexpected_acks_;
     return;
   }
+  if (seq > last_viewpoint_ || seq > static_cast<std::uint64_t>(INT64_MAX)) {
+    ++acks_beyond_run_;
+    return;
+  }
   it->second = std::max(it->second, static_cast<std::int64_t>(seq));
 }
 

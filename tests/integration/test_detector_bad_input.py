@@ -84,7 +84,7 @@ class DetectorBadInputTest(PipelineTestCase):
         out = det.output()
         final = det.wait_for_line("done:", 5)
         for expected in ("3 non-finite", "1 out of range", "1 empty scans",
-                         "1 other-run samples", "2 reordered", "1 scans without odometry",
+                         "1 of another run", "2 reordered", "1 scans without odometry",
                          "8 viewpoints published"):
             self.assertIn(expected, final)
         # A replayed part is a duplicate while its viewpoint waits, stale once it was processed;
@@ -126,7 +126,7 @@ wait-features 3
         self.assertEqual(sorted(int(k) for k in s["features"]), [1, 2, 3])  # of run 88
         self.assertEqual(s["features"]["3"], 3)
         final = det.wait_for_line("done:", 5)
-        self.assertIn("0 other-run samples", final)
+        self.assertIn("0 of another run", final)
         self.assertIn("0 samples of an unannounced run waiting", final)
 
 

@@ -61,7 +61,7 @@ class RelocatorBadInputTest(PipelineTestCase):
         self.assertIn("global map refused", out)
         self.assertIn("local map 2: repeated or older", out)
         final = relocator.wait_for_line("done:", 5)
-        for expected in ("6 estimates published", "1 other-run samples", "1 duplicates",
+        for expected in ("6 estimates published", "1 of another run", "1 duplicates",
                          "1 non-finite features", "1 maps refused"):
             self.assertIn(expected, final)
         # Feature 3 is missing from viewpoint 2; feature 1 from 3 on (not finite, then gone).

@@ -63,7 +63,7 @@ class SeifBadInputTest(PipelineTestCase):
         self.assertEqual(s["local_maps"]["1"], 0)
         self.assertEqual(s["local_maps"]["8"], 3)
         final = seif.wait_for_line("done:", 5)
-        for expected in ("8 local maps published", "1 lost steps", "rejected: 3 returns", "1 other-run samples",
+        for expected in ("8 local maps published", "1 lost steps", "rejected: 3 returns", "1 of another run",
                          "2 reordered", "1 features without odometry"):
             self.assertIn(expected, final)
         duplicates = int(re.search(r"(\d+) duplicates", final).group(1))

@@ -14,16 +14,35 @@
 //   global-map [run=ID] MINX MINY MAXX MAXY [X:Y ...]   the mapped area and its landmarks (latched)
 //   local-map SEQ [run=ID] [ID:X:Y ...]        as seif would publish it; all listed ids observed
 //   wait-estimate NAME SEQ                     until relocator NAME's estimate of SEQ arrived
+//   truth SEQ X Y THETA [run=ID] [fill=N]       ground truth: the robot's pose, N returns
+//   estimate NAME SEQ X Y THETA [run=ID] [groups=N]  a valid estimate of relocator NAME
+//   ack NAME SEQ [run=ID]                      an acknowledgement in consumer NAME's name
+//   sleep SECONDS
+//   flood N RETURNS [run=ID] [seconds=S]       once a scan reader matched: N scans (seq 1..N)
+//                                              of RETURNS returns each, as fast as the readers
+//                                              take them, for at most S s
+//                                              (default 30); prints "flooded K" (K written)
+//   wait-matched TOPIC N                       until this injector's writer on TOPIC has N
+//                                              readers (its own reader of features, local_map,
+//                                              estimate or ack counts), then prints
+//                                              "matched TOPIC"
+//   adopt-run                                  until another source's run_info arrives; later
+//                                              lines use its run id (bad input within a real run)
+// scan, features, local-map, global-map and truth take fill=N: N more returns (1 m, 0 rad),
+// features (ids from 100000, at 1,1), landmarks (at 1,1) or true returns, for oversized samples.
 #include <chrono>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include "AckPubSubTypes.h"
 #include "EstimatePubSubTypes.h"
 #include "FeaturesPubSubTypes.h"
 #include "GlobalMapPubSubTypes.h"
+#include "GroundTruthPubSubTypes.h"
 #include "LocalMapPubSubTypes.h"
 #include "OdometryPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
@@ -57,6 +76,10 @@ class Injector {
         global_map_out_(participant_, topics::kGlobalMap, dds::QosPreset::kLatched),
         local_map_out_(participant_, topics::kLocalMap, dds::QosPreset::kStream),
         estimates_(participant_, topics::kEstimate, dds::QosPreset::kStream, &wakeup_),
+        truth_out_(participant_, topics::kGroundTruth, dds::QosPreset::kStream),
+        estimates_out_(participant_, topics::kEstimate, dds::QosPreset::kStream),
+        acks_out_(participant_, topics::kAck, dds::QosPreset::kStream),
+        run_info_in_(participant_, topics::kRunInfo, dds::QosPreset::kLatched, &wakeup_),
         timeout_(
             std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s))) {
   }
@@ -85,13 +108,16 @@ class Injector {
       msg::Header header;
       header.run_id(run_id_);
       header.seq(seq);
-      header.stamp_ns(static_cast<std::int64_t>(seq) * 500000000);
+      header.stamp_ns(static_cast<std::int64_t>(seq % (1u << 30)) * 500000000);
       std::vector<double> numbers;
       std::vector<msg::RangeBearing> returns;
       std::string token;
+      std::size_t fill = 0;
       while (in >> token) {
         if (token.rfind("run=", 0) == 0) {
           header.run_id(std::stoull(token.substr(4)));
+        } else if (token.rfind("fill=", 0) == 0) {
+          fill = std::stoull(token.substr(5));
         } else if (const auto colon = token.find(':'); colon != std::string::npos) {
           msg::RangeBearing r;
           r.range_m(std::stod(token.substr(0, colon)));
@@ -101,6 +127,9 @@ class Injector {
           numbers.push_back(std::stod(token));
         }
       }
+      msg::RangeBearing filler;
+      filler.range_m(1.0);
+      returns.insert(returns.end(), fill, filler);
       if (command == "odometry") {
         if (numbers.size() != 3) return Fail(number, "odometry wants DX DY DTHETA");
         msg::Odometry o;
@@ -127,12 +156,23 @@ class Injector {
     if (command == "global-map" || command == "local-map") {
       msg::Header header;
       header.run_id(run_id_);
+      if (command == "local-map") {
+        std::uint64_t seq = 0;
+        if (!(in >> seq)) return Fail(number, "local-map wants SEQ then ID:X:Y features");
+        header.seq(seq);
+        header.stamp_ns(static_cast<std::int64_t>(seq % (1u << 30)) * 500000000);
+      }
       std::vector<double> numbers;
       std::vector<std::vector<double>> tuples;
       std::string token;
+      std::size_t fill = 0;
       while (in >> token) {
         if (token.rfind("run=", 0) == 0) {
           header.run_id(std::stoull(token.substr(4)));
+          continue;
+        }
+        if (token.rfind("fill=", 0) == 0) {
+          fill = std::stoull(token.substr(5));
           continue;
         }
         std::vector<double> parts;
@@ -160,11 +200,13 @@ class Injector {
           p.y_m(t[1]);
           m.landmarks().push_back(p);
         }
+        msg::Point2 filler;
+        filler.x_m(1.0);
+        filler.y_m(1.0);
+        m.landmarks().insert(m.landmarks().end(), fill, filler);
         return global_map_out_.Write(m);
       }
-      if (numbers.size() != 1) return Fail(number, "local-map wants SEQ then ID:X:Y features");
-      header.seq(static_cast<std::uint64_t>(numbers[0]));
-      header.stamp_ns(static_cast<std::int64_t>(numbers[0]) * 500000000);
+      if (!numbers.empty()) return Fail(number, "local-map wants SEQ then ID:X:Y features");
       msg::LocalMap m;
       m.header(header);
       for (const auto& t : tuples) {
@@ -177,7 +219,87 @@ class Injector {
         m.features().push_back(f);
         m.observed_ids().push_back(f.id());
       }
+      for (std::size_t i = 0; i < fill; ++i) {
+        msg::LocalFeature f;
+        f.id(static_cast<std::uint32_t>(100000 + i));
+        f.x_m(1.0);
+        f.y_m(1.0);
+        f.first_seq(header.seq());
+        m.features().push_back(f);
+      }
       return local_map_out_.Write(m);
+    }
+    if (command == "truth" || command == "estimate" || command == "ack") {
+      return WriteOther(command, in, number);
+    }
+    if (command == "wait-matched") {
+      std::string topic;
+      int readers = 0;
+      in >> topic >> readers;
+      const std::map<std::string, std::function<int()>> writers = {
+          {"odometry", [&] { return odometry_.matched(); }},
+          {"scan", [&] { return scan_.matched(); }},
+          {"features", [&] { return features_out_.matched(); }},
+          {"local_map", [&] { return local_map_out_.matched(); }},
+          {"ground_truth", [&] { return truth_out_.matched(); }},
+          {"estimate", [&] { return estimates_out_.matched(); }},
+          {"ack", [&] { return acks_out_.matched(); }}};
+      const auto writer = writers.find(topic);
+      if (writer == writers.end()) return Fail(number, "wait-matched: no writer on " + topic);
+      const bool matched = WaitFor([&] { return writer->second() >= readers; });
+      if (matched) std::cout << "matched " << topic << std::endl;
+      return matched ||
+             Fail(number, topic + " has fewer than " + std::to_string(readers) + " readers");
+    }
+    if (command == "adopt-run") {
+      const auto own = run_id_;
+      const bool found = WaitFor([&] {
+        std::vector<msg::RunInfo> infos;
+        run_info_in_.Take(&infos);
+        for (const auto& info : infos) {
+          if (info.header().run_id() != own && info.scenario_name() != "injected") {
+            run_id_ = info.header().run_id();
+            viewpoints_ = info.viewpoint_count();
+          }
+        }
+        return run_id_ != own;
+      });
+      return found || Fail(number, "no other source's run_info");
+    }
+    if (command == "flood") {
+      std::size_t count = 0, size = 0;
+      double seconds = 30.0;
+      if (!(in >> count >> size)) return Fail(number, "flood wants N RETURNS");
+      msg::Scan s;
+      s.header().run_id(run_id_);
+      s.max_range_m(10.0);
+      msg::RangeBearing r;
+      r.range_m(1.0);
+      s.returns().assign(size, r);
+      std::string token;
+      while (in >> token) {
+        if (token.rfind("run=", 0) == 0) s.header().run_id(std::stoull(token.substr(4)));
+        if (token.rfind("seconds=", 0) == 0) seconds = std::stod(token.substr(8));
+      }
+      // Written before a reader matched, a flood would only pass through the writer's history.
+      if (!WaitFor([&] { return scan_.matched() > 0; })) return Fail(number, "no scan reader");
+      const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                               std::chrono::duration<double>(seconds));
+      const auto keep_trying = [&] { return Clock::now() < deadline && !ShutdownRequested(); };
+      std::size_t written = 0;
+      for (std::uint64_t seq = 1; seq <= count && keep_trying(); ++seq) {
+        s.header().seq(seq);
+        if (!scan_.Write(s, keep_trying)) break;
+        ++written;
+      }
+      std::cout << "flooded " << written << std::endl;
+      return true;
+    }
+    if (command == "sleep") {
+      double seconds = 0.0;
+      in >> seconds;
+      std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+      return true;
     }
     if (command == "wait-estimate") {
       std::string name;
@@ -244,6 +366,65 @@ class Injector {
   }
 
  private:
+  // truth, estimate and ack lines (see the script's description above).
+  bool WriteOther(const std::string& command, std::istringstream& in, int number) {
+    std::string name;
+    if (command != "truth") in >> name;
+    std::uint64_t seq = 0;
+    if (!(in >> seq)) return Fail(number, command + " wants a SEQ");
+    msg::Header header;
+    header.run_id(run_id_);
+    header.seq(seq);
+    header.stamp_ns(static_cast<std::int64_t>(seq % (1u << 30)) * 500000000);
+    std::vector<double> numbers;
+    std::size_t fill = 0, groups = 0;
+    std::string token;
+    while (in >> token) {
+      if (token.rfind("run=", 0) == 0) {
+        header.run_id(std::stoull(token.substr(4)));
+      } else if (token.rfind("fill=", 0) == 0) {
+        fill = std::stoull(token.substr(5));
+      } else if (token.rfind("groups=", 0) == 0) {
+        groups = std::stoull(token.substr(7));
+      } else {
+        numbers.push_back(std::stod(token));
+      }
+    }
+    if (command == "ack") {
+      msg::Ack a;
+      a.consumer(name);
+      a.header(header);
+      return acks_out_.Write(a);
+    }
+    if (numbers.size() != 3) return Fail(number, command + " wants X Y THETA");
+    msg::Pose2 pose;
+    pose.x_m(numbers[0]);
+    pose.y_m(numbers[1]);
+    pose.theta_rad(numbers[2]);
+    if (command == "truth") {
+      msg::GroundTruth t;
+      t.header(header);
+      t.robot_in_world(pose);
+      msg::TrueReturn r;
+      r.landmark_id(0);
+      r.map_index(0);
+      r.object_id(-1);
+      t.returns().insert(t.returns().end(), fill, r);
+      return truth_out_.Write(t);
+    }
+    msg::Estimate e;
+    e.scheme(name);
+    e.header(header);
+    e.state(msg::RelocationState::RELOCATED);
+    e.valid(true);
+    e.global_from_local(pose);
+    e.raw_global_from_local(pose);
+    e.robot_in_global(pose);
+    e.group_sizes().assign(groups, 1);
+    e.group_draws().assign(groups, 1);
+    return estimates_out_.Write(e);
+  }
+
   template <class Predicate>
   bool WaitFor(Predicate done) {
     const auto deadline = Clock::now() + timeout_;
@@ -301,6 +482,10 @@ class Injector {
   dds::Writer<msg::GlobalMapPubSubType> global_map_out_;
   dds::Writer<msg::LocalMapPubSubType> local_map_out_;
   dds::Reader<msg::EstimatePubSubType> estimates_;
+  dds::Writer<msg::GroundTruthPubSubType> truth_out_;
+  dds::Writer<msg::EstimatePubSubType> estimates_out_;
+  dds::Writer<msg::AckPubSubType> acks_out_;
+  dds::Reader<msg::RunInfoPubSubType> run_info_in_;
   std::map<std::string, std::map<std::uint64_t, int>> estimates_seen_;
   Clock::duration timeout_;
   std::uint64_t run_id_ = 0;

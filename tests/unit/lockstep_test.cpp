@@ -65,6 +65,21 @@ TEST(AckBook, IgnoresAndCountsUnexpectedConsumers) {
   EXPECT_FALSE(book.AllAcknowledged(0));
 }
 
+TEST(AckBook, IgnoresAndCountsAcksBeyondTheRunsLastViewpoint) {
+  AckBook book({"a"});
+  book.Record("a", UINT64_MAX);  // no bound set yet, but beyond any seq a book can hold
+  EXPECT_EQ(book.acks_beyond_run(), 1u);
+  EXPECT_FALSE(book.AllAcknowledged(0));
+  book.set_last_viewpoint(5);
+  book.Record("a", 6);
+  book.Record("a", 1u << 30);
+  EXPECT_EQ(book.acks_beyond_run(), 3u);
+  EXPECT_FALSE(book.AllAcknowledged(0));
+  book.Record("a", 5);  // ahead of what a restarted source published, but in the run: taken
+  EXPECT_TRUE(book.AllAcknowledged(5));
+  EXPECT_EQ(book.acks_beyond_run(), 3u);
+}
+
 TEST(AckBook, ListsMissingConsumersInNameOrderOnce) {
   AckBook book({"c", "a", "b", "a"});
   EXPECT_EQ(book.Missing(0), (std::vector<std::string>{"a", "b", "c"}));

@@ -26,6 +26,12 @@ bool LockstepGate::Await(std::uint64_t seq) {
     for (const auto& ack : got) {
       if (ack.header().run_id() == run_id_) book_.Record(ack.consumer(), ack.header().seq());
     }
+    if (book_.acks_beyond_run() > 0 && !beyond_logged_) {
+      spdlog::warn(
+          "lockstep: an acknowledgement of a viewpoint beyond the run's last ignored (further "
+          "ones counted)");
+      beyond_logged_ = true;
+    }
     if (book_.AllAcknowledged(seq)) return true;
     if (ShutdownRequested()) return false;
     if (Clock::now() >= warn_at) {

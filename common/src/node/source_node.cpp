@@ -69,7 +69,7 @@ class SourceNode {
 
     const bool lockstep = timing.mode() == config::Timing::LOCKSTEP;
     if (lockstep && options_.resume && !Resume()) return Stopped();
-    gate_.set_run(source_->run_id());
+    gate_.set_run(source_->run_id(), source_->viewpoint_count());
     const auto keep_trying = [] { return !ShutdownRequested(); };
     if (!run_info_.Write(ToIdl(source_->run_info(false)), keep_trying)) return 1;
     if (!global_map_.Write(ToIdl(source_->global_map()), keep_trying)) return 1;
@@ -109,7 +109,12 @@ class SourceNode {
         odometry_.WaitForAcknowledgments(timeout) && scan_.WaitForAcknowledgments(timeout) &&
         ground_truth_.WaitForAcknowledgments(timeout) && run_info_.WaitForAcknowledgments(timeout);
     if (!delivered) spdlog::warn("some readers did not acknowledge every sample within 5 s");
-    spdlog::info("done: {} viewpoints published", n);
+    spdlog::info(
+        "done: {} viewpoints published; acknowledgements rejected: {} of consumers not "
+        "expected, {} beyond the run's last viewpoint",
+        n,
+        gate_.book().unexpected_acks(),
+        gate_.book().acks_beyond_run());
     return 0;
   }
 

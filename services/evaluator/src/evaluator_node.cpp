@@ -31,6 +31,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+bool Finite(const msg::Pose2& p) {
+  return std::isfinite(p.x_m()) && std::isfinite(p.y_m()) && std::isfinite(p.theta_rad());
+}
+
 class Evaluator {
  public:
   explicit Evaluator(const EvaluatorOptions& options)
@@ -105,7 +109,9 @@ class Evaluator {
   }
 
   void OnRunInfo(const msg::RunInfo& info) {
+    const bool replaces = run_.run_id().has_value();
     if (!run_.OnRunInfo(info)) return;
+    if (replaces) LogRejections("run replaced");
     record_ = RunRecord();
     info_ = info;
     trackers_.clear();
@@ -115,6 +121,8 @@ class Evaluator {
     acked_ = 0;
     ready_sent_ = false;
     unexpected_ = 0;
+    nonfinite_truths_ = 0;
+    nonfinite_estimates_ = 0;
     if (journal_) {
       journal_->Begin(
           info,
@@ -126,6 +134,13 @@ class Evaluator {
   }
 
   void AddTruth(const msg::GroundTruth& t) {
+    if (!Finite(t.robot_in_world())) {
+      if (nonfinite_truths_++ == 0) {
+        spdlog::warn("ground_truth seq {}: non-finite pose rejected (further ones counted)",
+                     t.header().seq());
+      }
+      return;
+    }
     if (truth_tracker_.accepted() == 0 && acked_ == 0 && t.header().seq() > 1) {
       // Joined mid-run (a restart past the writers' history): record from here on.
       acked_ = t.header().seq() - 1;
@@ -148,6 +163,16 @@ class Evaluator {
     const auto tracker = trackers_.find(e.scheme());
     if (tracker == trackers_.end()) {
       if (unexpected_++ == 0) spdlog::warn("estimates of '{}': not asked for, ignored", e.scheme());
+      return;
+    }
+    if (e.valid() && !(Finite(e.global_from_local()) && Finite(e.robot_in_global()))) {
+      if (nonfinite_estimates_++ == 0) {
+        spdlog::warn(
+            "{} estimate seq {}: valid with a non-finite pose, rejected (further ones "
+            "counted)",
+            e.scheme(),
+            e.header().seq());
+      }
       return;
     }
     const auto verdict = tracker->second.Observe(e.header().seq());
@@ -208,6 +233,18 @@ class Evaluator {
     spdlog::info("{}", line.str());
   }
 
+  void LogRejections(const char* when) const {
+    spdlog::info(
+        "{}: rejected: {}, {} non-finite truths, {} valid estimates with a non-finite "
+        "pose, {} estimates of schemes not asked for, {} repeated or older truths",
+        when,
+        run_.Counts(),
+        nonfinite_truths_,
+        nonfinite_estimates_,
+        unexpected_,
+        truth_tracker_.duplicates() + truth_tracker_.stale());
+  }
+
   void Finish(bool complete) {
     if (!run_.run_id()) return;
     // In the order of --schemes.
@@ -252,6 +289,7 @@ class Evaluator {
                                     [&](const SchemeSummary& x) { return x.scheme == s; });
       if (!seen) spdlog::warn("{}: no estimate arrived", s);
     }
+    LogRejections("summary");
     if (options_.out_dir.empty()) return;
     std::filesystem::create_directories(options_.out_dir);
     std::ofstream csv(options_.out_dir + "/viewpoints.csv");
@@ -299,6 +337,8 @@ class Evaluator {
   std::vector<msg::Estimate> early_estimates_;
   std::uint64_t acked_ = 0;
   std::uint64_t unexpected_ = 0;
+  std::uint64_t nonfinite_truths_ = 0;
+  std::uint64_t nonfinite_estimates_ = 0;
   bool ready_sent_ = false;
   std::unique_ptr<RecordJournal> journal_;  // with --out
   ShutdownCallback on_shutdown_;

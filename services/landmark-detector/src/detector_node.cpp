@@ -98,7 +98,9 @@ class DetectorNode {
   }
 
   void OnRunInfo(const msg::RunInfo& info) {
+    const bool replaces = run_.run_id().has_value();
     if (!run_.OnRunInfo(info)) return;
+    if (replaces) LogStats("run replaced");  // what the run it replaces got and rejected
     detector_.Reset();
     pairer_.Reset();
     ready_sent_ = false;
@@ -164,8 +166,7 @@ class DetectorNode {
     const auto& s = detector_.stats();
     spdlog::info(
         "{}: {} viewpoints published; returns {} -> static {}, moving {}, held {}; "
-        "rejected: {} non-finite, {} out of range, {} bad odometry, {} empty scans, {} other-run "
-        "samples, "
+        "rejected: {} non-finite, {} out of range, {} bad odometry, {} empty scans, {}; "
         "{} duplicates, {} stale, {} reordered, {} scans without odometry, {} odometry "
         "without scan; {} samples of an unannounced run waiting",
         when,
@@ -178,7 +179,7 @@ class DetectorNode {
         s.rejected_range,
         s.rejected_odometry,
         s.empty_scans,
-        run_.rejected(),
+        run_.Counts(),
         pairing_.duplicates,
         pairing_.stale,
         pairing_.reordered,

@@ -17,6 +17,7 @@
 #include "reloc/node/endpoints.h"
 #include "reloc/node/health.h"
 #include "reloc/node/run_follower.h"
+#include "reloc/node/sample_limits.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
 #include "reloc/relocator/estimate_convert.h"
@@ -107,7 +108,9 @@ class RelocatorNode {
   }
 
   void OnRunInfo(const msg::RunInfo& info) {
+    const bool replaces = run_.run_id().has_value();
     if (!run_.OnRunInfo(info)) return;
+    if (replaces) LogStats("run replaced");  // what the run it replaces got and rejected
     relocator_.emplace(options_.scenario.relocator(), info.seed());
     tracker_ = SequenceTracker(1);
     ready_sent_ = false;
@@ -121,6 +124,11 @@ class RelocatorNode {
   }
 
   void OnGlobalMap(const msg::GlobalMap& m) {
+    if (const auto why = dds::Oversized(m); !why.empty()) {
+      ++maps_refused_;
+      spdlog::warn("global map refused: {}", why);
+      return;
+    }
     if (!run_.run_id() || m.header().run_id() != *run_.run_id()) {
       pending_map_ = m;  // a map of a run not announced yet (or the next one): keep the latest
       return;
@@ -199,8 +207,8 @@ class RelocatorNode {
     }
     const auto& s = relocator_->stats();
     spdlog::info(
-        "{}: {} estimates published, {} hypotheses from {} triples, {} pairs scored; rejected: {} "
-        "other-run samples, {} duplicates, {} stale, {} missing local maps, {} non-finite "
+        "{}: {} estimates published, {} hypotheses from {} triples, {} pairs scored; rejected: {}, "
+        "{} duplicates, {} stale, {} missing local maps, {} non-finite "
         "features, {} vanished features, {} duplicate feature ids, {} maps refused; {} draws "
         "without an informative pair",
         when,
@@ -208,7 +216,7 @@ class RelocatorNode {
         s.hypotheses,
         s.triples,
         s.pairs_scored,
-        run_.rejected(),
+        run_.Counts(),
         tracker_.duplicates(),
         tracker_.stale(),
         tracker_.missing(),

@@ -93,7 +93,9 @@ class SeifNode {
   }
 
   void OnRunInfo(const msg::RunInfo& info) {
+    const bool replaces = run_.run_id().has_value();
     if (!run_.OnRunInfo(info)) return;
+    if (replaces) LogStats("run replaced");  // what the run it replaces got and rejected
     mapper_ = LocalMapper(options_.scenario.seif(), options_.scenario.laser());
     map_id_ = NewRandomId();  // a new map: consumers start over on it
     pairer_.Reset();
@@ -143,8 +145,8 @@ class SeifNode {
     const auto& s = mapper_.stats();
     spdlog::info(
         "{}: {} local maps published, {} landmarks; {} associations, {} landmarks created, {} "
-        "provisional dropped, {} lost steps; rejected: {} returns, {} odometry, {} other-run "
-        "samples, {} duplicates, {} stale, {} reordered, {} features without odometry, {} "
+        "provisional dropped, {} lost steps; rejected: {} returns, {} odometry, {}, "
+        "{} duplicates, {} stale, {} reordered, {} features without odometry, {} "
         "odometry without features",
         when,
         published_,
@@ -155,7 +157,7 @@ class SeifNode {
         s.lost_steps,
         s.rejected_returns,
         s.rejected_odometry,
-        run_.rejected(),
+        run_.Counts(),
         pairing_.duplicates,
         pairing_.stale,
         pairing_.reordered,

@@ -109,7 +109,7 @@ int PlayLocalMaps(const dds::Recording& r, std::uint32_t count, const SourceNode
       participant, options.lockstep_consumers, options.scenario.timing().lockstep_warn_after_s());
   ShutdownCallback on_shutdown([&] { gate.wakeup().Notify(); });
   const std::uint64_t run_id = NewRandomId();
-  gate.set_run(run_id);
+  gate.set_run(run_id, count);
   const auto keep_trying = [] { return !ShutdownRequested(); };
   msg::RunInfo info = *r.run_info;
   info.header().run_id(run_id);

@@ -15,8 +15,14 @@ class AckBook {
   explicit AckBook(std::vector<std::string> expected_consumers);
 
   // Records that `consumer` finished viewpoint `seq` (0: ready). Acknowledgements from consumers
-  // that are not expected are ignored and counted; an older seq never lowers the record.
+  // that are not expected are ignored and counted; so are those of a viewpoint beyond the run's
+  // last (set_last_viewpoint; a malformed ack would otherwise let the source run ahead of its
+  // consumers for the rest of the run). A seq between the newest published and the last is
+  // taken: consumers of a restarted source are legitimately ahead of it. An older seq never
+  // lowers the record.
   void Record(const std::string& consumer, std::uint64_t seq);
+  // The run's last viewpoint (its viewpoint count; no bound until set).
+  void set_last_viewpoint(std::uint64_t seq) { last_viewpoint_ = seq; }
 
   // True when every expected consumer has acknowledged `seq` or later.
   bool AllAcknowledged(std::uint64_t seq) const;
@@ -25,11 +31,14 @@ class AckBook {
 
   const std::vector<std::string>& expected() const { return expected_; }
   std::uint64_t unexpected_acks() const { return unexpected_acks_; }
+  std::uint64_t acks_beyond_run() const { return acks_beyond_run_; }
 
  private:
   std::vector<std::string> expected_;
   std::map<std::string, std::int64_t> last_acked_;  // -1: nothing heard yet
   std::uint64_t unexpected_acks_ = 0;
+  std::uint64_t acks_beyond_run_ = 0;
+  std::uint64_t last_viewpoint_ = static_cast<std::uint64_t>(INT64_MAX);
 };
 
 // One acknowledgement heard: `consumer` finished viewpoint `seq` of run `run_id`.

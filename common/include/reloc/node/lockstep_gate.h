@@ -20,7 +20,11 @@ class LockstepGate {
   // `warn_after_s`: how often a wait logs the consumers still missing.
   LockstepGate(Participant& participant, std::vector<std::string> consumers, double warn_after_s);
 
-  void set_run(std::uint64_t run_id) { run_id_ = run_id; }
+  // The run whose acknowledgements count, and its viewpoint count (acks beyond it are refused).
+  void set_run(std::uint64_t run_id, std::uint32_t viewpoint_count) {
+    run_id_ = run_id;
+    book_.set_last_viewpoint(viewpoint_count);
+  }
   // Waits until every expected consumer acknowledged `seq` of the run (acks of other runs are
   // ignored); false on shutdown.
   bool Await(std::uint64_t seq);
@@ -35,6 +39,7 @@ class LockstepGate {
   AckBook book_;
   std::chrono::steady_clock::duration warn_after_;
   std::uint64_t run_id_ = 0;
+  bool beyond_logged_ = false;
 };
 
 }  // namespace reloc::dds

@@ -3,15 +3,22 @@
 // announced yet (its run_info may come after its first samples, on another topic) are kept, up to
 // kMaxEarlySamples per stream, and handed back once that run is announced; samples of an earlier
 // run are rejected and counted. Every stage that consumes a sensor source's streams uses one.
+// Also rejected and counted, whatever their run: a sample over the bounds of sample_limits.h, and
+// one whose seq is not a viewpoint of its run (0, or beyond run_info's viewpoint_count; a global
+// map, the run's state, has seq 0): such a seq would otherwise end the run early for the stage
+// (everything after it looks stale).
 
 #include <spdlog/spdlog.h>
 
 #include <cstdint>
 #include <optional>
 #include <set>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include "RunInfo.h"
+#include "reloc/node/sample_limits.h"
 
 namespace reloc::dds {
 
@@ -35,8 +42,15 @@ class RunFollower {
   // True for a sample of the current run; otherwise it is kept in `early` or rejected.
   template <class Sample>
   bool Admit(const Sample& sample, std::vector<Sample>* early, const char* stream) {
+    if (const auto why = Oversized(sample); !why.empty()) {
+      if (oversized_++ == 0) {
+        spdlog::warn(
+            "{} seq {} rejected: {} (further ones counted)", stream, sample.header().seq(), why);
+      }
+      return false;
+    }
     const auto run = sample.header().run_id();
-    if (run_id_ && run == *run_id_) return true;
+    if (run_id_ && run == *run_id_) return !kIsViewpoint<Sample> || InRun(sample.header(), stream);
     if (known_runs_.count(run) == 0 && early->size() < kMaxEarlySamples) {
       early->push_back(sample);
       return false;
@@ -52,7 +66,7 @@ class RunFollower {
     kept.swap(*early);
     for (const auto& sample : kept) {
       if (sample.header().run_id() == *run_id_) {
-        add(sample);
+        if (!kIsViewpoint<Sample> || InRun(sample.header(), stream_of_early_)) add(sample);
       } else {
         Reject(sample.header(), "early");
       }
@@ -61,9 +75,41 @@ class RunFollower {
 
   const std::optional<std::uint64_t>& run_id() const { return run_id_; }
   std::uint32_t viewpoint_count() const { return viewpoint_count_; }
+  // Samples of another run rejected.
   std::uint64_t rejected() const { return rejected_; }
+  // Samples of this run whose seq is no viewpoint of it.
+  std::uint64_t out_of_run() const { return out_of_run_; }
+  // Samples over a bound of sample_limits.h.
+  std::uint64_t oversized() const { return oversized_; }
+  // The three counts, for a stage's log line.
+  std::string Counts() const {
+    return fmt::format("{} of another run, {} with a seq outside the run, {} oversized",
+                       rejected_,
+                       out_of_run_,
+                       oversized_);
+  }
 
  private:
+  static constexpr const char* stream_of_early_ = "early";
+  // A global map is the run's state, not one of its viewpoints: its seq is 0.
+  template <class Sample>
+  static constexpr bool kIsViewpoint = !std::is_same_v<Sample, msg::GlobalMap>;
+
+  bool InRun(const msg::Header& header, const char* stream) {
+    // A run of unknown length (viewpoint_count 0) bounds seq from below only.
+    if (header.seq() >= 1 && (viewpoint_count_ == 0 || header.seq() <= viewpoint_count_)) {
+      return true;
+    }
+    if (out_of_run_++ == 0) {
+      spdlog::warn("{} seq {} rejected: run {:016x} has viewpoints 1 to {} (further ones counted)",
+                   stream,
+                   header.seq(),
+                   header.run_id(),
+                   viewpoint_count_);
+    }
+    return false;
+  }
+
   void Reject(const msg::Header& header, const char* stream) {
     if (rejected_++ == 0) {
       spdlog::warn("{} seq {} of another run {:016x} rejected (further ones counted)",
@@ -77,6 +123,8 @@ class RunFollower {
   std::set<std::uint64_t> known_runs_;
   std::uint32_t viewpoint_count_ = 0;
   std::uint64_t rejected_ = 0;
+  std::uint64_t out_of_run_ = 0;
+  std::uint64_t oversized_ = 0;
 };
 
 }  // namespace reloc::dds
