@@ -75,6 +75,7 @@ reloc_integration_test(integration.dataset_player test_dataset_player 31)
 reloc_integration_test(integration.recording test_recording 32)
 reloc_integration_test(integration.security test_security 33)
 reloc_integration_test(integration.malformed_samples test_malformed_samples 34)
+reloc_integration_test(integration.flood test_flood 35)
 # The shutdown test counts shared-memory files; nothing else may create them meanwhile.
 set_tests_properties(integration.shutdown PROPERTIES RUN_SERIAL TRUE)
 # The soak run checks that no shared-memory segment is left: nothing else may make any meanwhile.

@@ -37,7 +37,14 @@ fdds::DataReader* CreateReader(Participant& participant,
                                QosPreset preset,
                                fdds::DataReaderListener* listener) {
   auto* subscriber = participant.subscriber();
-  const auto qos = MakeReaderQos(preset, subscriber->get_default_datareader_qos());
+  auto qos = MakeReaderQos(preset, subscriber->get_default_datareader_qos());
+  const eprosima::fastdds::dds::TypeSupport type =
+      participant.get()->find_type(topic->get_type_name());
+  if (preset == QosPreset::kStream && !type.empty() && !type->m_isGetKeyDefined) {
+    qos.resource_limits().max_instances = 1;
+    qos.resource_limits().max_samples = kStreamReaderLimit;
+    qos.resource_limits().max_samples_per_instance = kStreamReaderLimit;
+  }
   const auto mask = fdds::StatusMask::data_available()
                     << fdds::StatusMask::subscription_matched() << fdds::StatusMask::sample_lost();
   auto* reader = subscriber->create_datareader(topic, qos, listener, mask);

@@ -9,7 +9,7 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 
 template <class Qos>
-void ApplyPreset(QosPreset preset, int stream_limit, Qos& qos) {
+void ApplyPreset(QosPreset preset, int per_instance, int instances, Qos& qos) {
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   // No data-sharing delivery (Fast DDS turns it on by itself for bounded types): its segments
@@ -19,9 +19,11 @@ void ApplyPreset(QosPreset preset, int stream_limit, Qos& qos) {
   if (preset == QosPreset::kStream) {
     qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     qos.history().depth = kStreamHistoryDepth;
-    qos.resource_limits().max_samples_per_instance = stream_limit;
-    qos.resource_limits().max_instances = 64;
-    qos.resource_limits().max_samples = stream_limit * 64;
+    // Fast DDS wants max_samples >= max_instances * max_samples_per_instance. Unkeyed streams
+    // are bounded by max_samples alone: endpoints.cpp sets it per endpoint.
+    qos.resource_limits().max_samples_per_instance = per_instance;
+    qos.resource_limits().max_instances = instances;
+    qos.resource_limits().max_samples = per_instance * instances;
   } else {
     qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     qos.history().depth = kLatchedHistoryDepth;
@@ -44,7 +46,7 @@ eprosima::fastrtps::Duration_t HeartbeatPeriod() {
 
 fdds::DataWriterQos MakeWriterQos(QosPreset preset, const fdds::DataWriterQos& base) {
   fdds::DataWriterQos qos = base;
-  ApplyPreset(preset, kStreamHistoryDepth, qos);
+  ApplyPreset(preset, kStreamHistoryDepth, 64, qos);
   // A 100 ms heartbeat instead of Fast DDS's 3 s: a lost sample or fragment is repaired within
   // a few heartbeats (docs/operations.md, "Timing"). RELOC_DDS_HEARTBEAT_MS overrides it, for
   // tuning experiments (scripts/bench-pipeline --net).
@@ -58,7 +60,7 @@ fdds::DataWriterQos MakeWriterQos(QosPreset preset, const fdds::DataWriterQos& b
 
 fdds::DataReaderQos MakeReaderQos(QosPreset preset, const fdds::DataReaderQos& base) {
   fdds::DataReaderQos qos = base;
-  ApplyPreset(preset, kStreamReaderLimit, qos);
+  ApplyPreset(preset, kStreamReaderPerInstance, kStreamReaderInstances, qos);
   return qos;
 }
 

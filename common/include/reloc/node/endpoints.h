@@ -14,6 +14,7 @@
 
 #include "reloc/node/latency_log.h"
 #include "reloc/node/participant.h"
+#include "reloc/node/qos.h"
 #include "reloc/node/wakeup.h"
 
 namespace reloc::dds {
@@ -139,13 +140,16 @@ class Reader {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  // Takes every valid sample now available, in reception order, and appends them to `out`.
-  std::size_t Take(std::vector<Sample>* out) {
+  // Takes the valid samples now available, in reception order, up to `max` (what the reader can
+  // hold: samples that keep arriving while it takes wait for the next call, so that a flood
+  // cannot keep one call going), and appends them to `out`.
+  std::size_t Take(std::vector<Sample>* out, std::size_t max = kStreamReaderLimit) {
     std::size_t taken = 0;
     Sample sample;
     eprosima::fastdds::dds::SampleInfo info;
-    while (reader_->take_next_sample(&sample, &info) ==
-           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    for (std::size_t n = 0; n < max && reader_->take_next_sample(&sample, &info) ==
+                                           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+         ++n) {
       if (!info.valid_data) continue;
       if (latency_ != nullptr) {
         latency_->Add(info.reception_timestamp.to_ns() - info.source_timestamp.to_ns());

@@ -5,7 +5,7 @@
 // kStream: reliable, keep-all, transient-local; the writer's history is bounded. No sample is lost
 //   between matched endpoints, and a reader that matches a moment after a write (lockstep
 //   start-up) still receives it. A writer whose history is full blocks until the oldest sample is
-//   acknowledged; a reader's history is not bounded (see kStreamReaderLimit).
+//   acknowledged; a reader holds a bounded number of samples too (kStreamReaderLimit).
 // kLatched: reliable, transient-local, keep-last of a few: the last value of state (the global
 //   map, run info) for late joiners. Depth > 1: with depth 1 a first sample was seen lost.
 
@@ -34,10 +34,18 @@ inline constexpr int kStreamWriterHistory = 256;
 // lockstep), and a restarted one re-converges from the newest; in free mode a full history makes
 // the writer wait for the slowest relocator (nothing is dropped).
 inline constexpr int kLocalMapWriterHistory = 8;
-// Readers of streams keep everything until the node takes it. A bounded keep-all reader that
-// fills up (e.g. samples arriving before run_info lets the node take them) was seen to stall
-// the stream for good on Fast DDS 2.9, so the bound that backpressures is the writer's.
-inline constexpr int kStreamReaderLimit = 1000000;
+// Samples a stream reader holds until the node takes them: what a peer can make a stage hold, so
+// that a flood cannot exhaust its memory (tests/integration/test_flood.py). An unkeyed stream's
+// reader holds kStreamReaderLimit; a keyed one (ack, estimate) kStreamReaderPerInstance for each
+// of at most kStreamReaderInstances keys (consumers, schemes). A full keep-all reader
+// refuses further samples, and reliable writers wait (backpressure, nothing is lost). Legitimate
+// traffic stays far below: each writer keeps at most kStreamWriterHistory unacknowledged samples,
+// and nodes take what arrived at every wake-up. (Up to session 8 the bound was 10^6 samples: a
+// full bounded reader had been seen to stall a stream on Fast DDS 2.9, when nodes did not take
+// samples before run_info and early samples had nowhere to go; RunFollower keeps them now.)
+inline constexpr int kStreamReaderLimit = 4096;
+inline constexpr int kStreamReaderPerInstance = 1024;
+inline constexpr int kStreamReaderInstances = 16;
 inline constexpr int kLatchedHistoryDepth = 4;
 
 }  // namespace reloc::dds
