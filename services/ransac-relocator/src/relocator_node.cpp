@@ -95,10 +95,12 @@ class RelocatorNode {
       }
     }
     if (!ready_sent_) return;
-    if (!early_local_.empty()) {  // local maps that came before their run_info
-      std::vector<msg::LocalMap> early;
-      early.swap(early_local_);
-      run_.Replay(&early, [this](const msg::LocalMap& e) { Handle(e); });
+    // Local maps of this run that came before its run_info, once, when the run is ready. (Not
+    // whenever some are kept: those of a run not announced yet would be rejected as another
+    // run's while this one goes on, and that run would lose its first viewpoints.)
+    if (replay_early_) {
+      replay_early_ = false;
+      run_.Replay(&early_local_, [this](const msg::LocalMap& e) { Handle(e); });
     }
     std::vector<msg::LocalMap> local;
     local_map_.Take(&local);
@@ -114,6 +116,7 @@ class RelocatorNode {
     relocator_.emplace(options_.scenario.relocator(), info.seed());
     tracker_ = SequenceTracker(1);
     ready_sent_ = false;
+    replay_early_ = true;
     last_seq_ = 0;
     published_ = 0;
     run_start_ = Clock::now();
@@ -241,6 +244,7 @@ class RelocatorNode {
   std::vector<msg::LocalMap> early_local_;
   SequenceTracker tracker_{1};
   bool ready_sent_ = false;
+  bool replay_early_ = false;
   std::uint64_t last_seq_ = 0;
   std::uint64_t published_ = 0;
   std::uint64_t maps_refused_ = 0;
