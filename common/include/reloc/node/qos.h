@@ -39,10 +39,10 @@ inline constexpr int kLocalMapWriterHistory = 8;
 // reader holds kStreamReaderLimit; a keyed one (ack, estimate) kStreamReaderPerInstance for each
 // of at most kStreamReaderInstances keys (consumers, schemes). A full keep-all reader
 // refuses further samples, and reliable writers wait (backpressure, nothing is lost). Legitimate
-// traffic stays far below: each writer keeps at most kStreamWriterHistory unacknowledged samples,
-// and nodes take what arrived at every wake-up. (Up to session 8 the bound was 10^6 samples: a
-// full bounded reader had been seen to stall a stream on Fast DDS 2.9, when nodes did not take
-// samples before run_info and early samples had nowhere to go; RunFollower keeps them now.)
+// traffic stays below in lockstep, and nodes take what arrived at every wake-up. (The bound was
+// 10^6 samples before: a full bounded reader had once been seen to stall a stream on Fast DDS
+// 2.9. test_flood.py fills a reader before its stage knows the run, then plays a run through the
+// same writer: it recovers.)
 inline constexpr int kStreamReaderLimit = 4096;
 inline constexpr int kStreamReaderPerInstance = 1024;
 inline constexpr int kStreamReaderInstances = 16;
