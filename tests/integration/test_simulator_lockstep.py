@@ -75,6 +75,28 @@ class SimulatorLockstepTest(PipelineTestCase):
         self.assertEqual(s["viewpoints_complete"], 400)
         self.assertTrue(s["clean"])
 
+    def test_free_mode_with_expected_consumers_starts_at_their_ready(self):
+        # A monitor that does not acknowledge sees nothing while the expected consumers are not
+        # ready; once their ready acks came, the whole run follows freely.
+        early = self.tmp / "early.json"
+        sim = self.start("sensor-simulator", "--mode", "free", "--expect", "ghost,free")
+        mon = self.start("topic-monitor", "--name", "early", "--timeout-s", "3", "--summary",
+                         early)
+        mon.wait(30)
+        self.assertEqual(self.read_json(early)["viewpoints_complete"], 0)
+        self.assertIsNone(sim.proc.poll(), sim.output())
+        sim.wait_for_line("waiting for the consumers to be ready: free, ghost", 5)
+        summary = self.tmp / "free.json"
+        mon = self.start("topic-monitor", "--name", "free", "--ack", "--timeout-s", "120",
+                         "--summary", summary)
+        script = self.tmp / "ready.script"
+        script.write_text("adopt-run\nack ghost 0\nsleep 1\n")
+        ready = self.start("reloc-inject", "--script", script, "--timeout-s", "30")
+        self.assertEqual(ready.wait(60), 0, ready.output())
+        self.assertEqual(sim.wait(60), 0, sim.output())
+        self.assertEqual(mon.wait(150), 0, mon.output())
+        self.assertEqual(self.read_json(summary)["viewpoints_complete"], 400)
+
     def test_the_global_map_arrives_whole_over_udp_alone(self):
         # No shared memory, and twice the paper's density: the ~128 KB map exceeds one UDP
         # datagram (64 KB) and must be fragmented and reassembled.

@@ -44,7 +44,10 @@ class ThroughputTest(PipelineTestCase):
         if mode == "lockstep":
             self.start("sensor-simulator", "--expect", "landmark-detector,seif,hybrid,monitor")
         else:
-            self.start("sensor-simulator", "--mode", "free", "--wait-readers", "2",
+            # The stages start together (their ready acks): a relocator whose local-map reader
+            # matched seif after seif's 8-map history had passed lost the first local maps.
+            self.start("sensor-simulator", "--mode", "free", "--expect",
+                       "landmark-detector,seif,hybrid", "--wait-readers", "2",
                        "--wait-truth-readers", "1")
         self.assertEqual(mon.wait(180), 0, self.outputs())
         for p in self.processes:

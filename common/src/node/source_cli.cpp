@@ -14,7 +14,8 @@ void AddSourceOptions(CLI::App& app, SourceCli& cli) {
   app.add_option("--expect",
                  cli.expect,
                  "Lockstep consumer to wait for (repeatable, or comma-separated); replaces "
-                 "timing.lockstep_consumers")
+                 "timing.lockstep_consumers. Realtime/free: consumers whose ready the source "
+                 "waits for before its first viewpoint")
       ->delimiter(',');
   app.add_option("--wait-readers",
                  cli.node.wait_readers,

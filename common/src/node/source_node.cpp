@@ -78,8 +78,15 @@ class SourceNode {
     if (lockstep) {
       spdlog::info("lockstep: waiting for consumers: {}", Join(gate_.book().expected()));
       if (!gate_.Await(0)) return Stopped();
-    } else if (!AwaitReaders(options_.wait_readers, options_.wait_truth_readers)) {
-      return Stopped();
+    } else {
+      // Realtime and free: the expected consumers, if any, start together (each one's ready ack
+      // says its inputs and outputs are matched), so that none misses the first viewpoints of a
+      // stream nothing else holds back (a writer keeps only its history for late joiners).
+      if (!gate_.book().expected().empty()) {
+        spdlog::info("waiting for the consumers to be ready: {}", Join(gate_.book().expected()));
+        if (!gate_.Await(0)) return Stopped();
+      }
+      if (!AwaitReaders(options_.wait_readers, options_.wait_truth_readers)) return Stopped();
     }
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
         timing.mode() == config::Timing::REALTIME ? 1.0 / timing.rate_hz() : 0.0));
