@@ -8,6 +8,23 @@ namespace reloc::dds::internal {
 
 namespace fdds = eprosima::fastdds::dds;
 
+namespace {
+
+// An unkeyed stream has one instance, and Fast DDS bounds it by max_samples, not by the
+// per-instance limit of the preset: its endpoints hold `samples`.
+template <class Qos>
+void BoundUnkeyedStream(
+    Participant& participant, fdds::Topic* topic, QosPreset preset, int samples, Qos& qos) {
+  const fdds::TypeSupport type = participant.get()->find_type(topic->get_type_name());
+  if (preset == QosPreset::kStream && !type.empty() && !type->m_isGetKeyDefined) {
+    qos.resource_limits().max_instances = 1;
+    qos.resource_limits().max_samples = samples;
+    qos.resource_limits().max_samples_per_instance = samples;
+  }
+}
+
+}  // namespace
+
 fdds::DataWriter* CreateWriter(Participant& participant,
                                fdds::Topic* topic,
                                QosPreset preset,
@@ -15,17 +32,10 @@ fdds::DataWriter* CreateWriter(Participant& participant,
                                int stream_history) {
   auto* publisher = participant.publisher();
   auto qos = MakeWriterQos(preset, publisher->get_default_datawriter_qos());
-  // An unkeyed stream has one instance, and Fast DDS bounds it by max_samples, not by the
-  // per-instance limit: without this a writer kept 4096 samples, and SEIF's growing local maps
-  // made its memory grow with the square of the run (166 MB over 1300 viewpoints in the soak).
-  // Each writer says how many it keeps (kStreamWriterHistory unless it says otherwise).
-  const eprosima::fastdds::dds::TypeSupport type =
-      participant.get()->find_type(topic->get_type_name());
-  if (preset == QosPreset::kStream && !type.empty() && !type->m_isGetKeyDefined) {
-    qos.resource_limits().max_instances = 1;
-    qos.resource_limits().max_samples = stream_history;
-    qos.resource_limits().max_samples_per_instance = stream_history;
-  }
+  // Without this a writer kept 4096 samples, and SEIF's growing local maps made its memory grow
+  // with the square of the run (166 MB over 1300 viewpoints in the soak). Each writer says how
+  // many it keeps (kStreamWriterHistory unless it says otherwise).
+  BoundUnkeyedStream(participant, topic, preset, stream_history, qos);
   auto* writer =
       publisher->create_datawriter(topic, qos, listener, fdds::StatusMask::publication_matched());
   if (writer == nullptr) throw DdsError("cannot create a writer on topic " + topic->get_name());
@@ -38,13 +48,7 @@ fdds::DataReader* CreateReader(Participant& participant,
                                fdds::DataReaderListener* listener) {
   auto* subscriber = participant.subscriber();
   auto qos = MakeReaderQos(preset, subscriber->get_default_datareader_qos());
-  const eprosima::fastdds::dds::TypeSupport type =
-      participant.get()->find_type(topic->get_type_name());
-  if (preset == QosPreset::kStream && !type.empty() && !type->m_isGetKeyDefined) {
-    qos.resource_limits().max_instances = 1;
-    qos.resource_limits().max_samples = kStreamReaderLimit;
-    qos.resource_limits().max_samples_per_instance = kStreamReaderLimit;
-  }
+  BoundUnkeyedStream(participant, topic, preset, kStreamReaderLimit, qos);
   const auto mask = fdds::StatusMask::data_available()
                     << fdds::StatusMask::subscription_matched() << fdds::StatusMask::sample_lost();
   auto* reader = subscriber->create_datareader(topic, qos, listener, mask);
