@@ -47,5 +47,13 @@ TEST(Box2, ContainsItsBoundaryAndNothingOutside) {
   EXPECT_DOUBLE_EQ(box.Area(), 8.0);
 }
 
+TEST(Pose2, IsFiniteOnlyWhenEveryComponentIs) {
+  EXPECT_TRUE(Pose2(1.0, -2.0, 3.0).IsFinite());
+  EXPECT_FALSE(Pose2(NAN, 0.0, 0.0).IsFinite());
+  EXPECT_FALSE(Pose2(0.0, INFINITY, 0.0).IsFinite());
+  EXPECT_FALSE(Pose2(0.0, 0.0, INFINITY).IsFinite());  // wrapped, an infinite heading is NaN
+  EXPECT_FALSE(Pose2(0.0, 0.0, NAN).IsFinite());
+}
+
 }  // namespace
 }  // namespace reloc

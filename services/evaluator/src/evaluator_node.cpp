@@ -31,10 +31,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-bool Finite(const msg::Pose2& p) {
-  return std::isfinite(p.x_m()) && std::isfinite(p.y_m()) && std::isfinite(p.theta_rad());
-}
-
 class Evaluator {
  public:
   explicit Evaluator(const EvaluatorOptions& options)
@@ -134,7 +130,7 @@ class Evaluator {
   }
 
   void AddTruth(const msg::GroundTruth& t) {
-    if (!Finite(t.robot_in_world())) {
+    if (!FromIdl(t.robot_in_world()).IsFinite()) {
       if (nonfinite_truths_++ == 0) {
         spdlog::warn("ground_truth seq {}: non-finite pose rejected (further ones counted)",
                      t.header().seq());
@@ -165,7 +161,8 @@ class Evaluator {
       if (unexpected_++ == 0) spdlog::warn("estimates of '{}': not asked for, ignored", e.scheme());
       return;
     }
-    if (e.valid() && !(Finite(e.global_from_local()) && Finite(e.robot_in_global()))) {
+    if (e.valid() &&
+        !(FromIdl(e.global_from_local()).IsFinite() && FromIdl(e.robot_in_global()).IsFinite())) {
       if (nonfinite_estimates_++ == 0) {
         spdlog::warn(
             "{} estimate seq {}: valid with a non-finite pose, rejected (further ones "

@@ -31,7 +31,7 @@ void LandmarkDetector::Reset() {
 
 void LandmarkDetector::Advance(const OdometryStep& odometry) {
   const Pose2& step = odometry.prev_from_current;
-  if (!std::isfinite(step.x()) || !std::isfinite(step.y()) || !std::isfinite(step.theta())) {
+  if (!step.IsFinite()) {
     // The motion is unknown: predicting through it would poison every track.
     ++stats_.rejected_odometry;
     Reset();

@@ -18,10 +18,6 @@ struct Pair {
   int landmark;
 };
 
-bool Finite(const Pose2& p) {
-  return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.theta());
-}
-
 }  // namespace
 
 LocalMap ToLocalMap(const LocalMapUpdate& update) {
@@ -44,7 +40,7 @@ LocalMapper::LocalMapper(const config::Seif& options, const config::Laser& laser
 
 bool LocalMapper::Move(const OdometryStep& odometry) {
   const bool finite =
-      Finite(odometry.prev_from_current) && std::isfinite(odometry.sigma_forward_m) &&
+      odometry.prev_from_current.IsFinite() && std::isfinite(odometry.sigma_forward_m) &&
       std::isfinite(odometry.sigma_lateral_m) && std::isfinite(odometry.sigma_theta_rad);
   if (!finite) {
     ++stats_.rejected_odometry;

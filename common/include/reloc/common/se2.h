@@ -30,6 +30,11 @@ class Pose2 {
   double y() const { return translation_.y(); }
   double theta() const { return theta_rad_; }
   const Eigen::Vector2d& translation() const { return translation_; }
+  // Every component a finite number (a NaN or infinite heading stays non-finite once wrapped).
+  bool IsFinite() const {
+    return std::isfinite(translation_.x()) && std::isfinite(translation_.y()) &&
+           std::isfinite(theta_rad_);
+  }
 
   Eigen::Matrix2d Rotation() const {
     const double c = std::cos(theta_rad_);
