@@ -68,7 +68,7 @@ class RunFollower {
       if (sample.header().run_id() == *run_id_) {
         if (!kIsViewpoint<Sample> || InRun(sample.header(), stream_of_early_)) add(sample);
       } else {
-        Reject(sample.header(), "early");
+        Reject(sample.header(), stream_of_early_);
       }
     }
   }
