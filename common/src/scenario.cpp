@@ -251,6 +251,15 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
   p.Positive(seif.provisional_distance_m(), "seif.provisional_distance_m");
   p.Positive(seif.lost_step_translation_sigma_ratio(), "seif.lost_step_translation_sigma_ratio");
   p.Positive(seif.lost_step_rotation_sigma_rad(), "seif.lost_step_rotation_sigma_rad");
+  p.Require(seif.joint_probability() > 0.0 && seif.joint_probability() < 1.0,
+            "seif.joint_probability",
+            "must be in (0, 1)");
+  p.InRange(seif.joint_node_budget(), 1, 10000000, false, "seif.joint_node_budget", "[1, 1e7]");
+  p.NonNegative(seif.resolution_range_sigmas(), "seif.resolution_range_sigmas");
+  p.NonNegative(seif.ambiguity_margin_chi2(), "seif.ambiguity_margin_chi2");
+  p.NonNegative(seif.confirm_span_s(), "seif.confirm_span_s");
+  p.NonNegative(seif.drift_speed_mps(), "seif.drift_speed_mps");
+  p.Positive(seif.drift_chi2(), "seif.drift_chi2");
 
   const auto& reloc = s.relocator();
   p.InRange(reloc.pairs_per_viewpoint(),

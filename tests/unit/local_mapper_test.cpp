@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <map>
+#include <stdexcept>
 #include <vector>
 
 #include "reloc/detector/detector.h"
@@ -139,6 +140,98 @@ TEST(LocalMapper, ALostOdometryStepIsPredictedAndTheNextMeasurementsCorrectIt) {
   EXPECT_LT((lost[10].translation() - full[10].translation()).norm(), 0.03);
   EXPECT_LT((lost.back().translation() - full.back().translation()).norm(), 0.05);
   EXPECT_LT(std::abs(NormalizeAngle(lost.back().theta() - full.back().theta())), 0.002);
+}
+
+TEST(LocalMapper, KnownCorrespondencesCreateALandmarkPerLabelAndUpdateItAfter) {
+  const config::Scenario scenario = testing::SmallScenario();
+  sim::Simulator simulator(scenario, 1);
+  detector::LandmarkDetector detector(scenario.detector(), scenario.laser());
+  LocalMapper mapper(scenario.seif(), scenario.laser());
+  std::map<std::int64_t, int> landmark_of_label;
+  for (int step = 0; step < 40 && !simulator.done(); ++step) {
+    const sim::Viewpoint v = simulator.Next();
+    const Features f = StaticFeatures(v, detector.Process(v.odometry, v.scan));
+    std::vector<std::int64_t> labels;
+    for (const auto i : f.scan_indices) labels.push_back(v.truth.returns[i].landmark_id);
+    const LocalMapUpdate update = mapper.ProcessWithKnownCorrespondences(v.odometry, f, labels);
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      const int k = update.return_landmarks[i];
+      if (k < 0) continue;  // an outlier against its own landmark
+      const auto [it, added] = landmark_of_label.emplace(labels[i], k);
+      EXPECT_EQ(it->second, k) << "label " << labels[i] << " moved to another landmark";
+    }
+  }
+  EXPECT_EQ(static_cast<std::size_t>(mapper.filter().landmark_count()), landmark_of_label.size());
+  EXPECT_GT(mapper.stats().associations, 100u);
+  // One label per return, or it is a programming error.
+  const sim::Viewpoint v = simulator.Next();
+  const Features f = StaticFeatures(v, detector.Process(v.odometry, v.scan));
+  EXPECT_THROW(mapper.ProcessWithKnownCorrespondences(v.odometry, f, {}), std::invalid_argument);
+}
+
+// A robot at rest seeing a static point and, from viewpoint 1, an object moving at `speed` m/s
+// along y; `options` the mapper's. Returns the mapper after `steps` viewpoints 0.5 s apart, and
+// the landmark ids the last update published.
+struct DriftRun {
+  MapperStats stats;
+  std::vector<std::uint32_t> published;
+  int static_landmark = -1;
+};
+DriftRun RunWithMover(const config::Seif& options, double speed, int steps) {
+  config::Laser laser;
+  laser.set_range_sigma_m(0.05);
+  laser.set_bearing_sigma_deg(0.5);
+  LocalMapper mapper(options, laser);
+  DriftRun run;
+  LocalMapUpdate update;
+  for (int t = 1; t <= steps; ++t) {
+    const StampedSeq stamp{1, static_cast<std::uint64_t>(t), static_cast<std::int64_t>(t) * 500000000};
+    OdometryStep odometry;
+    odometry.stamp = stamp;
+    odometry.sigma_forward_m = odometry.sigma_lateral_m = 0.001;
+    odometry.sigma_theta_rad = 0.0005;
+    Features f;
+    f.stamp = stamp;
+    f.max_range_m = 10.0;
+    const Eigen::Vector2d fixed(3.0, -1.0);
+    const Eigen::Vector2d mover(4.0, 1.0 + speed * 0.5 * t);
+    for (const Eigen::Vector2d& p : {fixed, mover}) {
+      f.returns.push_back(RangeBearing{p.norm(), std::atan2(p.y(), p.x())});
+      f.scan_indices.push_back(static_cast<std::uint32_t>(f.scan_indices.size()));
+    }
+    update = mapper.Process(odometry, f);
+    if (run.static_landmark < 0) run.static_landmark = update.return_landmarks[0];
+  }
+  for (const auto& feature : update.features) run.published.push_back(feature.id);
+  run.stats = mapper.stats();
+  return run;
+}
+
+TEST(LocalMapper, ALandmarkWhoseObservationsDriftLeavesThePublishedMap) {
+  config::Seif options;
+  options.set_drift_speed_mps(0.03);
+  // 0.05 m/s: 2.5 cm a viewpoint, inside the association gate, so one landmark follows it.
+  const DriftRun moving = RunWithMover(options, 0.05, 60);
+  EXPECT_GE(moving.stats.drifting_landmarks, 1u);
+  ASSERT_GE(moving.static_landmark, 0);
+  ASSERT_EQ(moving.published.size(), 1u) << "only the static landmark stays";
+  EXPECT_EQ(moving.published.front(), static_cast<std::uint32_t>(moving.static_landmark));
+  // Without the drift test the follower stays in the map.
+  const DriftRun untested = RunWithMover(config::Seif(), 0.05, 60);
+  EXPECT_EQ(untested.stats.drifting_landmarks, 0u);
+  EXPECT_GE(untested.published.size(), 2u);
+  // Static objects never drift.
+  const DriftRun still = RunWithMover(options, 0.0, 60);
+  EXPECT_EQ(still.stats.drifting_landmarks, 0u);
+  EXPECT_EQ(still.published.size(), 2u);
+}
+
+TEST(LocalMapper, ALandmarkIsPublishedOnlyOnceItsObservationsSpanTheConfirmationTime) {
+  config::Seif options;
+  options.set_confirm_span_s(3.0);
+  // Viewpoints 0.5 s apart, created at the second sighting (t = 1 s): confirmed from t = 4 s.
+  EXPECT_TRUE(RunWithMover(options, 0.0, 7).published.empty());
+  EXPECT_EQ(RunWithMover(options, 0.0, 8).published.size(), 2u);
 }
 
 }  // namespace

@@ -144,6 +144,16 @@ TEST(Scenario, TheTimeBetweenViewpointsAndObjectSpeedsAreBounded) {
 TEST(Scenario, TheSeifAndRelocatorSectionsAreValidated) {
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_lost_step_rotation_sigma_rad(0); }),
               HasSubstr("seif.lost_step_rotation_sigma_rad: is 0, allowed (0, inf)"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_joint_probability(1.0); }),
+              HasSubstr("seif.joint_probability: must be in (0, 1)"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_joint_node_budget(0); }),
+              HasSubstr("seif.joint_node_budget"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_drift_speed_mps(-0.1); }),
+              HasSubstr("seif.drift_speed_mps: is -0.1, allowed [0, inf)"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_confirm_span_s(NAN); }),
+              HasSubstr("seif.confirm_span_s"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_drift_chi2(0); }),
+              HasSubstr("seif.drift_chi2: is 0, allowed (0, inf)"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_pairs_per_viewpoint(0); }),
               HasSubstr("relocator.pairs_per_viewpoint: is 0, allowed [1, 1e8]"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_inlier_radius_m(NAN); }),

@@ -3,14 +3,20 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "reloc/common/range_bearing.h"
+#include "reloc/seif/joint_compatibility.h"
 
 namespace reloc::seif {
 namespace {
 
 // Before the Mahalanobis test, a landmark farther than this from a return's point is no candidate.
 constexpr double kCandidateRadiusM = 2.0;
+// The landmark index is rebuilt this often; a query reaches kIndexSlackM farther to cover the
+// means' movement since.
+constexpr std::uint64_t kIndexRebuildViewpoints = 20;
+constexpr double kIndexSlackM = 1.0;
 
 struct Pair {
   double d2;
@@ -33,7 +39,9 @@ LocalMap ToLocalMap(const LocalMapUpdate& update) {
 }
 
 LocalMapper::LocalMapper(const config::Seif& options, const config::Laser& laser)
-    : options_(options), seif_(options) {
+    : options_(options),
+      seif_(options),
+      resolution_m_(options.resolution_range_sigmas() * laser.range_sigma_m()) {
   const double sb = laser.bearing_sigma_deg() * kDegToRad;
   q_ << laser.range_sigma_m() * laser.range_sigma_m(), 0.0, 0.0, sb * sb;
 }
@@ -49,6 +57,10 @@ bool LocalMapper::Move(const OdometryStep& odometry) {
   }
   seif_.Predict(odometry);
   last_step_ = odometry;
+  odometry_variance_ += Eigen::Vector2d(
+      odometry.sigma_forward_m * odometry.sigma_forward_m +
+          odometry.sigma_lateral_m * odometry.sigma_lateral_m,
+      odometry.sigma_theta_rad * odometry.sigma_theta_rad);
   return true;
 }
 
@@ -62,6 +74,10 @@ void LocalMapper::PredictLostStep() {
       std::max(guess.sigma_lateral_m, options_.lost_step_translation_sigma_ratio() * length);
   guess.sigma_theta_rad = std::max(guess.sigma_theta_rad, options_.lost_step_rotation_sigma_rad());
   seif_.Predict(guess);
+  odometry_variance_ +=
+      Eigen::Vector2d(guess.sigma_forward_m * guess.sigma_forward_m +
+                          guess.sigma_lateral_m * guess.sigma_lateral_m,
+                      guess.sigma_theta_rad * guess.sigma_theta_rad);
 }
 
 LocalMapUpdate LocalMapper::Coast(const OdometryStep& odometry) {
@@ -79,8 +95,25 @@ LocalMapUpdate LocalMapper::LoseStep(const StampedSeq& stamp) {
 }
 
 LocalMapUpdate LocalMapper::Process(const OdometryStep& odometry, const Features& features) {
+  return Associate(odometry, features, nullptr);
+}
+
+LocalMapUpdate LocalMapper::ProcessWithKnownCorrespondences(
+    const OdometryStep& odometry,
+    const Features& features,
+    const std::vector<std::int64_t>& labels) {
+  if (labels.size() != features.returns.size()) {
+    throw std::invalid_argument("ProcessWithKnownCorrespondences: one label per return");
+  }
+  return Associate(odometry, features, &labels);
+}
+
+LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
+                                      const Features& features,
+                                      const std::vector<std::int64_t>* labels) {
   ++stats_.viewpoints;
   const std::uint64_t seq = features.stamp.seq;
+  const double t_s = static_cast<double>(features.stamp.stamp_ns) * 1e-9;
   LocalMapUpdate update;
   update.return_landmarks.assign(features.returns.size(), -1);
   if (!Move(odometry)) {
@@ -95,16 +128,65 @@ LocalMapUpdate LocalMapper::Process(const OdometryStep& odometry, const Features
   const Eigen::Vector3d robot_state = seif_.mean().head<3>();
   const Eigen::Matrix3d robot_cov = seif_.information().row(0).at(0).inverse();
 
-  // Candidates: landmarks observed in the last viewpoints, and the active ones.
+  // Candidates: live landmarks observed in the last viewpoints, the active ones, and any near a
+  // return (the index, and the landmarks created since it was built).
   std::vector<int> candidates = seif_.ActiveLandmarks();
   for (const auto& viewpoint : recent_)
     candidates.insert(candidates.end(), viewpoint.begin(), viewpoint.end());
+  if (index_ == nullptr || ++viewpoints_since_index_ >= kIndexRebuildViewpoints) {
+    std::vector<Eigen::Vector2d> means;
+    means.reserve(static_cast<std::size_t>(seif_.landmark_count()));
+    for (int k = 0; k < seif_.landmark_count(); ++k) means.push_back(seif_.landmark(k));
+    index_ = std::make_shared<const PointIndex2d>(std::move(means));
+    indexed_count_ = seif_.landmark_count();
+    viewpoints_since_index_ = 0;
+  }
+  for (int k = indexed_count_; k < seif_.landmark_count(); ++k) candidates.push_back(k);
+  std::vector<std::size_t> near;
+  for (const auto& z : features.returns) {
+    if (!std::isfinite(z.range_m) || !std::isfinite(z.bearing_rad)) continue;
+    index_->RadiusSearch(ReturnToPoint(robot, z), kCandidateRadiusM + kIndexSlackM, &near);
+    for (const std::size_t k : near) candidates.push_back(static_cast<int>(k));
+  }
   std::sort(candidates.begin(), candidates.end());
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  candidates.erase(std::remove_if(candidates.begin(),
+                                  candidates.end(),
+                                  [&](int k) { return !landmarks_[k].alive; }),
+                   candidates.end());
 
-  std::vector<Pair> pairs;
-  std::vector<bool> valid(features.returns.size(), false);
-  for (std::size_t i = 0; i < features.returns.size(); ++i) {
+  // The individual test of return z against landmark k; false when k is no candidate.
+  auto test = [&](const RangeBearing& z, int k, PairCandidate* out) {
+    const Eigen::Vector2d m = seif_.landmark(k);
+    RangeBearingModel model;
+    if (!LinearizeRangeBearing(robot_state, m, &model)) return false;
+    const auto& row = seif_.information().row(k + 1);
+    const auto self = row.find(k + 1);
+    if (self == row.end()) return false;  // no information yet
+    // The dead-reckoning variance accrued since k was last observed, isotropic at its range.
+    const Eigen::Vector2d accrued =
+        options_.inflate_unseen()
+            ? Eigen::Vector2d(odometry_variance_ - landmarks_[k].odometry_variance_at_last)
+            : Eigen::Vector2d::Zero();
+    const double range = (m - robot_state.head<2>()).norm();
+    const Eigen::Matrix2d landmark_cov =
+        self->second.topLeftCorner<2, 2>().inverse() +
+        (accrued(0) + accrued(1) * range * range) * Eigen::Matrix2d::Identity();
+    out->landmark = k;
+    out->innovation = RangeBearingInnovation(z, model);
+    out->h_robot = model.h_robot;
+    out->own_covariance = model.h_landmark * landmark_cov * model.h_landmark.transpose() + q_;
+    const Eigen::Matrix2d s = model.h_robot * robot_cov * model.h_robot.transpose() +
+                              out->own_covariance;
+    out->d2 = out->innovation.dot(s.inverse() * out->innovation);
+    return out->d2 <= options_.association_chi2();
+  };
+
+  const std::size_t n = features.returns.size();
+  std::vector<bool> valid(n, false);
+  std::vector<Eigen::Vector2d> points(n, Eigen::Vector2d::Zero());
+  std::vector<std::vector<PairCandidate>> compatible(n);
+  for (std::size_t i = 0; i < n; ++i) {
     const RangeBearing& z = features.returns[i];
     // Below a millimetre a return has no usable bearing (and a landmark there no Jacobian).
     if (!std::isfinite(z.range_m) || !std::isfinite(z.bearing_rad) || !(z.range_m > 1e-3)) {
@@ -112,49 +194,105 @@ LocalMapUpdate LocalMapper::Process(const OdometryStep& odometry, const Features
       continue;
     }
     valid[i] = true;
-    const Eigen::Vector2d point = ReturnToPoint(robot, z);
+    points[i] = ReturnToPoint(robot, z);
+    if (labels != nullptr) {
+      const auto known = landmark_of_label_.find((*labels)[i]);
+      if (known == landmark_of_label_.end()) continue;
+      PairCandidate c;
+      if (test(z, known->second, &c)) {
+        update.return_landmarks[i] = known->second;
+      } else {
+        valid[i] = false;  // an outlier against its own landmark: not used
+        ++stats_.outlier_returns;
+      }
+      continue;
+    }
     for (const int k : candidates) {
-      const Eigen::Vector2d m = seif_.landmark(k);
-      if ((m - point).squaredNorm() > kCandidateRadiusM * kCandidateRadiusM) continue;
-      RangeBearingModel model;
-      if (!LinearizeRangeBearing(robot_state, m, &model)) continue;
-      const auto& hx = model.h_robot;
-      const auto& hm = model.h_landmark;
-      const auto& row = seif_.information().row(k + 1);
-      const auto self = row.find(k + 1);
-      if (self == row.end()) continue;  // no information yet
-      const Eigen::Matrix2d landmark_cov = self->second.topLeftCorner<2, 2>().inverse();
-      const Eigen::Matrix2d s =
-          hx * robot_cov * hx.transpose() + hm * landmark_cov * hm.transpose() + q_;
-      const Eigen::Vector2d innovation = RangeBearingInnovation(z, model);
-      const double d2 = innovation.dot(s.inverse() * innovation);
-      if (d2 <= options_.association_chi2()) pairs.push_back(Pair{d2, i, k});
+      if ((seif_.landmark(k) - points[i]).squaredNorm() > kCandidateRadiusM * kCandidateRadiusM) {
+        continue;
+      }
+      PairCandidate c;
+      if (test(z, k, &c)) compatible[i].push_back(c);
     }
   }
-  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
-    return a.d2 < b.d2 ||
-           (a.d2 == b.d2 && (a.return_index < b.return_index ||
-                             (a.return_index == b.return_index && a.landmark < b.landmark)));
-  });
-  std::vector<int> observed;
-  std::vector<bool> landmark_taken(candidates.size(), false);  // by slot in `candidates`
-  for (const Pair& p : pairs) {
-    const auto slot = static_cast<std::size_t>(
-        std::lower_bound(candidates.begin(), candidates.end(), p.landmark) - candidates.begin());
-    if (update.return_landmarks[p.return_index] >= 0 || landmark_taken[slot]) continue;
-    update.return_landmarks[p.return_index] = p.landmark;
-    landmark_taken[slot] = true;
+
+  if (labels == nullptr) {
+    if (options_.joint_compatibility()) {
+      const JointAssociation joint = AssociateJointly(
+          compatible, robot_cov, options_.joint_probability(), options_.joint_node_budget());
+      if (joint.exhausted) ++stats_.joint_budget_exhausted;
+      for (std::size_t i = 0; i < n; ++i) update.return_landmarks[i] = joint.landmark_of_return[i];
+    } else {
+      std::vector<Pair> pairs;
+      for (std::size_t i = 0; i < n; ++i) {
+        for (const auto& c : compatible[i]) pairs.push_back(Pair{c.d2, i, c.landmark});
+      }
+      std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+        return a.d2 < b.d2 ||
+               (a.d2 == b.d2 && (a.return_index < b.return_index ||
+                                 (a.return_index == b.return_index && a.landmark < b.landmark)));
+      });
+      std::vector<int> taken;
+      for (const Pair& p : pairs) {
+        if (update.return_landmarks[p.return_index] >= 0 ||
+            std::find(taken.begin(), taken.end(), p.landmark) != taken.end()) {
+          continue;
+        }
+        update.return_landmarks[p.return_index] = p.landmark;
+        taken.push_back(p.landmark);
+      }
+    }
+    // Ambiguity: a pairing that another landmark explains about as well is not made.
+    if (options_.ambiguity_margin_chi2() > 0.0) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const int k = update.return_landmarks[i];
+        if (k < 0) continue;
+        double chosen = 0.0;
+        for (const auto& c : compatible[i]) {
+          if (c.landmark == k) chosen = c.d2;
+        }
+        const bool ambiguous = std::any_of(
+            compatible[i].begin(), compatible[i].end(), [&](const PairCandidate& c) {
+              return c.landmark != k && c.d2 - chosen < options_.ambiguity_margin_chi2();
+            });
+        if (ambiguous) {
+          update.return_landmarks[i] = -1;
+          valid[i] = false;
+          ++stats_.ambiguous_returns;
+        }
+      }
+    }
   }
 
+  // Within the resolution radius of a live landmark (in the viewpoint's candidates): the sensor
+  // cannot tell this return from that landmark, so it must not start another.
+  auto unresolved = [&](const Eigen::Vector2d& point) {
+    if (resolution_m_ <= 0.0) return false;
+    return std::any_of(candidates.begin(), candidates.end(), [&](int k) {
+      return (seif_.landmark(k) - point).squaredNorm() < resolution_m_ * resolution_m_;
+    });
+  };
+
   // Matched returns update their landmarks; the others go through the provisional list.
-  for (std::size_t i = 0; i < features.returns.size(); ++i) {
+  std::vector<int> observed;
+  for (std::size_t i = 0; i < n; ++i) {
     if (!valid[i]) continue;
     const RangeBearing& z = features.returns[i];
+    const Eigen::Vector2d& point = points[i];
     int k = update.return_landmarks[i];
     if (k >= 0) {
       ++stats_.associations;
+    } else if (labels != nullptr) {
+      k = seif_.AddLandmark(point);
+      landmark_of_label_[(*labels)[i]] = k;
+      landmarks_.push_back(Landmark{seq, 0, t_s, t_s, 0.0, 0.0, {0.0, 0.0}, {0.0, 0.0}, true,
+                                    odometry_variance_});
+      ++stats_.landmarks_created;
+      update.return_landmarks[i] = k;
+    } else if (unresolved(point)) {
+      ++stats_.absorbed_returns;
+      continue;
     } else {
-      const Eigen::Vector2d point = ReturnToPoint(robot, z);
       Provisional* match = nullptr;
       double best = options_.provisional_distance_m() * options_.provisional_distance_m();
       for (auto& candidate : provisional_) {
@@ -176,11 +314,15 @@ LocalMapUpdate LocalMapper::Process(const OdometryStep& odometry, const Features
       k = seif_.AddLandmark(point);
       match->last_seq = 0;  // promoted: dropped below without counting
       match->sightings = 0;
-      first_seq_.push_back(seq);
+      landmarks_.push_back(Landmark{seq, 0, t_s, t_s, 0.0, 0.0, {0.0, 0.0}, {0.0, 0.0}, true,
+                                    odometry_variance_});
       ++stats_.landmarks_created;
       update.return_landmarks[i] = k;
     }
-    if (seif_.Observe(k, z, q_)) observed.push_back(k);
+    if (seif_.Observe(k, z, q_)) {
+      observed.push_back(k);
+      Record(k, point, t_s);
+    }
   }
   // Provisional entries not seen now are dropped (a landmark must be seen in consecutive views).
   provisional_.erase(std::remove_if(provisional_.begin(),
@@ -194,14 +336,74 @@ LocalMapUpdate LocalMapper::Process(const OdometryStep& odometry, const Features
 
   seif_.Sparsify(observed);
   seif_.Recover();
+  if (labels == nullptr) MergeUnresolved(observed);
   recent_.push_back(observed);
   if (recent_.size() > options_.association_window_viewpoints()) recent_.erase(recent_.begin());
 
   LocalMapUpdate out = Snapshot(features.stamp);
-  out.observed_ids.assign(observed.begin(), observed.end());
+  for (const int k : observed) {
+    if (Published(k)) out.observed_ids.push_back(static_cast<std::uint32_t>(k));
+  }
   std::sort(out.observed_ids.begin(), out.observed_ids.end());
   out.return_landmarks = std::move(update.return_landmarks);
   return out;
+}
+
+void LocalMapper::Record(int k, const Eigen::Vector2d& point, double t_s) {
+  Landmark& l = landmarks_[k];
+  const double t = t_s - l.first_t_s;
+  ++l.observations;
+  l.last_t_s = std::max(l.last_t_s, t_s);
+  l.st += t;
+  l.stt += t * t;
+  l.sp += point;
+  l.stp += t * point;
+  l.odometry_variance_at_last = odometry_variance_;
+  if (l.alive && Drifting(l)) {
+    l.alive = false;
+    ++stats_.drifting_landmarks;
+  }
+}
+
+bool LocalMapper::Drifting(const Landmark& l) const {
+  if (options_.drift_speed_mps() <= 0.0 || l.observations < 3) return false;
+  const double n = static_cast<double>(l.observations);
+  const double var_t = l.stt - l.st * l.st / n;  // sum of squared time deviations
+  if (!(var_t > 0.0)) return false;
+  const Eigen::Vector2d v = (l.stp - l.st * l.sp / n) / var_t;
+  // Each observed position carries (at least) the range noise in every direction: the fitted
+  // velocity's variance is sigma^2 / sum (t - mean t)^2 per axis.
+  const double sigma = q_(0, 0);
+  const double significance = v.squaredNorm() * var_t / sigma;
+  return v.norm() > options_.drift_speed_mps() && significance > options_.drift_chi2();
+}
+
+void LocalMapper::MergeUnresolved(const std::vector<int>& observed) {
+  if (resolution_m_ <= 0.0) return;
+  std::vector<int> nearby = seif_.ActiveLandmarks();
+  for (const auto& viewpoint : recent_) nearby.insert(nearby.end(), viewpoint.begin(), viewpoint.end());
+  std::sort(nearby.begin(), nearby.end());
+  nearby.erase(std::unique(nearby.begin(), nearby.end()), nearby.end());
+  for (const int a : observed) {
+    if (!landmarks_[a].alive) continue;
+    for (const int b : nearby) {
+      if (a == b || !landmarks_[b].alive) continue;
+      if ((seif_.landmark(a) - seif_.landmark(b)).squaredNorm() >= resolution_m_ * resolution_m_) {
+        continue;
+      }
+      // The one with fewer observations (then the younger) leaves the map.
+      const bool a_leaves = landmarks_[a].observations < landmarks_[b].observations ||
+                            (landmarks_[a].observations == landmarks_[b].observations && a > b);
+      landmarks_[a_leaves ? a : b].alive = false;
+      ++stats_.merged_landmarks;
+      if (a_leaves) break;
+    }
+  }
+}
+
+bool LocalMapper::Published(int k) const {
+  const Landmark& l = landmarks_.at(static_cast<std::size_t>(k));
+  return l.alive && l.last_t_s - l.first_t_s >= options_.confirm_span_s();
 }
 
 LocalMapUpdate LocalMapper::Snapshot(const StampedSeq& stamp) const {
@@ -210,8 +412,9 @@ LocalMapUpdate LocalMapper::Snapshot(const StampedSeq& stamp) const {
   out.robot_in_local = seif_.robot();
   out.features.reserve(static_cast<std::size_t>(seif_.landmark_count()));
   for (int k = 0; k < seif_.landmark_count(); ++k) {
+    if (!Published(k)) continue;
     out.features.push_back(
-        MappedFeature{static_cast<std::uint32_t>(k), seif_.landmark(k), first_seq_[k]});
+        MappedFeature{static_cast<std::uint32_t>(k), seif_.landmark(k), landmarks_[k].first_seq});
   }
   return out;
 }

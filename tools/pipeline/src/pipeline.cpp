@@ -10,8 +10,9 @@
 namespace reloc::pipeline {
 
 struct InProcessPipeline::Impl {
-  Impl(const config::Scenario& s, std::vector<config::Relocator> schemes)
+  Impl(const config::Scenario& s, std::vector<config::Relocator> schemes, const Oracles& o)
       : scenario(s),
+        oracles(o),
         source(MakeSensorSource(s, 1)),
         detector(s.detector(), s.laser()),
         mapper(s.seif(), s.laser()),
@@ -23,6 +24,7 @@ struct InProcessPipeline::Impl {
     }
   }
   config::Scenario scenario;
+  Oracles oracles;
   std::unique_ptr<SensorSource> source;
   detector::LandmarkDetector detector;
   seif::LocalMapper mapper;
@@ -31,8 +33,9 @@ struct InProcessPipeline::Impl {
 };
 
 InProcessPipeline::InProcessPipeline(const config::Scenario& scenario,
-                                     std::vector<config::Relocator> schemes)
-    : impl_(std::make_unique<Impl>(scenario, std::move(schemes))) {}
+                                     std::vector<config::Relocator> schemes,
+                                     const Oracles& oracles)
+    : impl_(std::make_unique<Impl>(scenario, std::move(schemes), oracles)) {}
 
 InProcessPipeline::~InProcessPipeline() = default;
 
@@ -66,26 +69,76 @@ ViewpointResult InProcessPipeline::Next() {
   const auto detector_start = std::chrono::steady_clock::now();
   const auto detection = impl_->detector.Process(v.odometry, v.scan);
   const double detector_ms = MsSince(detector_start);
-  Features features;
-  features.stamp = v.scan.stamp;
-  features.max_range_m = v.scan.max_range_m;
-  for (const auto i : detection.static_indices) {
-    features.returns.push_back(v.scan.returns[i]);
-    features.scan_indices.push_back(static_cast<std::uint32_t>(i));
-  }
+  const Features features = FeaturesOf(v, detection.static_indices, impl_->oracles);
   ViewpointResult result;
   result.simulator_ms = simulator_ms;
   result.detector_ms = detector_ms;
   result.seq = v.scan.stamp.seq;
   result.true_robot_in_world = v.truth.robot_in_world;
   const auto start = std::chrono::steady_clock::now();
-  result.local_map = seif::ToLocalMap(impl_->mapper.Process(v.odometry, features));
+  result.local_map = seif::ToLocalMap(
+      impl_->oracles.association
+          ? impl_->mapper.ProcessWithKnownCorrespondences(
+                v.odometry, features, TrueLabels(v, features))
+          : impl_->mapper.Process(v.odometry, features));
   result.seif_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   for (auto& relocator : impl_->relocators) {
     result.estimates.push_back(*relocator.Process(result.local_map));
   }
   return result;
+}
+
+std::string OraclesName(const Oracles& oracles) {
+  if (oracles.detector && oracles.association) return "both";
+  if (oracles.detector) return "detector";
+  if (oracles.association) return "association";
+  return "none";
+}
+
+bool ParseOracles(const std::string& name, Oracles* oracles) {
+  for (const Oracles o : {Oracles{false, false},
+                          Oracles{true, false},
+                          Oracles{false, true},
+                          Oracles{true, true}}) {
+    if (name == OraclesName(o)) {
+      *oracles = o;
+      return true;
+    }
+  }
+  return false;
+}
+
+Features FeaturesOf(const SensorViewpoint& v,
+                    const std::vector<std::size_t>& static_indices,
+                    const Oracles& oracles) {
+  Features features;
+  features.stamp = v.scan.stamp;
+  features.max_range_m = v.scan.max_range_m;
+  auto add = [&](std::size_t i) {
+    features.returns.push_back(v.scan.returns[i]);
+    features.scan_indices.push_back(static_cast<std::uint32_t>(i));
+  };
+  if (oracles.detector) {
+    for (std::size_t i = 0; i < v.truth.returns.size() && i < v.scan.returns.size(); ++i) {
+      if (v.truth.returns[i].landmark_id >= 0) add(i);
+    }
+  } else {
+    for (const auto i : static_indices) add(i);
+  }
+  return features;
+}
+
+std::vector<std::int64_t> TrueLabels(const SensorViewpoint& v, const Features& features) {
+  // Moving objects' ids past every landmark id (both are int32 in the ground truth).
+  constexpr std::int64_t kObjectOffset = std::int64_t{1} << 32;
+  std::vector<std::int64_t> labels;
+  labels.reserve(features.scan_indices.size());
+  for (const auto i : features.scan_indices) {
+    const TrueReturn& t = v.truth.returns.at(i);
+    labels.push_back(t.landmark_id >= 0 ? t.landmark_id : kObjectOffset + t.object_id);
+  }
+  return labels;
 }
 
 std::unique_ptr<SensorSource> MakeSensorSource(const config::Scenario& scenario,

@@ -76,11 +76,13 @@ struct RunResult {
 RunResult Run(const reloc::config::Scenario& base,
               const RunSpec& spec,
               const std::vector<Variant>& schemes,
+              const reloc::pipeline::Oracles& oracles,
               bool keep_viewpoints) {
   reloc::config::Scenario scenario = base;
   scenario.set_seed(spec.seed);
   scenario.mutable_change()->set_ratio(spec.change_ratio);
-  reloc::pipeline::InProcessPipeline pipeline(scenario, OptionsOf(scenario, schemes, spec.np));
+  reloc::pipeline::InProcessPipeline pipeline(
+      scenario, OptionsOf(scenario, schemes, spec.np), oracles);
   const std::size_t n = schemes.size();
   reloc::evaluation::RunRecord record;
   std::vector<double> seif_ms;
@@ -266,6 +268,12 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "Output folder for results.csv (default: none, table only)");
   app.add_option("--jobs", jobs, "Runs in parallel (default: all cores)");
   app.add_flag("--viewpoints", viewpoints, "Also write DIR/viewpoints.csv (every viewpoint)");
+  std::string oracle_arg = "none";
+  app.add_option("--oracle",
+                 oracle_arg,
+                 "Ablation, evaluation only: none, detector (only true landmark returns reach "
+                 "SEIF), association (SEIF told which object each return is), both")
+      ->check(CLI::IsMember({"none", "detector", "association", "both"}));
   bool bench = false;
   app.add_flag("--bench",
                bench,
@@ -342,6 +350,8 @@ int main(int argc, char** argv) {
       if (!(r >= 0.0 && r <= 1.0)) throw reloc::ConfigError("--ratios: each must be in [0, 1]");
     }
 
+    reloc::pipeline::Oracles oracles;
+    reloc::pipeline::ParseOracles(oracle_arg, &oracles);  // checked by the option
     if (bench) return Bench(base, variants);
 
     std::vector<RunSpec> specs;
@@ -354,7 +364,7 @@ int main(int argc, char** argv) {
     const auto start = Clock::now();
     auto worker = [&] {
       for (std::size_t i = next++; i < specs.size(); i = next++) {
-        results[i] = Run(base, specs[i], variants, viewpoints);
+        results[i] = Run(base, specs[i], variants, oracles, viewpoints);
         const std::size_t done = ++finished;
         std::lock_guard<std::mutex> lock(print);
         const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();

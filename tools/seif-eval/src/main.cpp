@@ -7,18 +7,26 @@
 #include <map>
 
 #include "batch_reference.h"
+#include "reloc/common/point_index.h"
 #include "reloc/common/scenario.h"
 #include "reloc/detector/detector.h"
 #include "reloc/node/cli.h"
 #include "reloc/seif/local_mapper.h"
 #include "reloc/pipeline/pipeline.h"
+#include "reloc/relocator/rigid_fit.h"
 
 namespace {
 
 struct Result {
   std::uint64_t associations = 0, wrong_associations = 0, landmarks = 0, spurious_landmarks = 0;
+  // Wrong at the sensor's resolution: the return's landmark and the one that created the map
+  // landmark are in different clusters (true landmarks chained closer than 2 range sigmas).
+  std::uint64_t wrong_cluster_associations = 0;
   double landmark_rms_m = 0.0, dead_reckoning_landmark_rms_m = 0.0;
   double goal_error_m = 0.0, dead_reckoning_goal_error_m = 0.0, goal_heading_error_rad = 0.0;
+  // After the best rigid alignment of the mapped landmarks onto their true positions: the map's
+  // shape error, and the robot's error against its own map (what relocation can at best reach).
+  double shape_rms_m = -1.0, aligned_goal_error_m = -1.0;
   double goal_error_along_m = 0.0, goal_error_lateral_m = 0.0;  // start frame: x ahead, y left
   reloc::Pose2 robot_in_local;
   // The batch least-squares reference on the same data and association (with --batch).
@@ -31,7 +39,9 @@ struct Result {
   std::size_t map_size = 0;
 };
 
-Result Evaluate(const reloc::config::Scenario& scenario, bool batch) {
+Result Evaluate(const reloc::config::Scenario& scenario,
+                bool batch,
+                const reloc::pipeline::Oracles& oracles) {
   using namespace reloc;
   const auto source = pipeline::MakeSensorSource(scenario, 1);
   SensorSource& simulator = *source;
@@ -40,6 +50,34 @@ Result Evaluate(const reloc::config::Scenario& scenario, bool batch) {
   std::map<int, Eigen::Vector2d> world;  // landmark id -> world position
   world = simulator.world_landmarks();
   const Pose2 local_from_world = simulator.true_poses().front().Inverse();
+  // Clusters: connected components of the true landmarks under "closer than 2 range sigmas".
+  const double resolution = 2.0 * scenario.laser().range_sigma_m();
+  std::map<int, int> cluster;
+  for (const auto& [id, p] : world) cluster[id] = id;
+  const auto root = [&](int id) {
+    while (cluster.at(id) != id) id = cluster.at(id);
+    return id;
+  };
+  {
+    std::vector<int> ids;
+    std::vector<Eigen::Vector2d> points;
+    for (const auto& [id, p] : world) {
+      ids.push_back(id);
+      points.push_back(p);
+    }
+    const PointIndex2d index(points);
+    std::vector<std::size_t> near;
+    for (std::size_t a = 0; a < ids.size(); ++a) {
+      index.RadiusSearch(points[a], resolution, &near);
+      for (const std::size_t b : near) {
+        const int ra = root(ids[a]), rb = root(ids[b]);
+        if (ra != rb) cluster[std::max(ra, rb)] = std::min(ra, rb);
+      }
+    }
+  }
+  const auto same_cluster = [&](int a, int b) {
+    return a == b || (a >= 0 && b >= 0 && root(a) == root(b));
+  };
 
   std::vector<int> owner;  // per SEIF landmark: the true landmark id that created it (-1: mover)
   std::vector<Eigen::Vector2d> dead_reckoning_position;
@@ -57,15 +95,12 @@ Result Evaluate(const reloc::config::Scenario& scenario, bool batch) {
     const SensorViewpoint v = simulator.Next();
     dead_reckoning = dead_reckoning * v.odometry.prev_from_current;
     const auto detection = detector.Process(v.odometry, v.scan);
-    Features features;
-    features.stamp = v.scan.stamp;
-    features.max_range_m = v.scan.max_range_m;
-    for (const auto i : detection.static_indices) {
-      features.returns.push_back(v.scan.returns[i]);
-      features.scan_indices.push_back(static_cast<std::uint32_t>(i));
-    }
+    const Features features = pipeline::FeaturesOf(v, detection.static_indices, oracles);
     const auto start = std::chrono::steady_clock::now();
-    const auto update = mapper.Process(v.odometry, features);
+    const auto update = oracles.association
+                            ? mapper.ProcessWithKnownCorrespondences(
+                                  v.odometry, features, pipeline::TrueLabels(v, features))
+                            : mapper.Process(v.odometry, features);
     costs.push_back(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
             .count());
@@ -97,21 +132,35 @@ Result Evaluate(const reloc::config::Scenario& scenario, bool batch) {
       }
       ++result.associations;
       if (truth != owner[k]) ++result.wrong_associations;
+      if (!same_cluster(truth, owner[k])) ++result.wrong_cluster_associations;
     }
   }
   const auto& filter = mapper.filter();
   double sum = 0.0, dr_sum = 0.0;
+  std::vector<Eigen::Vector2d> mapped, true_positions;
   for (int k = 0; k < filter.landmark_count(); ++k) {
     if (owner[k] < 0) {
       ++result.spurious_landmarks;
       continue;
     }
     const Eigen::Vector2d truth = local_from_world * world.at(owner[k]);
+    mapped.push_back(filter.landmark(k));
+    true_positions.push_back(truth);
     sum += (filter.landmark(k) - truth).squaredNorm();
     dr_sum += (dead_reckoning_position[k] - truth).squaredNorm();
     ++result.landmarks;
   }
   result.map_size = static_cast<std::size_t>(filter.landmark_count());
+  const Pose2 goal_in_local = local_from_world * simulator.true_poses().back();
+  if (Pose2 truth_from_map; relocator::FitRigid2d(mapped, true_positions, &truth_from_map)) {
+    double shape = 0.0;
+    for (std::size_t i = 0; i < mapped.size(); ++i) {
+      shape += (truth_from_map * mapped[i] - true_positions[i]).squaredNorm();
+    }
+    result.shape_rms_m = std::sqrt(shape / static_cast<double>(mapped.size()));
+    result.aligned_goal_error_m =
+        ((truth_from_map * filter.robot()).translation() - goal_in_local.translation()).norm();
+  }
   result.landmark_rms_m = std::sqrt(sum / std::max<std::uint64_t>(result.landmarks, 1));
   result.dead_reckoning_landmark_rms_m =
       std::sqrt(dr_sum / std::max<std::uint64_t>(result.landmarks, 1));
@@ -176,12 +225,20 @@ int main(int argc, char** argv) {
                batch,
                "Also solve the batch least-squares reference (full SLAM, same data and "
                "association): what a filter could at best reach");
+  std::string oracle_arg = "none";
+  app.add_option("--oracle",
+                 oracle_arg,
+                 "Ablation, evaluation only: none, detector (only true landmark returns reach "
+                 "SEIF), association (SEIF told which object each return is), both")
+      ->check(CLI::IsMember({"none", "detector", "association", "both"}));
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
   try {
     const std::string path = scenario_path.empty() ? reloc::DefaultScenarioPath() : scenario_path;
     const reloc::config::Scenario base = reloc::LoadScenario(path);
+    reloc::pipeline::Oracles oracles;
+    reloc::pipeline::ParseOracles(oracle_arg, &oracles);  // checked by the option
     if (!json) {
-      std::printf("%5s %9s %10s %9s %10s %9s %10s %9s %10s %9s\n",
+      std::printf("%5s %9s %10s %9s %10s %9s %10s %9s %10s %9s %10s %9s\n",
                   "seed",
                   "assoc",
                   "wrong_%",
@@ -189,6 +246,8 @@ int main(int argc, char** argv) {
                   "spurious",
                   "rms_m",
                   "dr_rms_m",
+                  "shape_m",
+                  "al_goal_m",
                   "goal_m",
                   "dr_goal_m",
                   "med_us");
@@ -201,14 +260,15 @@ int main(int argc, char** argv) {
     for (const auto seed : seeds) {
       reloc::config::Scenario s = base;
       s.set_seed(seed);
-      const Result r = Evaluate(s, batch);
+      const Result r = Evaluate(s, batch, oracles);
       const double wrong =
           100.0 * r.wrong_associations / std::max<std::uint64_t>(r.associations, 1);
       if (json) {
         std::printf(
             "{\"seed\": %llu, \"associations\": %llu, \"wrong_associations\": %llu, "
-            "\"association_error\": %.6f, \"map_size\": %zu, \"spurious_landmarks\": %llu, "
+            "\"association_error\": %.6f, \"association_error_cluster\": %.6f, \"map_size\": %zu, \"spurious_landmarks\": %llu, "
             "\"landmark_rms_m\": %.6f, \"dead_reckoning_landmark_rms_m\": %.6f, "
+            "\"shape_rms_m\": %.6f, \"aligned_goal_error_m\": %.6f, "
             "\"goal_error_m\": %.6f, \"goal_error_along_m\": %.6f, \"goal_error_lateral_m\": %.6f, "
             "\"goal_heading_error_rad\": %.6f, "
             "\"dead_reckoning_goal_error_m\": %.6f, \"median_us\": %.1f, \"max_us\": %.1f, "
@@ -219,10 +279,14 @@ int main(int argc, char** argv) {
             static_cast<unsigned long long>(r.associations),
             static_cast<unsigned long long>(r.wrong_associations),
             wrong / 100.0,
+            static_cast<double>(r.wrong_cluster_associations) /
+                static_cast<double>(std::max<std::uint64_t>(r.associations, 1)),
             r.map_size,
             static_cast<unsigned long long>(r.spurious_landmarks),
             r.landmark_rms_m,
             r.dead_reckoning_landmark_rms_m,
+            r.shape_rms_m,
+            r.aligned_goal_error_m,
             r.goal_error_m,
             r.goal_error_along_m,
             r.goal_error_lateral_m,
@@ -238,7 +302,7 @@ int main(int argc, char** argv) {
             r.true_batch_landmark_rms_m,
             r.true_batch_goal_error_m);
       } else {
-        std::printf("%5llu %9llu %10.4f %9zu %10llu %9.4f %10.4f %9.4f %10.4f %9.1f\n",
+        std::printf("%5llu %9llu %10.4f %9zu %10llu %9.4f %10.4f %9.4f %10.4f %9.4f %10.4f %9.1f\n",
                     static_cast<unsigned long long>(seed),
                     static_cast<unsigned long long>(r.associations),
                     wrong,
@@ -246,6 +310,8 @@ int main(int argc, char** argv) {
                     static_cast<unsigned long long>(r.spurious_landmarks),
                     r.landmark_rms_m,
                     r.dead_reckoning_landmark_rms_m,
+                    r.shape_rms_m,
+                    r.aligned_goal_error_m,
                     r.goal_error_m,
                     r.dead_reckoning_goal_error_m,
                     r.median_us);

@@ -1,20 +1,31 @@
 #pragma once
 // The local mapper: SEIF SLAM from odometry and id-free features, in the start frame.
 //
-// Per viewpoint: the filter's motion update; then data association without ids: each feature's
-// return is matched to the landmark of least Mahalanobis distance d^2 = v^T S^-1 v, with
+// Per viewpoint: the filter's motion update; then data association without ids. Each return's
+// candidates are the landmarks seen within association_window_viewpoints (and the active ones)
+// whose individual Mahalanobis distance d^2 = v^T S^-1 v passes association_chi2, with
 // S = H_x Omega_xx^-1 H_x^T + H_m Omega_mm^-1 H_m^T + Q (conditional covariances: cheap, and the
-// SEIF has no marginals), below association_chi2, one return per landmark, nearest first, among
-// the landmarks seen within association_window_viewpoints. A return that matches none goes to a
-// provisional list and becomes a landmark only when seen again (provisional_sightings times in
-// consecutive viewpoints, within provisional_distance_m): a single stray return never enters the
-// map. Then the measurement updates, sparsification (the observed landmarks stay active) and
-// amortized recovery.
+// SEIF has no marginals). The returns are then associated jointly (joint_compatibility.h: one
+// robot pose under all of them, two returns of a viewpoint never one landmark), or each on its own
+// nearest first. Landmarks the sensor cannot tell apart (closer than the resolution radius,
+// resolution_range_sigmas x the range sigma) are one landmark: a return left unpaired that close
+// to a landmark is absorbed, and landmarks that come that close are merged. A return still
+// unpaired goes to a provisional list and becomes a landmark only when seen again
+// (provisional_sightings times in consecutive viewpoints, within provisional_distance_m): a
+// single stray return never enters the map. Then the measurement updates, sparsification (the
+// observed landmarks stay active) and amortized recovery.
+//
+// The published local map holds the confirmed landmarks only: observed over confirm_span_s and
+// not drifting (the velocity fitted to a landmark's observed positions against time, see
+// scenario.proto). A landmark merged into another or found drifting leaves the map.
 
 #include <cstdint>
 #include <deque>
+#include <map>
+#include <memory>
 #include <vector>
 
+#include "reloc/common/point_index.h"
 #include "reloc/common/types.h"
 #include "reloc/seif/seif.h"
 #include "scenario.pb.h"
@@ -40,6 +51,12 @@ struct LocalMapUpdate {
 struct MapperStats {
   std::uint64_t viewpoints = 0;
   std::uint64_t associations = 0;       // returns matched to an existing landmark
+  std::uint64_t absorbed_returns = 0;   // unpaired, within the resolution of a landmark
+  std::uint64_t ambiguous_returns = 0;  // compatible with two landmarks alike (margin)
+  std::uint64_t outlier_returns = 0;    // known correspondence failing the gate
+  std::uint64_t merged_landmarks = 0;   // left the map: within the resolution of another
+  std::uint64_t drifting_landmarks = 0;  // left the map: not static
+  std::uint64_t joint_budget_exhausted = 0;  // viewpoints whose joint search hit its budget
   std::uint64_t landmarks_created = 0;  // provisional entries promoted
   std::uint64_t provisional_dropped = 0;
   std::uint64_t rejected_returns = 0;   // non-finite or non-positive range
@@ -56,6 +73,14 @@ class LocalMapper {
 
   // One viewpoint: odometry from the previous viewpoint, and its static features.
   LocalMapUpdate Process(const OdometryStep& odometry, const Features& features);
+  // The same with known correspondences (SLAM with known data association, Probabilistic
+  // Robotics 10.2): `labels[i]` names the object feature return i came from; the first return of
+  // a label creates its landmark, every later one updates it. No gating, no provisional list.
+  // For evaluation only (the ablations of the tools, where the labels come from ground truth):
+  // no service calls it.
+  LocalMapUpdate ProcessWithKnownCorrespondences(const OdometryStep& odometry,
+                                                 const Features& features,
+                                                 const std::vector<std::int64_t>& labels);
   // A viewpoint without features: the robot moved. The map observes nothing new.
   LocalMapUpdate Coast(const OdometryStep& odometry);
   // A viewpoint whose odometry never arrived: the robot moved by an unknown step. Predicts the
@@ -63,26 +88,60 @@ class LocalMapper {
   LocalMapUpdate LoseStep(const StampedSeq& stamp);
 
   const Seif& filter() const { return seif_; }
+  // Whether landmark k (a filter index) is in the published map: alive and confirmed static.
+  bool Published(int k) const;
   const MapperStats& stats() const { return stats_; }
 
  private:
+  struct Landmark {
+    std::uint64_t first_seq = 0;
+    std::uint32_t observations = 0;
+    double first_t_s = 0.0, last_t_s = 0.0;
+    // Sums for the least-squares velocity of the observed positions against time (t from
+    // first_t_s): n = observations.
+    double st = 0.0, stt = 0.0;
+    Eigen::Vector2d sp = Eigen::Vector2d::Zero(), stp = Eigen::Vector2d::Zero();
+    bool alive = true;  // false: merged into another, or drifting
+    // The odometry variance accumulated up to the last observation (see odometry_variance_).
+    Eigen::Vector2d odometry_variance_at_last = Eigen::Vector2d::Zero();
+  };
   struct Provisional {
     Eigen::Vector2d position_m;
     std::uint32_t sightings = 1;
     std::uint64_t last_seq = 0;
   };
   bool Move(const OdometryStep& odometry);
+  LocalMapUpdate Associate(const OdometryStep& odometry,
+                           const Features& features,
+                           const std::vector<std::int64_t>* labels);
+  void Record(int k, const Eigen::Vector2d& point, double t_s);
+  bool Drifting(const Landmark& l) const;
+  // Merges the landmarks observed now with any live landmark within the resolution radius.
+  void MergeUnresolved(const std::vector<int>& observed);
   void PredictLostStep();
   LocalMapUpdate Snapshot(const StampedSeq& stamp) const;
 
   config::Seif options_;
   Eigen::Matrix2d q_;
   Seif seif_;
-  std::vector<std::uint64_t> first_seq_;  // per landmark
+  std::vector<Landmark> landmarks_;  // per filter landmark
+  double resolution_m_ = 0.0;
+  // Dead reckoning's variance accumulated over the run: translation (m^2, forward + lateral) and
+  // heading (rad^2). What accrued since a landmark was last observed is added to its covariance
+  // in the association tests: the robot's error relative to a landmark it has not seen for a
+  // while grows with the motion since (the SEIF's conditional covariances do not show it).
+  Eigen::Vector2d odometry_variance_ = Eigen::Vector2d::Zero();
+  // Landmark means indexed every kIndexRebuildViewpoints (nanoflann, via PointIndex2d): the
+  // association's candidates near each return, whatever the map size; landmarks created since
+  // the last build are checked one by one.
+  std::shared_ptr<const PointIndex2d> index_;  // immutable: copies of the mapper share it
+  int indexed_count_ = 0;
+  std::uint64_t viewpoints_since_index_ = 0;
   std::vector<Provisional> provisional_;
   std::vector<std::vector<int>> recent_;  // landmarks observed in each of the last viewpoints
   MapperStats stats_;
   OdometryStep last_step_;  // the last applied odometry: a lost step's prediction
+  std::map<std::int64_t, int> landmark_of_label_;  // known correspondences only
 };
 
 }  // namespace reloc::seif

@@ -5,6 +5,7 @@
 // estimates the multi-process pipeline gives in lockstep.
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "reloc/common/sensor_source.h"
@@ -24,11 +25,28 @@ struct ViewpointResult {
   std::vector<relocator::RelocatorEstimate> estimates;  // one per scheme, in the given order
 };
 
+// Ablations: stages replaced by ground truth, to attribute a failure to a stage. Evaluation
+// only: the services never read ground truth; only the in-process tools offer these.
+struct Oracles {
+  // Only the returns of true landmarks reach SEIF (every one, first sightings too), instead of
+  // the detector's choice.
+  bool detector = false;
+  // SEIF is told which object each return came from (known correspondences), and still
+  // estimates the robot and the landmark positions.
+  bool association = false;
+};
+
+// "none", "detector", "association", "both" (the names the tools' --oracle takes).
+std::string OraclesName(const Oracles& oracles);
+bool ParseOracles(const std::string& name, Oracles* oracles);
+
 class InProcessPipeline {
  public:
   // `scenario` must be valid; `schemes`: the relocator options of each scheme (the scenario's
   // relocator section with the scheme and anything else changed).
-  InProcessPipeline(const config::Scenario& scenario, std::vector<config::Relocator> schemes);
+  InProcessPipeline(const config::Scenario& scenario,
+                    std::vector<config::Relocator> schemes,
+                    const Oracles& oracles = {});
   ~InProcessPipeline();
 
   bool done() const;
@@ -44,6 +62,15 @@ class InProcessPipeline {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The features SEIF receives for a viewpoint: the detector's static returns (`static_indices`
+// into the scan), or with oracles.detector every true landmark return.
+Features FeaturesOf(const SensorViewpoint& v,
+                    const std::vector<std::size_t>& static_indices,
+                    const Oracles& oracles);
+// Per feature return, the object it truly came from (landmark id, or a moving object's id
+// offset past every landmark id): the labels of SEIF's known-correspondence ablation.
+std::vector<std::int64_t> TrueLabels(const SensorViewpoint& v, const Features& features);
 
 // The scenario's sensor source: the dataset player when it names a dataset (found as
 // ResolveDatasetDirectory finds it), else the simulator. Throws ConfigError.
