@@ -39,10 +39,13 @@ const Recorded& Run() {
   return recorded;
 }
 
+// range(0): the window's last viewpoint; range(1): 1 joint compatibility (the default), 0 each
+// return on its own (greedy nearest-first), side by side.
 void BM_SeifViewpoint(benchmark::State& state) {
   constexpr std::size_t kWindow = 10;
   const auto last = static_cast<std::size_t>(state.range(0));
-  const config::Scenario scenario = testing::PaperScenario();
+  config::Scenario scenario = testing::PaperScenario();
+  scenario.mutable_seif()->set_joint_compatibility(state.range(1) != 0);
   const Recorded& r = Run();
   LocalMapper before(scenario.seif(), scenario.laser());
   for (std::size_t k = 0; k + kWindow < last; ++k) before.Process(r.odometry[k], r.features[k]);
@@ -67,11 +70,8 @@ void BM_SeifViewpoint(benchmark::State& state) {
       before.filter().information().total_dim() * 2 * sizeof(double));
 }
 BENCHMARK(BM_SeifViewpoint)
-    ->Arg(50)
-    ->Arg(100)
-    ->Arg(200)
-    ->Arg(300)
-    ->Arg(400)
+    ->ArgNames({"last", "joint"})
+    ->ArgsProduct({{50, 100, 200, 300, 400}, {1, 0}})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
