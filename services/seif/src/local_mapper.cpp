@@ -373,8 +373,8 @@ bool LocalMapper::Drifting(const Landmark& l) const {
   const Eigen::Vector2d v = (l.stp - l.st * l.sp / n) / var_t;
   // Each observed position carries (at least) the range noise in every direction: the fitted
   // velocity's variance is sigma^2 / sum (t - mean t)^2 per axis.
-  const double sigma = q_(0, 0);
-  const double significance = v.squaredNorm() * var_t / sigma;
+  const double range_variance = q_(0, 0);
+  const double significance = v.squaredNorm() * var_t / range_variance;
   return v.norm() > options_.drift_speed_mps() && significance > options_.drift_chi2();
 }
 
