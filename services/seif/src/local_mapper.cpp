@@ -57,10 +57,7 @@ bool LocalMapper::Move(const OdometryStep& odometry) {
   }
   seif_.Predict(odometry);
   last_step_ = odometry;
-  odometry_variance_ += Eigen::Vector2d(
-      odometry.sigma_forward_m * odometry.sigma_forward_m +
-          odometry.sigma_lateral_m * odometry.sigma_lateral_m,
-      odometry.sigma_theta_rad * odometry.sigma_theta_rad);
+  AccrueOdometryVariance(odometry);
   return true;
 }
 
@@ -74,10 +71,30 @@ void LocalMapper::PredictLostStep() {
       std::max(guess.sigma_lateral_m, options_.lost_step_translation_sigma_ratio() * length);
   guess.sigma_theta_rad = std::max(guess.sigma_theta_rad, options_.lost_step_rotation_sigma_rad());
   seif_.Predict(guess);
-  odometry_variance_ +=
-      Eigen::Vector2d(guess.sigma_forward_m * guess.sigma_forward_m +
-                          guess.sigma_lateral_m * guess.sigma_lateral_m,
-                      guess.sigma_theta_rad * guess.sigma_theta_rad);
+  AccrueOdometryVariance(guess);
+}
+
+void LocalMapper::AccrueOdometryVariance(const OdometryStep& step) {
+  odometry_variance_ += Eigen::Vector2d(
+      step.sigma_forward_m * step.sigma_forward_m + step.sigma_lateral_m * step.sigma_lateral_m,
+      step.sigma_theta_rad * step.sigma_theta_rad);
+}
+
+std::vector<int> LocalMapper::RecentAndActive() const {
+  std::vector<int> landmarks = seif_.ActiveLandmarks();
+  for (const auto& viewpoint : recent_)
+    landmarks.insert(landmarks.end(), viewpoint.begin(), viewpoint.end());
+  std::sort(landmarks.begin(), landmarks.end());
+  landmarks.erase(std::unique(landmarks.begin(), landmarks.end()), landmarks.end());
+  return landmarks;
+}
+
+void LocalMapper::AddLandmarkRecord(std::uint64_t seq, double t_s) {
+  Landmark l;
+  l.first_seq = seq;
+  l.first_t_s = l.last_t_s = t_s;
+  l.odometry_variance_at_last = odometry_variance_;
+  landmarks_.push_back(l);
 }
 
 LocalMapUpdate LocalMapper::Coast(const OdometryStep& odometry) {
@@ -130,9 +147,7 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
 
   // Candidates: live landmarks observed in the last viewpoints, the active ones, and any near a
   // return (the index, and the landmarks created since it was built).
-  std::vector<int> candidates = seif_.ActiveLandmarks();
-  for (const auto& viewpoint : recent_)
-    candidates.insert(candidates.end(), viewpoint.begin(), viewpoint.end());
+  std::vector<int> candidates = RecentAndActive();
   if (index_ == nullptr || ++viewpoints_since_index_ >= kIndexRebuildViewpoints) {
     std::vector<Eigen::Vector2d> means;
     means.reserve(static_cast<std::size_t>(seif_.landmark_count()));
@@ -285,8 +300,7 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
     } else if (labels != nullptr) {
       k = seif_.AddLandmark(point);
       landmark_of_label_[(*labels)[i]] = k;
-      landmarks_.push_back(Landmark{seq, 0, t_s, t_s, 0.0, 0.0, {0.0, 0.0}, {0.0, 0.0}, true,
-                                    odometry_variance_});
+      AddLandmarkRecord(seq, t_s);
       ++stats_.landmarks_created;
       update.return_landmarks[i] = k;
     } else if (unresolved(point)) {
@@ -314,8 +328,7 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
       k = seif_.AddLandmark(point);
       match->last_seq = 0;  // promoted: dropped below without counting
       match->sightings = 0;
-      landmarks_.push_back(Landmark{seq, 0, t_s, t_s, 0.0, 0.0, {0.0, 0.0}, {0.0, 0.0}, true,
-                                    odometry_variance_});
+      AddLandmarkRecord(seq, t_s);
       ++stats_.landmarks_created;
       update.return_landmarks[i] = k;
     }
@@ -380,10 +393,7 @@ bool LocalMapper::Drifting(const Landmark& l) const {
 
 void LocalMapper::MergeUnresolved(const std::vector<int>& observed) {
   if (resolution_m_ <= 0.0) return;
-  std::vector<int> nearby = seif_.ActiveLandmarks();
-  for (const auto& viewpoint : recent_) nearby.insert(nearby.end(), viewpoint.begin(), viewpoint.end());
-  std::sort(nearby.begin(), nearby.end());
-  nearby.erase(std::unique(nearby.begin(), nearby.end()), nearby.end());
+  const std::vector<int> nearby = RecentAndActive();
   for (const int a : observed) {
     if (!landmarks_[a].alive) continue;
     for (const int b : nearby) {

@@ -24,6 +24,7 @@
 #include "reloc/evaluation/run_record.h"
 #include "reloc/node/cli.h"
 #include "reloc/node/participant.h"
+#include "reloc/pipeline/oracle_option.h"
 #include "reloc/pipeline/pipeline.h"
 
 namespace {
@@ -268,12 +269,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "Output folder for results.csv (default: none, table only)");
   app.add_option("--jobs", jobs, "Runs in parallel (default: all cores)");
   app.add_flag("--viewpoints", viewpoints, "Also write DIR/viewpoints.csv (every viewpoint)");
-  std::string oracle_arg = "none";
-  app.add_option("--oracle",
-                 oracle_arg,
-                 "Ablation, evaluation only: none, detector (only true landmark returns reach "
-                 "SEIF), association (SEIF told which object each return is), both")
-      ->check(CLI::IsMember({"none", "detector", "association", "both"}));
+  reloc::pipeline::Oracles oracles;
+  reloc::pipeline::AddOracleOption(app, &oracles);
   bool bench = false;
   app.add_flag("--bench",
                bench,
@@ -350,8 +347,6 @@ int main(int argc, char** argv) {
       if (!(r >= 0.0 && r <= 1.0)) throw reloc::ConfigError("--ratios: each must be in [0, 1]");
     }
 
-    reloc::pipeline::Oracles oracles;
-    reloc::pipeline::ParseOracles(oracle_arg, &oracles);  // checked by the option
     if (bench) return Bench(base, variants);
 
     std::vector<RunSpec> specs;

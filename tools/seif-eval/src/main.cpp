@@ -12,6 +12,7 @@
 #include "reloc/detector/detector.h"
 #include "reloc/node/cli.h"
 #include "reloc/seif/local_mapper.h"
+#include "reloc/pipeline/oracle_option.h"
 #include "reloc/pipeline/pipeline.h"
 #include "reloc/relocator/rigid_fit.h"
 
@@ -225,18 +226,12 @@ int main(int argc, char** argv) {
                batch,
                "Also solve the batch least-squares reference (full SLAM, same data and "
                "association): what a filter could at best reach");
-  std::string oracle_arg = "none";
-  app.add_option("--oracle",
-                 oracle_arg,
-                 "Ablation, evaluation only: none, detector (only true landmark returns reach "
-                 "SEIF), association (SEIF told which object each return is), both")
-      ->check(CLI::IsMember({"none", "detector", "association", "both"}));
+  reloc::pipeline::Oracles oracles;
+  reloc::pipeline::AddOracleOption(app, &oracles);
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
   try {
     const std::string path = scenario_path.empty() ? reloc::DefaultScenarioPath() : scenario_path;
     const reloc::config::Scenario base = reloc::LoadScenario(path);
-    reloc::pipeline::Oracles oracles;
-    reloc::pipeline::ParseOracles(oracle_arg, &oracles);  // checked by the option
     if (!json) {
       std::printf("%5s %9s %10s %9s %10s %9s %10s %9s %10s %9s %10s %9s\n",
                   "seed",

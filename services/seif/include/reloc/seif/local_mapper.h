@@ -114,6 +114,10 @@ class LocalMapper {
   LocalMapUpdate Associate(const OdometryStep& odometry,
                            const Features& features,
                            const std::vector<std::int64_t>* labels);
+  void AccrueOdometryVariance(const OdometryStep& step);
+  // The landmarks observed in the last viewpoints and the active ones, ascending, once each.
+  std::vector<int> RecentAndActive() const;
+  void AddLandmarkRecord(std::uint64_t seq, double t_s);
   void Record(int k, const Eigen::Vector2d& point, double t_s);
   bool Drifting(const Landmark& l) const;
   // Merges the landmarks observed now with any live landmark within the resolution radius.

@@ -1,0 +1,22 @@
+#pragma once
+// The --oracle option of the in-process evaluation tools (reloc-eval, seif-eval): one
+// definition, so that the tools take the same names and say the same of them.
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "reloc/pipeline/pipeline.h"
+
+namespace reloc::pipeline {
+
+inline CLI::Option* AddOracleOption(CLI::App& app, Oracles* oracles) {
+  return app
+      .add_option_function<std::string>(
+          "--oracle",
+          [oracles](const std::string& name) { ParseOracles(name, oracles); },
+          "Ablation, evaluation only: none, detector (only true landmark returns reach SEIF), "
+          "association (SEIF told which object each return is), both")
+      ->check(CLI::IsMember({"none", "detector", "association", "both"}));
+}
+
+}  // namespace reloc::pipeline
