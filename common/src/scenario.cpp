@@ -222,6 +222,9 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
             "detector.track_lifetime_viewpoints",
             "[0, 1000]");
   p.InRange(detector.min_sightings(), 1, 100, false, "detector.min_sightings", "[1, 100]");
+  p.InRange(detector.confirm_span_s(), 0.0, 3600.0, false, "detector.confirm_span_s", "[0, 3600]");
+  p.InRange(
+      detector.track_lifetime_s(), 0.0, 3600.0, false, "detector.track_lifetime_s", "[0, 3600]");
   p.Positive(detector.initial_speed_sigma_mps(), "detector.initial_speed_sigma_mps");
   p.NonNegative(detector.accel_sigma_mps2(), "detector.accel_sigma_mps2");
   // Positive: with zero noise everywhere the trackers' covariances become singular.
@@ -289,6 +292,7 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
             "relocator.max_new_features_per_viewpoint",
             "[1, 1e5]");
   p.Positive(reloc.relocated_max_false_alarms(), "relocator.relocated_max_false_alarms");
+  p.NonNegative(reloc.follow_tolerance_m(), "relocator.follow_tolerance_m");
 
   const auto& timing = s.timing();
   if (timing.mode() == config::Timing::REALTIME) p.Positive(timing.rate_hz(), "timing.rate_hz");

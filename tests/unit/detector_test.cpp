@@ -308,5 +308,42 @@ TEST(LandmarkDetector, PassingFirstSightingsEmitsMoreAndHoldsNothing) {
   EXPECT_GT(hold.held, 0u);
 }
 
+TEST(LandmarkDetector, AConfirmationSpanHoldsEachTrackUntilItsSightingsSpanThatLong) {
+  Scene scene;
+  scene.AddLandmark(1.0, 6.0);  // in range from the start to the end
+  scene.options_.set_confirm_span_s(2.0);
+  LandmarkDetector detector(scene.options_, scene.laser_);
+  for (int k = 1; k <= 10; ++k) {
+    const auto step = scene.Next(detector);
+    ASSERT_EQ(step.object_of_return.size(), 1u);
+    // Viewpoints every 0.5 s: the track's span reaches 2 s at its fifth sighting.
+    if (k < 5) {
+      EXPECT_EQ(step.detection.held, 1u) << "viewpoint " << k;
+      EXPECT_TRUE(step.detection.static_indices.empty()) << "viewpoint " << k;
+    } else {
+      EXPECT_EQ(step.detection.static_indices.size(), 1u) << "viewpoint " << k;
+    }
+  }
+  ASSERT_EQ(detector.tracks().size(), 1u);
+  EXPECT_NEAR(detector.tracks()[0].span_s(), 4.5, 1e-9);
+}
+
+TEST(LandmarkDetector, ATrackUnseenLongerThanItsLifetimeInSecondsIsDropped) {
+  Scene scene;
+  scene.AddLandmark(1.0, 3.0);  // behind the robot's range after a few viewpoints
+  scene.options_.set_track_lifetime_viewpoints(1000);
+  scene.options_.set_track_lifetime_s(2.0);
+  LandmarkDetector detector(scene.options_, scene.laser_);
+  int last_seen = 0;
+  for (int k = 1; k <= 40; ++k) {
+    const auto step = scene.Next(detector);
+    if (!step.object_of_return.empty()) last_seen = k;
+    // Kept while unseen for at most 2 s (4 viewpoints), dropped after.
+    EXPECT_EQ(detector.tracks().size(), k - last_seen <= 4 ? 1u : 0u) << "viewpoint " << k;
+  }
+  EXPECT_GT(last_seen, 0);
+  EXPECT_LT(last_seen, 30);
+}
+
 }  // namespace
 }  // namespace reloc::detector

@@ -771,6 +771,77 @@ TEST(IncrementalRansac, PureOutlierFeaturesNeverLookRelocated) {
   }
 }
 
+// The local map revised rigidly from viewpoint `from` on (as SEIF revises a real robot's early
+// estimates): every feature and the robot moved by `revision` in the local frame. The truth in
+// the global frame is unchanged, so the right psi becomes global_from_local * revision^-1.
+Problem Revised(const Problem& problem, std::size_t from, const Pose2& revision) {
+  Problem revised = problem;
+  for (std::size_t v = from; v < revised.local_maps.size(); ++v) {
+    LocalMap& local = revised.local_maps[v];
+    local.robot_in_local = revision * local.robot_in_local;
+    for (LocalMapFeature& f : local.features) f.position_m = revision * f.position_m;
+  }
+  revised.global_from_local = problem.global_from_local * revision.Inverse();
+  return revised;
+}
+
+TEST(IncrementalRansac, HypothesesFollowTheirFeaturesWhenTheLocalMapIsRevised) {
+  // A revision well beyond the inlier radius (0.3 m) after 30 of 41 viewpoints: hypotheses made
+  // before it keep their inliers, and only by following their three features do they still map
+  // the local map onto the landmarks.
+  const Problem problem = Revised(EasyProblem(), 30, Pose2(0.8, -0.5, 0.0));
+  for (const double tolerance : {0.01, 0.0}) {
+    SCOPED_TRACE(tolerance);
+    config::Relocator options = Options(config::Relocator::HYBRID);
+    options.set_follow_tolerance_m(tolerance);
+    IncrementalRansac relocator(options, 1);
+    const RunResult run = RunProblem(&relocator, problem);
+    const RelocatorEstimate& last = run.estimates.back();
+    ASSERT_TRUE(last.valid);
+    const double error =
+        (last.robot_in_global.translation() - problem.robot_in_global.back().translation()).norm();
+    if (tolerance > 0.0) {
+      EXPECT_GT(relocator.stats().refits, 0u);
+      EXPECT_LT(error, 0.3);
+      EXPECT_LT(std::abs(NormalizeAngle(last.global_from_local.theta() -
+                                        problem.global_from_local.theta())),
+                0.01);
+    } else {
+      // The paper's fixed psi: the estimate stays where the map was (shows what this pins).
+      EXPECT_EQ(relocator.stats().refits, 0u);
+      EXPECT_GT(error, 0.5);
+    }
+  }
+}
+
+TEST(IncrementalRansac, AHypothesisWhoseFeaturesNoLongerAgreeKeepsItsPsi) {
+  // One generating feature of every hypothesis moved alone (a wrong association): the three
+  // pairs are no longer congruent, and psi must not follow it.
+  const Problem& problem = EasyProblem();
+  config::Relocator options = Options(config::Relocator::HYBRID);
+  options.set_follow_tolerance_m(0.01);
+  IncrementalRansac relocator(options, 1);
+  RunResult run = RunProblem(&relocator, problem);
+  ASSERT_GT(relocator.hypothesis_count(), 0u);
+  const IncrementalRansac::HypothesisView before = relocator.hypothesis(0);
+  LocalMap next = problem.local_maps.back();
+  next.stamp.seq += 1;
+  for (LocalMapFeature& f : next.features) {
+    if (f.id == before.feature_ids[0]) f.position_m += Eigen::Vector2d(1.0, 0.0);
+  }
+  const std::uint64_t refused = relocator.stats().refits_refused;
+  // Score until hypothesis 0 is looked at again (it is drawn at random).
+  for (int k = 0; k < 50 && relocator.stats().refits_refused == refused; ++k) {
+    ASSERT_TRUE(relocator.Process(next).has_value());
+    next.stamp.seq += 1;
+  }
+  EXPECT_GT(relocator.stats().refits_refused, refused);
+  const IncrementalRansac::HypothesisView after = relocator.hypothesis(0);
+  EXPECT_NEAR(after.global_from_local.x(), before.global_from_local.x(), 1e-9);
+  EXPECT_NEAR(after.global_from_local.y(), before.global_from_local.y(), 1e-9);
+  EXPECT_NEAR(after.global_from_local.theta(), before.global_from_local.theta(), 1e-9);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Order rules, through the trace
 

@@ -139,6 +139,10 @@ TEST(Scenario, TheTimeBetweenViewpointsAndObjectSpeedsAreBounded) {
               HasSubstr("moving_objects.max_speed_mps"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_detector()->set_position_floor_sigma_m(0.0); }),
               HasSubstr("detector.position_floor_sigma_m: is 0, allowed (0, inf)"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_detector()->set_confirm_span_s(-1.0); }),
+              HasSubstr("detector.confirm_span_s: is -1, allowed [0, 3600]"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_detector()->set_track_lifetime_s(NAN); }),
+              HasSubstr("detector.track_lifetime_s"));
 }
 
 TEST(Scenario, TheSeifAndRelocatorSectionsAreValidated) {
@@ -156,6 +160,8 @@ TEST(Scenario, TheSeifAndRelocatorSectionsAreValidated) {
               HasSubstr("seif.drift_chi2: is 0, allowed (0, inf)"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_pairs_per_viewpoint(0); }),
               HasSubstr("relocator.pairs_per_viewpoint: is 0, allowed [1, 1e8]"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_follow_tolerance_m(-0.01); }),
+              HasSubstr("relocator.follow_tolerance_m: is -0.01, allowed [0, inf)"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_inlier_radius_m(NAN); }),
               HasSubstr("relocator.inlier_radius_m"));
   EXPECT_THAT(

@@ -57,10 +57,18 @@ void LandmarkDetector::Advance(const OdometryStep& odometry) {
 void LandmarkDetector::Coast(const OdometryStep& odometry) {
   Advance(odometry);
   for (auto& track : tracks_) track.Miss();
+  DropStaleTracks();
+}
+
+void LandmarkDetector::DropStaleTracks() {
+  const double lifetime_s = options_.track_lifetime_s();
   tracks_.erase(std::remove_if(tracks_.begin(),
                                tracks_.end(),
-                               [this](const Track& t) {
-                                 return t.misses() > options_.track_lifetime_viewpoints();
+                               [&](const Track& t) {
+                                 const double unseen_s =
+                                     static_cast<double>(last_stamp_ns_ - t.last_seen_ns()) * 1e-9;
+                                 return t.misses() > options_.track_lifetime_viewpoints() ||
+                                        (lifetime_s > 0.0 && unseen_s > lifetime_s);
                                }),
                 tracks_.end());
 }
@@ -142,17 +150,21 @@ Detection LandmarkDetector::Process(const OdometryStep& odometry, const Scan& sc
   std::vector<std::size_t> track_index(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (track_of_return[i] != kNone) {
-      tracks_[track_of_return[i]].Update(points[i], covariances[i]);
+      tracks_[track_of_return[i]].Update(points[i], covariances[i], last_stamp_ns_);
       track_index[i] = track_of_return[i];
     } else {
       track_index[i] = tracks_.size();
-      tracks_.emplace_back(
-          next_track_id_++, points[i], covariances[i], options_.initial_speed_sigma_mps());
+      tracks_.emplace_back(next_track_id_++,
+                           points[i],
+                           covariances[i],
+                           options_.initial_speed_sigma_mps(),
+                           last_stamp_ns_);
     }
   }
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Track& track = tracks_[track_index[i]];
-    if (track.sightings() < options_.min_sightings()) {
+    if (track.sightings() < options_.min_sightings() ||
+        track.span_s() < options_.confirm_span_s()) {
       ++detection.held;
     } else if (track.IsMoving(options_.speed_threshold_mps(), options_.moving_chi2())) {
       ++detection.moving;
@@ -160,12 +172,7 @@ Detection LandmarkDetector::Process(const OdometryStep& odometry, const Scan& sc
       detection.static_indices.push_back(valid[i]);
     }
   }
-  tracks_.erase(std::remove_if(tracks_.begin(),
-                               tracks_.end(),
-                               [this](const Track& t) {
-                                 return t.misses() > options_.track_lifetime_viewpoints();
-                               }),
-                tracks_.end());
+  DropStaleTracks();
 
   stats_.emitted += detection.static_indices.size();
   stats_.moving += detection.moving;

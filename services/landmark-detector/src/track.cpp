@@ -7,8 +7,9 @@ namespace reloc::detector {
 Track::Track(std::uint32_t id,
              const Eigen::Vector2d& position,
              const Eigen::Matrix2d& position_cov,
-             double initial_speed_sigma_mps)
-    : id_(id) {
+             double initial_speed_sigma_mps,
+             std::int64_t stamp_ns)
+    : id_(id), first_seen_ns_(stamp_ns), last_seen_ns_(stamp_ns) {
   x_ << position, 0.0, 0.0;
   p_.setZero();
   p_.topLeftCorner<2, 2>() = position_cov;
@@ -28,7 +29,9 @@ void Track::Predict(double dt_s, double accel_sigma_mps2) {
   p_ = f * p_ * f.transpose() + noise;
 }
 
-void Track::Update(const Eigen::Vector2d& position, const Eigen::Matrix2d& position_cov) {
+void Track::Update(const Eigen::Vector2d& position,
+                   const Eigen::Matrix2d& position_cov,
+                   std::int64_t stamp_ns) {
   const Eigen::Matrix2d s = p_.topLeftCorner<2, 2>() + position_cov;
   const Eigen::Matrix<double, 4, 2> k = p_.leftCols<2>() * s.inverse();
   x_ += k * (position - x_.head<2>());
@@ -36,6 +39,7 @@ void Track::Update(const Eigen::Vector2d& position, const Eigen::Matrix2d& posit
   p_ = 0.5 * (p_ + p_.transpose());  // keep it symmetric against rounding
   ++sightings_;
   misses_ = 0;
+  last_seen_ns_ = stamp_ns;
 }
 
 double Track::MahalanobisSquared(const Eigen::Vector2d& position,

@@ -266,6 +266,7 @@ void IncrementalRansac::Reset() {
   local_index_slots_.clear();
   last_seq_ = 0;
   any_viewpoint_ = false;
+  moves_ = 0;
 }
 
 bool IncrementalRansac::SetGlobalMap(const GlobalMap& map, std::string* why) {
@@ -392,6 +393,12 @@ void IncrementalRansac::TakeLocalMap(const LocalMap& local, RelocatorEstimate* o
     feature.x = f.position_m.x();
     feature.y = f.position_m.y();
     feature.seen_seq = seq;
+    if (inserted || std::hypot(feature.x - feature.fit_x, feature.y - feature.fit_y) >
+                        options_.follow_tolerance_m()) {
+      feature.fit_x = feature.x;
+      feature.fit_y = feature.y;
+      feature.moved_at = ++moves_;
+    }
     if (!feature.active) Activate(slot);
   }
   for (std::uint32_t slot = 0; slot < features_.size(); ++slot) {
@@ -519,20 +526,21 @@ void IncrementalRansac::GenerateFrom(std::uint32_t slot) {
                                                    index_->map.landmarks[m.landmarks[1]],
                                                    index_->map.landmarks[m.landmarks[2]]};
       Pose2 psi;
-      if (FitRigid2d(t.data(), global.data(), 3, &psi)) AddHypothesis(psi, generators);
+      if (FitRigid2d(t.data(), global.data(), 3, &psi)) {
+        AddHypothesis(psi, generators, m.landmarks);
+      }
     }
   }
 }
 
 void IncrementalRansac::AddHypothesis(const Pose2& psi,
-                                      const std::array<std::uint32_t, 3>& generators) {
+                                      const std::array<std::uint32_t, 3>& generators,
+                                      const std::array<int, 3>& landmarks) {
   Hypothesis h;
-  h.x = psi.x();
-  h.y = psi.y();
-  h.theta = NormalizeAngle(psi.theta());
-  h.c = std::cos(h.theta);
-  h.s = std::sin(h.theta);
+  SetPsi(h, psi);
   h.generators = generators;
+  h.landmarks = landmarks;
+  h.fitted_at = moves_;
   const auto index = static_cast<std::uint32_t>(hyps_.size());
   if (options_.scheme() == config::Relocator::HYBRID && !arrival_.empty()) {
     std::uniform_int_distribution<std::uint32_t> start(
@@ -547,6 +555,40 @@ void IncrementalRansac::AddHypothesis(const Pose2& psi,
   is_touched_.push_back(false);
   unstarted_h_.push_back(index);
   ++stats_.hypotheses;
+}
+
+void IncrementalRansac::SetPsi(Hypothesis& h, const Pose2& psi) {
+  h.x = psi.x();
+  h.y = psi.y();
+  h.theta = NormalizeAngle(psi.theta());
+  h.c = std::cos(h.theta);
+  h.s = std::sin(h.theta);
+}
+
+void IncrementalRansac::Follow(Hypothesis& h) {
+  if (options_.follow_tolerance_m() <= 0.0) return;
+  std::uint64_t moved = 0;
+  for (const std::uint32_t slot : h.generators) moved = std::max(moved, features_[slot].moved_at);
+  if (moved <= h.fitted_at) return;
+  h.fitted_at = moves_;
+  std::array<Eigen::Vector2d, 3> local, global;
+  for (int i = 0; i < 3; ++i) {
+    const Feature& f = features_[h.generators[i]];
+    local[i] = Eigen::Vector2d(f.x, f.y);
+    global[i] = index_->map.landmarks[h.landmarks[i]];
+  }
+  Pose2 psi;
+  if (!FitRigid2d(local.data(), global.data(), 3, &psi)) return;  // degenerate now: keep psi
+  // The three pairs must still be congruent (as when generated), else a feature has gone wrong
+  // (a wrong association, a mover): psi stays where the pairs last agreed.
+  for (int i = 0; i < 3; ++i) {
+    if (!((psi * local[i] - global[i]).norm() <= options_.triangle_tolerance_m())) {
+      ++stats_.refits_refused;
+      return;
+    }
+  }
+  SetPsi(h, psi);
+  ++stats_.refits;
 }
 
 bool IncrementalRansac::Informative(const Hypothesis& h,
@@ -565,6 +607,7 @@ bool IncrementalRansac::Informative(const Hypothesis& h,
 
 bool IncrementalRansac::TryPair(std::uint32_t h_index, std::uint32_t slot, std::int32_t group) {
   Hypothesis& h = hyps_[h_index];
+  Follow(h);
   double gx, gy;
   if (!Informative(h, slot, &gx, &gy)) return false;
   const bool inlier = index_->grid.AnyWithin(gx, gy);
@@ -617,6 +660,7 @@ void IncrementalRansac::Score(RelocatorEstimate* out) {
 }
 
 int IncrementalRansac::NextCursorFeature(Hypothesis& h, std::uint32_t h_index) {
+  Follow(h);
   const auto n = static_cast<std::uint32_t>(arrival_.size());
   while (h.forward < n || h.back < h.start) {
     const std::uint32_t slot = h.forward < n ? arrival_[h.forward++] : arrival_[h.back++];
@@ -630,7 +674,8 @@ int IncrementalRansac::NextCursorFeature(Hypothesis& h, std::uint32_t h_index) {
 }
 
 int IncrementalRansac::NearestToSample(std::uint32_t h_index) {
-  const Hypothesis& h = hyps_[h_index];
+  Hypothesis& h = hyps_[h_index];
+  Follow(h);
   const Box2& area = index_->map.mapped_area;
   std::uniform_real_distribution<double> ux(area.min_x_m, area.max_x_m);
   std::uniform_real_distribution<double> uy(area.min_y_m, area.max_y_m);
@@ -866,7 +911,8 @@ void IncrementalRansac::Conclude(const LocalMap& local, RelocatorEstimate* out) 
     out->state = RelocationState::kNoHypothesis;
     return;
   }
-  const Hypothesis& h = hyps_[best];
+  Hypothesis& h = hyps_[best];
+  Follow(h);
   out->valid = true;
   out->best_id = static_cast<std::uint64_t>(best);
   out->best_inliers = h.inliers;

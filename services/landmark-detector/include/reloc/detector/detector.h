@@ -13,9 +13,10 @@
 //     bearing noise (plus a floor for odometry error); returns and tracks are matched greedily,
 //     nearest first, one to one, within gating_distance_m and gate_chi2 of the prediction;
 //  4. matched tracks are updated, unmatched returns start tracks, tracks missed more than
-//     track_lifetime_viewpoints in a row are deleted;
-//  5. a return is judged static when its track has at least min_sightings sightings and is not
-//     moving (track.h). First sightings (sightings < min_sightings) are held back.
+//     track_lifetime_viewpoints in a row (or unseen longer than track_lifetime_s) are deleted;
+//  5. a return is judged static when its track has at least min_sightings sightings, its
+//     sightings span at least confirm_span_s, and it is not moving (track.h). Returns of tracks
+//     short of either are held back.
 
 #include <cstdint>
 #include <vector>
@@ -67,6 +68,7 @@ class LandmarkDetector {
 
  private:
   void Advance(const OdometryStep& odometry);
+  void DropStaleTracks();
   Eigen::Matrix2d ReturnCovariance(const RangeBearing& r) const;
 
   config::Detector options_;

@@ -19,10 +19,13 @@ class Track {
   Track(std::uint32_t id,
         const Eigen::Vector2d& position,
         const Eigen::Matrix2d& position_cov,
-        double initial_speed_sigma_mps);
+        double initial_speed_sigma_mps,
+        std::int64_t stamp_ns = 0);
 
   void Predict(double dt_s, double accel_sigma_mps2);
-  void Update(const Eigen::Vector2d& position, const Eigen::Matrix2d& position_cov);
+  void Update(const Eigen::Vector2d& position,
+              const Eigen::Matrix2d& position_cov,
+              std::int64_t stamp_ns = 0);
   void Miss() { ++misses_; }
 
   // Squared Mahalanobis distance of a measured position from the prediction.
@@ -43,6 +46,10 @@ class Track {
   const Eigen::Matrix4d& covariance() const { return p_; }
   std::uint32_t sightings() const { return sightings_; }
   std::uint32_t misses() const { return misses_; }
+  // Stamps of the first and the latest sighting.
+  std::int64_t first_seen_ns() const { return first_seen_ns_; }
+  std::int64_t last_seen_ns() const { return last_seen_ns_; }
+  double span_s() const { return static_cast<double>(last_seen_ns_ - first_seen_ns_) * 1e-9; }
 
  private:
   std::uint32_t id_;
@@ -50,6 +57,8 @@ class Track {
   Eigen::Matrix4d p_;
   std::uint32_t sightings_ = 1;
   std::uint32_t misses_ = 0;  // consecutive
+  std::int64_t first_seen_ns_ = 0;
+  std::int64_t last_seen_ns_ = 0;
 };
 
 }  // namespace reloc::detector

@@ -119,6 +119,8 @@ struct RelocatorStats {
   std::uint64_t triples = 0;
   std::uint64_t hypotheses = 0;
   std::uint64_t pairs_scored = 0;
+  std::uint64_t refits = 0;  // hypotheses fitted again to their features' new positions
+  std::uint64_t refits_refused = 0;  // ...not: the three pairs were no longer congruent
   std::uint64_t unscorable_draws = 0;  // draws that found no informative pair (budget not met)
   std::uint64_t map_updates = 0;
   std::uint64_t local_map_restarts = 0;  // a local map with a new map_id (the mapper restarted)
@@ -192,6 +194,8 @@ class IncrementalRansac {
     double x, y, c, s, theta;  // global = R(theta) local + (x, y); c, s = cos, sin theta
     std::uint32_t inliers = 0, scorings = 0;
     std::array<std::uint32_t, 3> generators;  // feature slots
+    std::array<int, 3> landmarks;              // their global landmarks
+    std::uint64_t fitted_at = 0;               // move counter when psi was fitted
     // Its walk through arrival_, each feature examined once in the hypothesis' life: forward
     // from `start` to the newest feature (`forward`), then from 0 up to `start` (`back`). The
     // depth-first and exhaustive rules start at 0; the hybrid at a random arrived feature.
@@ -210,6 +214,8 @@ class IncrementalRansac {
     std::vector<std::uint32_t> covisible;  // ids observed with it when it arrived (until used)
     std::uint32_t next_hypothesis = 0;     // breadth-first: hypotheses [0, next) scored with it
     std::uint64_t seen_seq = 0;            // last local map that held it
+    double fit_x = 0.0, fit_y = 0.0;       // its position when it last counted as moved
+    std::uint64_t moved_at = 0;            // move counter then
   };
 
   void Reset();
@@ -218,7 +224,12 @@ class IncrementalRansac {
   void Deactivate(std::uint32_t slot);
   void Generate(RelocatorEstimate* out);
   void GenerateFrom(std::uint32_t slot);
-  void AddHypothesis(const Pose2& psi, const std::array<std::uint32_t, 3>& generators);
+  void AddHypothesis(const Pose2& psi,
+                     const std::array<std::uint32_t, 3>& generators,
+                     const std::array<int, 3>& landmarks);
+  // psi fitted again to the current positions of h's features if one has moved since.
+  void Follow(Hypothesis& h);
+  void SetPsi(Hypothesis& h, const Pose2& psi);
   void Score(RelocatorEstimate* out);
   void ScoreHybrid(RelocatorEstimate* out, std::uint64_t* scored);
   void ScoreDepthFirst(std::uint64_t budget, std::uint64_t* scored);
@@ -245,6 +256,7 @@ class IncrementalRansac {
   std::uint64_t last_seq_ = 0;
   bool any_viewpoint_ = false;
   std::uint64_t map_id_ = 0;  // of the local maps being processed
+  std::uint64_t moves_ = 0;   // features moved beyond follow_tolerance_m, ever (a clock)
 
   std::vector<Feature> features_;
   std::unordered_map<std::uint32_t, std::uint32_t> slot_of_id_;
