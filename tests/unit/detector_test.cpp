@@ -43,7 +43,11 @@ class Scene {
     OdometryStep odometry;
     odometry.stamp.seq = k_;
     odometry.stamp.stamp_ns = static_cast<std::int64_t>(k_) * 500000000;
-    odometry.prev_from_current = previous.Inverse() * robot_;
+    // The odometry as measured: the true step turned by a heading bias (zero by default).
+    odometry.prev_from_current = previous.Inverse() * robot_ * Pose2(0.0, 0.0, heading_bias_rad_);
+    odometry.sigma_forward_m = odometry_sigma_m_;
+    odometry.sigma_lateral_m = odometry_sigma_m_;
+    odometry.sigma_theta_rad = odometry_sigma_rad_;
     Scan scan;
     scan.stamp = odometry.stamp;
     scan.max_range_m = laser_.max_range_m();
@@ -81,6 +85,9 @@ class Scene {
 
   config::Detector options_;
   config::Laser laser_;
+  double heading_bias_rad_ = 0.0;  // per viewpoint, in the measured odometry
+  double odometry_sigma_m_ = 0.0;  // the noise model reported with each step
+  double odometry_sigma_rad_ = 0.0;
 
  private:
   struct Object {
@@ -343,6 +350,54 @@ TEST(LandmarkDetector, ATrackUnseenLongerThanItsLifetimeInSecondsIsDropped) {
   }
   EXPECT_GT(last_seen, 0);
   EXPECT_LT(last_seen, 30);
+}
+
+TEST(LandmarkDetector, EgoMotionCorrectionKeepsLandmarksStaticThroughDriftingOdometry) {
+  // The odometry turns 0.015 rad too far at each viewpoint (and says its heading sigma is 0.03):
+  // in the odometry frame the landmarks swing around the robot, up to 0.3 m/s at 10 m. Against
+  // a slow-mover tracker (threshold 0.05 m/s): corrected by the static tracks, they stay put;
+  // uncorrected, many look like moving objects.
+  auto moving = [](bool correct) {
+    Scene scene;
+    AddLandmarkGrid(scene);
+    scene.heading_bias_rad_ = 0.015;
+    scene.odometry_sigma_m_ = 0.02;
+    scene.odometry_sigma_rad_ = 0.03;
+    scene.options_.set_speed_threshold_mps(0.05);
+    scene.options_.set_accel_sigma_mps2(0.02);
+    scene.options_.set_initial_speed_sigma_mps(0.3);
+    scene.options_.set_ego_motion_correction(correct);
+    LandmarkDetector detector(scene.options_, scene.laser_);
+    std::size_t count = 0;
+    for (int k = 0; k < 40; ++k) count += scene.Next(detector).detection.moving;
+    EXPECT_EQ(detector.stats().ego_corrections > 0, correct);
+    return count;
+  };
+  const std::size_t corrected = moving(true);
+  const std::size_t uncorrected = moving(false);
+  EXPECT_EQ(corrected, 0u);
+  EXPECT_GT(uncorrected, 20u);
+}
+
+TEST(LandmarkDetector, EgoMotionCorrectionStillRejectsAMovingObject) {
+  Scene scene;
+  AddLandmarkGrid(scene);
+  scene.heading_bias_rad_ = 0.02;
+  scene.odometry_sigma_m_ = 0.05;
+  scene.odometry_sigma_rad_ = 0.03;
+  scene.options_.set_ego_motion_correction(true);
+  const int object = static_cast<int>(scene.AddObject(4.0, 2.0, -0.6, 0.8));  // 1 m/s
+  LandmarkDetector detector(scene.options_, scene.laser_);
+  int emitted_after_tracking = 0, seen_after_tracking = 0;
+  for (int k = 1; k <= 20; ++k) {
+    const auto step = scene.Next(detector);
+    if (k >= 4 && Scene::SeesObject(step, object)) {
+      ++seen_after_tracking;
+      emitted_after_tracking += Scene::EmittedObject(step, object) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(seen_after_tracking, 10);
+  EXPECT_EQ(emitted_after_tracking, 0);
 }
 
 }  // namespace

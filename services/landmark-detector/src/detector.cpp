@@ -1,5 +1,6 @@
 #include "reloc/detector/detector.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 
@@ -73,6 +74,52 @@ void LandmarkDetector::DropStaleTracks() {
                 tracks_.end());
 }
 
+bool LandmarkDetector::CorrectEgoMotion(const OdometryStep& odometry,
+                                        const std::vector<RangeBearing>& returns,
+                                        const std::vector<std::size_t>& track_of_return) {
+  // The step's noise, rotated into the odometry frame: the prior on the pose correction.
+  const double sf = odometry.sigma_forward_m, sl = odometry.sigma_lateral_m;
+  const double st = odometry.sigma_theta_rad;
+  if (!(sf > 0.0 && sl > 0.0 && st > 0.0)) return false;  // no noise model: nothing to weigh
+  const double heading = odom_from_robot_.theta();
+  Eigen::Matrix2d rot;
+  rot << std::cos(heading), -std::sin(heading), std::sin(heading), std::cos(heading);
+  Eigen::Matrix3d prior_cov = Eigen::Matrix3d::Zero();
+  prior_cov.topLeftCorner<2, 2>() =
+      rot * Eigen::Vector2d(sf * sf, sl * sl).asDiagonal() * rot.transpose();
+  prior_cov(2, 2) = st * st;
+  // Gauss-Newton on delta = (dx, dy, dtheta), the robot's pose moved by delta: the returns of
+  // tracks judged static (and seen often enough to be) pull their points onto the tracks.
+  Eigen::Matrix3d information = prior_cov.inverse();
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+  int used = 0;
+  const Eigen::Vector2d robot = odom_from_robot_.translation();
+  for (std::size_t i = 0; i < returns.size(); ++i) {
+    if (track_of_return[i] >= tracks_.size()) continue;
+    const Track& track = tracks_[track_of_return[i]];
+    if (track.sightings() < std::max<std::uint32_t>(options_.min_sightings(), 3) ||
+        track.span_s() < options_.confirm_span_s() ||
+        track.IsMoving(options_.speed_threshold_mps(), options_.moving_chi2())) {
+      continue;
+    }
+    const Eigen::Vector2d point = ReturnToPoint(odom_from_robot_, returns[i]);
+    Eigen::Matrix<double, 2, 3> j;
+    j << 1.0, 0.0, -(point.y() - robot.y()), 0.0, 1.0, point.x() - robot.x();
+    const Eigen::Matrix2d w =
+        (track.static_covariance() + ReturnCovariance(returns[i])).inverse();
+    information += j.transpose() * w * j;
+    gradient += j.transpose() * w * (track.static_position() - point);
+    ++used;
+  }
+  if (used == 0) return false;
+  const Eigen::Vector3d delta = information.ldlt().solve(gradient);
+  if (!delta.allFinite()) return false;
+  // Rotation about the robot's position, then the translation.
+  odom_from_robot_ = Pose2(robot + delta.head<2>(), NormalizeAngle(heading + delta.z()));
+  ++stats_.ego_corrections;
+  return true;
+}
+
 Eigen::Matrix2d LandmarkDetector::ReturnCovariance(const RangeBearing& r) const {
   // Range-bearing noise mapped to the odometry frame: J diag(sr^2, sb^2) J^T.
   const double a = odom_from_robot_.theta() + r.bearing_rad;
@@ -141,6 +188,19 @@ Detection LandmarkDetector::Process(const OdometryStep& odometry, const Scan& sc
     if (track_of_return[c.return_index] != kNone || track_taken[c.track_index]) continue;
     track_of_return[c.return_index] = c.track_index;
     track_taken[c.track_index] = true;
+  }
+
+  // 2b. Ego-motion: the step's pose corrected by the returns of confirmed static tracks.
+  if (options_.ego_motion_correction()) {
+    std::vector<RangeBearing> returns;
+    returns.reserve(valid.size());
+    for (const std::size_t i : valid) returns.push_back(scan.returns[i]);
+    if (CorrectEgoMotion(odometry, returns, track_of_return)) {
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        points[i] = ReturnToPoint(odom_from_robot_, returns[i]);
+        covariances[i] = ReturnCovariance(returns[i]);
+      }
+    }
   }
 
   // 3. Update, miss, create; then judge each return by its track.

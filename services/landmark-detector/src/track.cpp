@@ -11,6 +11,8 @@ Track::Track(std::uint32_t id,
              std::int64_t stamp_ns)
     : id_(id), first_seen_ns_(stamp_ns), last_seen_ns_(stamp_ns) {
   x_ << position, 0.0, 0.0;
+  static_info_ = position_cov.inverse();
+  static_vector_ = static_info_ * position;
   p_.setZero();
   p_.topLeftCorner<2, 2>() = position_cov;
   p_.bottomRightCorner<2, 2>() =
@@ -37,6 +39,9 @@ void Track::Update(const Eigen::Vector2d& position,
   x_ += k * (position - x_.head<2>());
   p_ -= k * p_.topRows<2>();
   p_ = 0.5 * (p_ + p_.transpose());  // keep it symmetric against rounding
+  const Eigen::Matrix2d w = position_cov.inverse();
+  static_info_ += w;
+  static_vector_ += w * position;
   ++sightings_;
   misses_ = 0;
   last_seen_ns_ = stamp_ns;

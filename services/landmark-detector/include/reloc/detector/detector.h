@@ -39,6 +39,7 @@ struct DetectorStats {
   std::uint64_t empty_scans = 0;
   std::uint64_t rejected_odometry = 0;  // non-finite odometry: tracks reset
   std::uint64_t resets = 0;  // tracks forgotten: odometry missing, skipped or bad, time jump
+  std::uint64_t ego_corrections = 0;  // viewpoints whose pose the static tracks corrected
 };
 
 struct Detection {
@@ -69,6 +70,11 @@ class LandmarkDetector {
  private:
   void Advance(const OdometryStep& odometry);
   void DropStaleTracks();
+  // Moves odom_from_robot_ by the least-squares correction that puts the returns of confirmed
+  // static tracks onto them, weighed against the step's odometry noise; true if it moved.
+  bool CorrectEgoMotion(const OdometryStep& odometry,
+                        const std::vector<RangeBearing>& returns,
+                        const std::vector<std::size_t>& track_of_return);
   Eigen::Matrix2d ReturnCovariance(const RangeBearing& r) const;
 
   config::Detector options_;

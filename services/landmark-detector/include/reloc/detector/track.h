@@ -10,6 +10,7 @@
 // |v| > v_min and v^T P_vv^-1 v > chi2 (the velocity is unlikely to be zero given its covariance).
 
 #include <Eigen/Core>
+#include <Eigen/Dense>
 #include <cstdint>
 
 namespace reloc::detector {
@@ -46,6 +47,11 @@ class Track {
   const Eigen::Matrix4d& covariance() const { return p_; }
   std::uint32_t sightings() const { return sightings_; }
   std::uint32_t misses() const { return misses_; }
+  // The track as a static point: the information-weighted mean of its sightings and its
+  // covariance (what the ego-motion correction anchors to; the constant-velocity estimate would
+  // let the frame drift along with the tracks' estimated velocities).
+  Eigen::Vector2d static_position() const { return static_info_.ldlt().solve(static_vector_); }
+  Eigen::Matrix2d static_covariance() const { return static_info_.inverse(); }
   // Stamps of the first and the latest sighting.
   std::int64_t first_seen_ns() const { return first_seen_ns_; }
   std::int64_t last_seen_ns() const { return last_seen_ns_; }
@@ -57,6 +63,8 @@ class Track {
   Eigen::Matrix4d p_;
   std::uint32_t sightings_ = 1;
   std::uint32_t misses_ = 0;  // consecutive
+  Eigen::Matrix2d static_info_;
+  Eigen::Vector2d static_vector_;
   std::int64_t first_seen_ns_ = 0;
   std::int64_t last_seen_ns_ = 0;
 };
