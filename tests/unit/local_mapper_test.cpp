@@ -207,6 +207,31 @@ DriftRun RunWithMover(const config::Seif& options, double speed, int steps) {
   return run;
 }
 
+TEST(LandmarkRecord, TheDriftTestFitsTheObservedPositionsVelocity) {
+  // Observations every 0.5 s over 10 s: one record still, one moving at 0.1 m/s, one at
+  // 0.02 m/s (slower than the test's 0.03 m/s), with positions exact.
+  LandmarkRecord still(1, 100.0, Eigen::Vector2d::Zero());
+  LandmarkRecord moving(1, 100.0, Eigen::Vector2d::Zero());
+  LandmarkRecord slow(1, 100.0, Eigen::Vector2d::Zero());
+  const double variance = 0.15 * 0.15;
+  for (int k = 0; k <= 20; ++k) {
+    const double t = 0.5 * k;
+    if (k == 2) {
+      EXPECT_FALSE(moving.Drifting(0.03, 13.8, variance)) << "fewer than 3 observations";
+    }
+    still.Observe(Eigen::Vector2d(1.0, 2.0), 100.0 + t, Eigen::Vector2d::Zero());
+    moving.Observe(Eigen::Vector2d(1.0 + 0.1 * t, 2.0), 100.0 + t, Eigen::Vector2d::Zero());
+    slow.Observe(Eigen::Vector2d(1.0, 2.0 + 0.02 * t), 100.0 + t, Eigen::Vector2d::Zero());
+  }
+  EXPECT_FALSE(still.Drifting(0.03, 13.8, variance));
+  EXPECT_TRUE(moving.Drifting(0.03, 13.8, variance));
+  EXPECT_FALSE(moving.Drifting(0.0, 13.8, variance)) << "speed 0: no test";
+  EXPECT_FALSE(moving.Drifting(0.03, 1e9, variance)) << "not significant at that level";
+  EXPECT_FALSE(slow.Drifting(0.03, 13.8, variance));
+  EXPECT_EQ(moving.observations, 21u);
+  EXPECT_DOUBLE_EQ(moving.span_s(), 10.0);
+}
+
 TEST(LocalMapper, ALandmarkWhoseObservationsDriftLeavesThePublishedMap) {
   config::Seif options;
   options.set_drift_speed_mps(0.03);

@@ -214,4 +214,32 @@ JointAssociation AssociateJointly(const std::vector<std::vector<PairCandidate>>&
   return out;
 }
 
+std::vector<int> AssociateNearestFirst(const std::vector<std::vector<PairCandidate>>& candidates) {
+  struct Pair {
+    double d2;
+    std::size_t return_index;
+    int landmark;
+  };
+  std::vector<Pair> pairs;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    for (const auto& c : candidates[i]) pairs.push_back(Pair{c.d2, i, c.landmark});
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+    return a.d2 < b.d2 ||
+           (a.d2 == b.d2 && (a.return_index < b.return_index ||
+                             (a.return_index == b.return_index && a.landmark < b.landmark)));
+  });
+  std::vector<int> landmark_of_return(candidates.size(), -1);
+  std::vector<int> taken;
+  for (const Pair& p : pairs) {
+    if (landmark_of_return[p.return_index] >= 0 ||
+        std::find(taken.begin(), taken.end(), p.landmark) != taken.end()) {
+      continue;
+    }
+    landmark_of_return[p.return_index] = p.landmark;
+    taken.push_back(p.landmark);
+  }
+  return landmark_of_return;
+}
+
 }  // namespace reloc::seif

@@ -18,12 +18,6 @@ constexpr double kCandidateRadiusM = 2.0;
 constexpr std::uint64_t kIndexRebuildViewpoints = 20;
 constexpr double kIndexSlackM = 1.0;
 
-struct Pair {
-  double d2;
-  std::size_t return_index;
-  int landmark;
-};
-
 }  // namespace
 
 LocalMap ToLocalMap(const LocalMapUpdate& update) {
@@ -90,11 +84,7 @@ std::vector<int> LocalMapper::RecentAndActive() const {
 }
 
 void LocalMapper::AddLandmarkRecord(std::uint64_t seq, double t_s) {
-  Landmark l;
-  l.first_seq = seq;
-  l.first_t_s = l.last_t_s = t_s;
-  l.odometry_variance_at_last = odometry_variance_;
-  landmarks_.push_back(l);
+  landmarks_.emplace_back(seq, t_s, odometry_variance_);
 }
 
 LocalMapUpdate LocalMapper::Coast(const OdometryStep& odometry) {
@@ -238,24 +228,7 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
       if (joint.exhausted) ++stats_.joint_budget_exhausted;
       for (std::size_t i = 0; i < n; ++i) update.return_landmarks[i] = joint.landmark_of_return[i];
     } else {
-      std::vector<Pair> pairs;
-      for (std::size_t i = 0; i < n; ++i) {
-        for (const auto& c : compatible[i]) pairs.push_back(Pair{c.d2, i, c.landmark});
-      }
-      std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
-        return a.d2 < b.d2 ||
-               (a.d2 == b.d2 && (a.return_index < b.return_index ||
-                                 (a.return_index == b.return_index && a.landmark < b.landmark)));
-      });
-      std::vector<int> taken;
-      for (const Pair& p : pairs) {
-        if (update.return_landmarks[p.return_index] >= 0 ||
-            std::find(taken.begin(), taken.end(), p.landmark) != taken.end()) {
-          continue;
-        }
-        update.return_landmarks[p.return_index] = p.landmark;
-        taken.push_back(p.landmark);
-      }
+      update.return_landmarks = AssociateNearestFirst(compatible);
     }
     // Ambiguity: a pairing that another landmark explains about as well is not made.
     if (options_.ambiguity_margin_chi2() > 0.0) {
@@ -363,32 +336,13 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
 }
 
 void LocalMapper::Record(int k, const Eigen::Vector2d& point, double t_s) {
-  Landmark& l = landmarks_[k];
-  const double t = t_s - l.first_t_s;
-  ++l.observations;
-  l.last_t_s = std::max(l.last_t_s, t_s);
-  l.st += t;
-  l.stt += t * t;
-  l.sp += point;
-  l.stp += t * point;
-  l.odometry_variance_at_last = odometry_variance_;
-  if (l.alive && Drifting(l)) {
+  LandmarkRecord& l = landmarks_[k];
+  l.Observe(point, t_s, odometry_variance_);
+  // Each observed position carries (at least) the range noise in every direction.
+  if (l.alive && l.Drifting(options_.drift_speed_mps(), options_.drift_chi2(), q_(0, 0))) {
     l.alive = false;
     ++stats_.drifting_landmarks;
   }
-}
-
-bool LocalMapper::Drifting(const Landmark& l) const {
-  if (options_.drift_speed_mps() <= 0.0 || l.observations < 3) return false;
-  const double n = static_cast<double>(l.observations);
-  const double var_t = l.stt - l.st * l.st / n;  // sum of squared time deviations
-  if (!(var_t > 0.0)) return false;
-  const Eigen::Vector2d v = (l.stp - l.st * l.sp / n) / var_t;
-  // Each observed position carries (at least) the range noise in every direction: the fitted
-  // velocity's variance is sigma^2 / sum (t - mean t)^2 per axis.
-  const double range_variance = q_(0, 0);
-  const double significance = v.squaredNorm() * var_t / range_variance;
-  return v.norm() > options_.drift_speed_mps() && significance > options_.drift_chi2();
 }
 
 void LocalMapper::MergeUnresolved(const std::vector<int>& observed) {
@@ -412,8 +366,8 @@ void LocalMapper::MergeUnresolved(const std::vector<int>& observed) {
 }
 
 bool LocalMapper::Published(int k) const {
-  const Landmark& l = landmarks_.at(static_cast<std::size_t>(k));
-  return l.alive && l.last_t_s - l.first_t_s >= options_.confirm_span_s();
+  const LandmarkRecord& l = landmarks_.at(static_cast<std::size_t>(k));
+  return l.alive && l.span_s() >= options_.confirm_span_s();
 }
 
 LocalMapUpdate LocalMapper::Snapshot(const StampedSeq& stamp) const {

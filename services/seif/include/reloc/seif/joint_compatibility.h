@@ -47,4 +47,8 @@ JointAssociation AssociateJointly(const std::vector<std::vector<PairCandidate>>&
                                   double p,
                                   std::uint64_t node_budget);
 
+// The earlier rule, for comparison: pairs taken nearest first (least d2), one to one; per return
+// its landmark or -1.
+std::vector<int> AssociateNearestFirst(const std::vector<std::vector<PairCandidate>>& candidates);
+
 }  // namespace reloc::seif

@@ -27,6 +27,7 @@
 
 #include "reloc/common/point_index.h"
 #include "reloc/common/types.h"
+#include "reloc/seif/landmark_record.h"
 #include "reloc/seif/seif.h"
 #include "scenario.pb.h"
 
@@ -93,18 +94,6 @@ class LocalMapper {
   const MapperStats& stats() const { return stats_; }
 
  private:
-  struct Landmark {
-    std::uint64_t first_seq = 0;
-    std::uint32_t observations = 0;
-    double first_t_s = 0.0, last_t_s = 0.0;
-    // Sums for the least-squares velocity of the observed positions against time (t from
-    // first_t_s): n = observations.
-    double st = 0.0, stt = 0.0;
-    Eigen::Vector2d sp = Eigen::Vector2d::Zero(), stp = Eigen::Vector2d::Zero();
-    bool alive = true;  // false: merged into another, or drifting
-    // The odometry variance accumulated up to the last observation (see odometry_variance_).
-    Eigen::Vector2d odometry_variance_at_last = Eigen::Vector2d::Zero();
-  };
   struct Provisional {
     Eigen::Vector2d position_m;
     std::uint32_t sightings = 1;
@@ -119,7 +108,6 @@ class LocalMapper {
   std::vector<int> RecentAndActive() const;
   void AddLandmarkRecord(std::uint64_t seq, double t_s);
   void Record(int k, const Eigen::Vector2d& point, double t_s);
-  bool Drifting(const Landmark& l) const;
   // Merges the landmarks observed now with any live landmark within the resolution radius.
   void MergeUnresolved(const std::vector<int>& observed);
   void PredictLostStep();
@@ -128,7 +116,7 @@ class LocalMapper {
   config::Seif options_;
   Eigen::Matrix2d q_;
   Seif seif_;
-  std::vector<Landmark> landmarks_;  // per filter landmark
+  std::vector<LandmarkRecord> landmarks_;  // per filter landmark
   double resolution_m_ = 0.0;
   // Dead reckoning's variance accumulated over the run: translation (m^2, forward + lateral) and
   // heading (rad^2). What accrued since a landmark was last observed is added to its covariance
