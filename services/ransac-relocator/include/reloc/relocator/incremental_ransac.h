@@ -15,6 +15,9 @@
 //     the answer can be trusted.
 //
 // Choices the paper leaves open (documented in services/ransac-relocator/README.md):
+//  - follow_tolerance_m > 0: a hypothesis keeps its three feature-landmark pairs, and psi is
+//    fitted again to its features' current positions once one has moved by more than that (as
+//    long as the pairs stay congruent within triangle_tolerance_m); 0: psi fixed (the paper).
 //  - A pair is counted (q_h, and the budget) only when it carries information: its feature is not
 //    one of h's three generating features (inliers by construction), and h maps it inside the
 //    mapped area (outside, no landmark can match).
