@@ -74,8 +74,19 @@ void LandmarkDetector::DropStaleTracks() {
                 tracks_.end());
 }
 
+LandmarkDetector::Verdict LandmarkDetector::Judge(const Track& track) const {
+  if (track.sightings() < options_.min_sightings() || track.span_s() < options_.confirm_span_s()) {
+    return Verdict::kHeld;
+  }
+  if (track.IsMoving(options_.speed_threshold_mps(), options_.moving_chi2())) {
+    return Verdict::kMoving;
+  }
+  return Verdict::kStatic;
+}
+
 bool LandmarkDetector::CorrectEgoMotion(const OdometryStep& odometry,
-                                        const std::vector<RangeBearing>& returns,
+                                        const std::vector<Eigen::Vector2d>& points,
+                                        const std::vector<Eigen::Matrix2d>& covariances,
                                         const std::vector<std::size_t>& track_of_return) {
   // The step's noise, rotated into the odometry frame: the prior on the pose correction.
   const double sf = odometry.sigma_forward_m, sl = odometry.sigma_lateral_m;
@@ -94,19 +105,14 @@ bool LandmarkDetector::CorrectEgoMotion(const OdometryStep& odometry,
   Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
   int used = 0;
   const Eigen::Vector2d robot = odom_from_robot_.translation();
-  for (std::size_t i = 0; i < returns.size(); ++i) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
     if (track_of_return[i] >= tracks_.size()) continue;
     const Track& track = tracks_[track_of_return[i]];
-    if (track.sightings() < std::max<std::uint32_t>(options_.min_sightings(), 3) ||
-        track.span_s() < options_.confirm_span_s() ||
-        track.IsMoving(options_.speed_threshold_mps(), options_.moving_chi2())) {
-      continue;
-    }
-    const Eigen::Vector2d point = ReturnToPoint(odom_from_robot_, returns[i]);
+    if (track.sightings() < 3 || Judge(track) != Verdict::kStatic) continue;
+    const Eigen::Vector2d& point = points[i];
     Eigen::Matrix<double, 2, 3> j;
     j << 1.0, 0.0, -(point.y() - robot.y()), 0.0, 1.0, point.x() - robot.x();
-    const Eigen::Matrix2d w =
-        (track.static_covariance() + ReturnCovariance(returns[i])).inverse();
+    const Eigen::Matrix2d w = (track.static_covariance() + covariances[i]).inverse();
     information += j.transpose() * w * j;
     gradient += j.transpose() * w * (track.static_position() - point);
     ++used;
@@ -191,15 +197,11 @@ Detection LandmarkDetector::Process(const OdometryStep& odometry, const Scan& sc
   }
 
   // 2b. Ego-motion: the step's pose corrected by the returns of confirmed static tracks.
-  if (options_.ego_motion_correction()) {
-    std::vector<RangeBearing> returns;
-    returns.reserve(valid.size());
-    for (const std::size_t i : valid) returns.push_back(scan.returns[i]);
-    if (CorrectEgoMotion(odometry, returns, track_of_return)) {
-      for (std::size_t i = 0; i < points.size(); ++i) {
-        points[i] = ReturnToPoint(odom_from_robot_, returns[i]);
-        covariances[i] = ReturnCovariance(returns[i]);
-      }
+  if (options_.ego_motion_correction() &&
+      CorrectEgoMotion(odometry, points, covariances, track_of_return)) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      points[i] = ReturnToPoint(odom_from_robot_, scan.returns[valid[i]]);
+      covariances[i] = ReturnCovariance(scan.returns[valid[i]]);
     }
   }
 
@@ -222,14 +224,16 @@ Detection LandmarkDetector::Process(const OdometryStep& odometry, const Scan& sc
     }
   }
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const Track& track = tracks_[track_index[i]];
-    if (track.sightings() < options_.min_sightings() ||
-        track.span_s() < options_.confirm_span_s()) {
-      ++detection.held;
-    } else if (track.IsMoving(options_.speed_threshold_mps(), options_.moving_chi2())) {
-      ++detection.moving;
-    } else {
-      detection.static_indices.push_back(valid[i]);
+    switch (Judge(tracks_[track_index[i]])) {
+      case Verdict::kHeld:
+        ++detection.held;
+        break;
+      case Verdict::kMoving:
+        ++detection.moving;
+        break;
+      case Verdict::kStatic:
+        detection.static_indices.push_back(valid[i]);
+        break;
     }
   }
   DropStaleTracks();

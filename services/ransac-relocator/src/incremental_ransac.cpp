@@ -393,8 +393,9 @@ void IncrementalRansac::TakeLocalMap(const LocalMap& local, RelocatorEstimate* o
     feature.x = f.position_m.x();
     feature.y = f.position_m.y();
     feature.seen_seq = seq;
-    if (inserted || std::hypot(feature.x - feature.fit_x, feature.y - feature.fit_y) >
-                        options_.follow_tolerance_m()) {
+    const double tolerance = options_.follow_tolerance_m();
+    if (tolerance > 0.0 &&
+        (inserted || std::hypot(feature.x - feature.fit_x, feature.y - feature.fit_y) > tolerance)) {
       feature.fit_x = feature.x;
       feature.fit_y = feature.y;
       feature.moved_at = ++moves_;

@@ -70,10 +70,15 @@ class LandmarkDetector {
  private:
   void Advance(const OdometryStep& odometry);
   void DropStaleTracks();
-  // Moves odom_from_robot_ by the least-squares correction that puts the returns of confirmed
-  // static tracks onto them, weighed against the step's odometry noise; true if it moved.
+  // A track's returns: held (seen too few times or too briefly), moving, or static (emitted).
+  enum class Verdict : std::uint8_t { kHeld, kMoving, kStatic };
+  Verdict Judge(const Track& track) const;
+  // Moves odom_from_robot_ by the least-squares correction that puts the returns (`points` and
+  // `covariances` in the odometry frame, before the correction) of tracks judged static, seen at
+  // least 3 times, onto them, weighed against the step's odometry noise; true if it moved.
   bool CorrectEgoMotion(const OdometryStep& odometry,
-                        const std::vector<RangeBearing>& returns,
+                        const std::vector<Eigen::Vector2d>& points,
+                        const std::vector<Eigen::Matrix2d>& covariances,
                         const std::vector<std::size_t>& track_of_return);
   Eigen::Matrix2d ReturnCovariance(const RangeBearing& r) const;
 
