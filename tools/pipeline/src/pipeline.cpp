@@ -76,11 +76,8 @@ ViewpointResult InProcessPipeline::Next() {
   result.seq = v.scan.stamp.seq;
   result.true_robot_in_world = v.truth.robot_in_world;
   const auto start = std::chrono::steady_clock::now();
-  result.local_map = seif::ToLocalMap(
-      impl_->oracles.association
-          ? impl_->mapper.ProcessWithKnownCorrespondences(
-                v.odometry, features, TrueLabels(v, features))
-          : impl_->mapper.Process(v.odometry, features));
+  result.local_map =
+      seif::ToLocalMap(MapViewpoint(impl_->mapper, v, features, impl_->oracles));
   result.seif_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   for (auto& relocator : impl_->relocators) {
@@ -139,6 +136,15 @@ std::vector<std::int64_t> TrueLabels(const SensorViewpoint& v, const Features& f
     labels.push_back(t.landmark_id >= 0 ? t.landmark_id : kObjectOffset + t.object_id);
   }
   return labels;
+}
+
+seif::LocalMapUpdate MapViewpoint(seif::LocalMapper& mapper,
+                                  const SensorViewpoint& v,
+                                  const Features& features,
+                                  const Oracles& oracles) {
+  return oracles.association
+             ? mapper.ProcessWithKnownCorrespondences(v.odometry, features, TrueLabels(v, features))
+             : mapper.Process(v.odometry, features);
 }
 
 std::unique_ptr<SensorSource> MakeSensorSource(const config::Scenario& scenario,

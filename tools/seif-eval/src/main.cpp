@@ -98,10 +98,7 @@ Result Evaluate(const reloc::config::Scenario& scenario,
     const auto detection = detector.Process(v.odometry, v.scan);
     const Features features = pipeline::FeaturesOf(v, detection.static_indices, oracles);
     const auto start = std::chrono::steady_clock::now();
-    const auto update = oracles.association
-                            ? mapper.ProcessWithKnownCorrespondences(
-                                  v.odometry, features, pipeline::TrueLabels(v, features))
-                            : mapper.Process(v.odometry, features);
+    const auto update = pipeline::MapViewpoint(mapper, v, features, oracles);
     costs.push_back(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
             .count());

@@ -11,6 +11,7 @@
 #include "reloc/common/sensor_source.h"
 #include "reloc/common/types.h"
 #include "reloc/relocator/incremental_ransac.h"
+#include "reloc/seif/local_mapper.h"
 #include "scenario.pb.h"
 
 namespace reloc::pipeline {
@@ -71,6 +72,12 @@ Features FeaturesOf(const SensorViewpoint& v,
 // Per feature return, the object it truly came from (landmark id, or a moving object's id
 // offset past every landmark id): the labels of SEIF's known-correspondence ablation.
 std::vector<std::int64_t> TrueLabels(const SensorViewpoint& v, const Features& features);
+// One viewpoint of the mapper: Process, or with oracles.association the known-correspondence
+// update labelled by TrueLabels.
+seif::LocalMapUpdate MapViewpoint(seif::LocalMapper& mapper,
+                                  const SensorViewpoint& v,
+                                  const Features& features,
+                                  const Oracles& oracles);
 
 // The scenario's sensor source: the dataset player when it names a dataset (found as
 // ResolveDatasetDirectory finds it), else the simulator. Throws ConfigError.
