@@ -293,6 +293,7 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
             "[1, 1e5]");
   p.Positive(reloc.relocated_max_false_alarms(), "relocator.relocated_max_false_alarms");
   p.NonNegative(reloc.follow_tolerance_m(), "relocator.follow_tolerance_m");
+  p.NonNegative(reloc.regenerate_moved_m(), "relocator.regenerate_moved_m");
 
   const auto& timing = s.timing();
   if (timing.mode() == config::Timing::REALTIME) p.Positive(timing.rate_hz(), "timing.rate_hz");

@@ -842,6 +842,54 @@ TEST(IncrementalRansac, AHypothesisWhoseFeaturesNoLongerAgreeKeepsItsPsi) {
   EXPECT_NEAR(after.global_from_local.theta(), before.global_from_local.theta(), 1e-9);
 }
 
+// Every feature first placed `offset_m` off in a random direction, for its first `settle`
+// local maps, then where it is (as a real robot's first sighting of a landmark can be).
+Problem FirstSeenOff(const Problem& problem, double offset_m, std::size_t settle) {
+  Problem off = problem;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  std::unordered_map<std::uint32_t, Eigen::Vector2d> shift;
+  for (const auto& [id, first] : problem.first_viewpoint) {
+    const double a = angle(rng);
+    shift[id] = offset_m * Eigen::Vector2d(std::cos(a), std::sin(a));
+  }
+  for (std::size_t v = 0; v < off.local_maps.size(); ++v) {
+    for (LocalMapFeature& f : off.local_maps[v].features) {
+      if (v < problem.first_viewpoint.at(f.id) + settle) f.position_m += shift.at(f.id);
+    }
+  }
+  return off;
+}
+
+TEST(IncrementalRansac, FeaturesFirstSeenOffGenerateAgainOnceTheySettle) {
+  // 0.6 m off at first (four times triangle_tolerance_m): the triples a feature makes when it
+  // arrives match no landmark triple; only generating again from where it settled finds psi.
+  const Problem problem = FirstSeenOff(EasyProblem(), 0.6, 2);
+  for (const double regenerate : {0.1, 0.0}) {
+    SCOPED_TRACE(regenerate);
+    config::Relocator options = Options(config::Relocator::HYBRID);
+    options.set_regenerate_moved_m(regenerate);
+    IncrementalRansac relocator(options, 1);
+    const RunResult run = RunProblem(&relocator, problem);
+    const RelocatorEstimate& last = run.estimates.back();
+    const double error =
+        last.valid
+            ? (last.robot_in_global.translation() - problem.robot_in_global.back().translation())
+                  .norm()
+            : std::numeric_limits<double>::infinity();
+    if (regenerate > 0.0) {
+      EXPECT_GT(relocator.stats().regenerations, problem.position.size() / 2);
+      ExpectRecovers(last, problem);
+      EXPECT_EQ(last.state, RelocationState::kRelocated);
+    } else {
+      // Generated once, from where each feature first was (shows what this pins).
+      EXPECT_EQ(relocator.stats().regenerations, 0u);
+      EXPECT_NE(last.state, RelocationState::kRelocated);
+      EXPECT_GT(error, 0.3);
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Order rules, through the trace
 

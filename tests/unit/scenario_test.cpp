@@ -162,6 +162,8 @@ TEST(Scenario, TheSeifAndRelocatorSectionsAreValidated) {
               HasSubstr("relocator.pairs_per_viewpoint: is 0, allowed [1, 1e8]"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_follow_tolerance_m(-0.01); }),
               HasSubstr("relocator.follow_tolerance_m: is -0.01, allowed [0, inf)"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_regenerate_moved_m(-1); }),
+              HasSubstr("relocator.regenerate_moved_m: is -1, allowed [0, inf)"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_inlier_radius_m(NAN); }),
               HasSubstr("relocator.inlier_radius_m"));
   EXPECT_THAT(

@@ -400,6 +400,13 @@ void IncrementalRansac::TakeLocalMap(const LocalMap& local, RelocatorEstimate* o
       feature.fit_y = feature.y;
       feature.moved_at = ++moves_;
     }
+    const double regenerate = options_.regenerate_moved_m();
+    if (regenerate > 0.0 && feature.generated && !feature.queued &&
+        std::hypot(feature.x - feature.gen_x, feature.y - feature.gen_y) > regenerate) {
+      feature.queued = true;
+      queue_.push_back(slot);
+      ++stats_.regenerations;
+    }
     if (!feature.active) Activate(slot);
   }
   for (std::uint32_t slot = 0; slot < features_.size(); ++slot) {
@@ -413,6 +420,7 @@ void IncrementalRansac::TakeLocalMap(const LocalMap& local, RelocatorEstimate* o
   for (const std::uint32_t slot : arrived) {
     arrival_.push_back(slot);
     queue_.push_back(slot);
+    features_[slot].queued = true;
     unstarted_o_.push_back(slot);
   }
   out->new_features = arrived.size();
@@ -458,6 +466,7 @@ void IncrementalRansac::Generate(RelocatorEstimate* out) {
   std::uint32_t budget = options_.max_new_features_per_viewpoint();
   while (budget > 0 && queue_head_ < queue_.size()) {
     const std::uint32_t slot = queue_[queue_head_++];
+    features_[slot].queued = false;
     if (!features_[slot].active) continue;  // vanished before its turn: it cannot anchor
     GenerateFrom(slot);
     --budget;
@@ -473,6 +482,9 @@ void IncrementalRansac::Generate(RelocatorEstimate* out) {
 
 void IncrementalRansac::GenerateFrom(std::uint32_t slot) {
   Feature& anchor = features_[slot];
+  anchor.generated = true;
+  anchor.gen_x = anchor.x;
+  anchor.gen_y = anchor.y;
   const double min_side = options_.min_triangle_side_m();
   const double max_side = options_.max_triangle_side_m();
   // Candidates: active features observed with it when it arrived; without that record (a

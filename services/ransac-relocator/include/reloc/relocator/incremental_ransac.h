@@ -124,6 +124,7 @@ struct RelocatorStats {
   std::uint64_t pairs_scored = 0;
   std::uint64_t refits = 0;  // hypotheses fitted again to their features' new positions
   std::uint64_t refits_refused = 0;  // ...not: the three pairs were no longer congruent
+  std::uint64_t regenerations = 0;  // features queued again: moved beyond regenerate_moved_m
   std::uint64_t unscorable_draws = 0;  // draws that found no informative pair (budget not met)
   std::uint64_t map_updates = 0;
   std::uint64_t local_map_restarts = 0;  // a local map with a new map_id (the mapper restarted)
@@ -219,6 +220,9 @@ class IncrementalRansac {
     std::uint64_t seen_seq = 0;            // last local map that held it
     double fit_x = 0.0, fit_y = 0.0;       // its position when it last counted as moved
     std::uint64_t moved_at = 0;            // move counter then
+    double gen_x = 0.0, gen_y = 0.0;       // its position when it last generated
+    bool generated = false;                // it has generated at least once
+    bool queued = false;                   // waiting in queue_
   };
 
   void Reset();
