@@ -142,6 +142,40 @@ TEST(LocalMapper, ALostOdometryStepIsPredictedAndTheNextMeasurementsCorrectIt) {
   EXPECT_LT(std::abs(NormalizeAngle(lost.back().theta() - full.back().theta())), 0.002);
 }
 
+TEST(LocalMapper, AReturnFarFromItsLandmarkUnderAnUncertainHeadingIsStillItsCandidate) {
+  // A landmark 6 m ahead, mapped from rest; then a step of unknown rotation (heading sigma
+  // 0.3 rad) that in truth turned the robot by 0.35 rad. Seen from the mean pose the return lands
+  // 2.1 m from the landmark, yet well inside its gate (about 1.2 sigma): the candidate search
+  // must reach as far as the gate does, not stop at a fixed radius.
+  const config::Scenario scenario = testing::SmallScenario();
+  LocalMapper mapper(scenario.seif(), scenario.laser());
+  const Eigen::Vector2d landmark(6.0, 0.0);
+  auto viewpoint = [&](std::uint64_t seq, double sigma_theta, double true_heading) {
+    OdometryStep step;
+    step.stamp.seq = seq;
+    step.stamp.stamp_ns = static_cast<std::int64_t>(seq) * 500000000;
+    step.sigma_forward_m = 0.001;
+    step.sigma_lateral_m = 0.001;
+    step.sigma_theta_rad = sigma_theta;
+    Features f;
+    f.stamp = step.stamp;
+    f.max_range_m = scenario.laser().max_range_m();
+    f.returns.push_back(RangeBearing{landmark.norm(), -true_heading});
+    f.scan_indices.push_back(0);
+    return mapper.Process(step, f);
+  };
+  std::uint64_t seq = 1;
+  for (; seq <= 6; ++seq) viewpoint(seq, 0.0005, 0.0);
+  ASSERT_EQ(mapper.filter().landmark_count(), 1);
+  const double turn = 0.35;
+  ASSERT_GT((ReturnToPoint(mapper.filter().robot(), RangeBearing{6.0, -turn}) - landmark).norm(),
+            2.05);
+  const LocalMapUpdate update = viewpoint(seq, 0.3, turn);
+  EXPECT_EQ(update.return_landmarks.front(), 0);
+  EXPECT_EQ(mapper.filter().landmark_count(), 1);
+  EXPECT_NEAR(mapper.filter().robot().theta(), turn, 0.05);  // the landmark corrected it
+}
+
 TEST(LocalMapper, KnownCorrespondencesCreateALandmarkPerLabelAndUpdateItAfter) {
   const config::Scenario scenario = testing::SmallScenario();
   sim::Simulator simulator(scenario, 1);
@@ -185,7 +219,8 @@ DriftRun RunWithMover(const config::Seif& options, double speed, int steps) {
   DriftRun run;
   LocalMapUpdate update;
   for (int t = 1; t <= steps; ++t) {
-    const StampedSeq stamp{1, static_cast<std::uint64_t>(t), static_cast<std::int64_t>(t) * 500000000};
+    const StampedSeq stamp{
+        1, static_cast<std::uint64_t>(t), static_cast<std::int64_t>(t) * 500000000};
     OdometryStep odometry;
     odometry.stamp = stamp;
     odometry.sigma_forward_m = odometry.sigma_lateral_m = 0.001;

@@ -11,8 +11,13 @@
 namespace reloc::seif {
 namespace {
 
-// Before the Mahalanobis test, a landmark farther than this from a return's point is no candidate.
+// Before the Mahalanobis test, a landmark farther from a return's point than the gate can reach
+// (the point's covariance under the robot's, plus kLandmarkMarginM for the landmark's own) is no
+// candidate; the reach is at least kCandidateRadiusM, and at most kMaxCandidateRadiusM (the cost
+// per return stays bounded whatever the map's size).
 constexpr double kCandidateRadiusM = 2.0;
+constexpr double kMaxCandidateRadiusM = 10.0;
+constexpr double kLandmarkMarginM = 0.5;
 // The landmark index is rebuilt this often; a query reaches kIndexSlackM farther to cover the
 // means' movement since.
 constexpr std::uint64_t kIndexRebuildViewpoints = 20;
@@ -147,18 +152,36 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
     viewpoints_since_index_ = 0;
   }
   for (int k = indexed_count_; k < seif_.landmark_count(); ++k) candidates.push_back(k);
+  // How far from a return's point a landmark can still pass the gate: the gate over the point's
+  // covariance from the robot's pose and the return's noise (after a long stretch unobserved the
+  // heading alone can move a far return by metres), plus a margin for the landmark's own.
+  const auto reach = [&](const RangeBearing& z) {
+    const double a = robot.theta() + z.bearing_rad;
+    Eigen::Matrix<double, 2, 3> j_robot;
+    j_robot << 1.0, 0.0, -z.range_m * std::sin(a), 0.0, 1.0, z.range_m * std::cos(a);
+    Eigen::Matrix2d j_return;
+    j_return << std::cos(a), -z.range_m * std::sin(a), std::sin(a), z.range_m * std::cos(a);
+    const Eigen::Matrix2d cov =
+        j_robot * robot_cov * j_robot.transpose() + j_return * q_ * j_return.transpose();
+    const double largest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvalues()(1);
+    const double gate = std::sqrt(options_.association_chi2() * std::max(largest, 0.0));
+    return std::clamp(gate + kLandmarkMarginM, kCandidateRadiusM, kMaxCandidateRadiusM);
+  };
+  std::vector<double> reach_m(features.returns.size(), kCandidateRadiusM);
   std::vector<std::size_t> near;
-  for (const auto& z : features.returns) {
+  for (std::size_t i = 0; i < features.returns.size(); ++i) {
+    const RangeBearing& z = features.returns[i];
     if (!std::isfinite(z.range_m) || !std::isfinite(z.bearing_rad)) continue;
-    index_->RadiusSearch(ReturnToPoint(robot, z), kCandidateRadiusM + kIndexSlackM, &near);
+    reach_m[i] = reach(z);
+    index_->RadiusSearch(ReturnToPoint(robot, z), reach_m[i] + kIndexSlackM, &near);
     for (const std::size_t k : near) candidates.push_back(static_cast<int>(k));
   }
   std::sort(candidates.begin(), candidates.end());
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
-  candidates.erase(std::remove_if(candidates.begin(),
-                                  candidates.end(),
-                                  [&](int k) { return !landmarks_[k].alive; }),
-                   candidates.end());
+  candidates.erase(
+      std::remove_if(
+          candidates.begin(), candidates.end(), [&](int k) { return !landmarks_[k].alive; }),
+      candidates.end());
 
   // The individual test of return z against landmark k; false when k is no candidate.
   auto test = [&](const RangeBearing& z, int k, PairCandidate* out) {
@@ -181,8 +204,8 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
     out->innovation = RangeBearingInnovation(z, model);
     out->h_robot = model.h_robot;
     out->own_covariance = model.h_landmark * landmark_cov * model.h_landmark.transpose() + q_;
-    const Eigen::Matrix2d s = model.h_robot * robot_cov * model.h_robot.transpose() +
-                              out->own_covariance;
+    const Eigen::Matrix2d s =
+        model.h_robot * robot_cov * model.h_robot.transpose() + out->own_covariance;
     out->d2 = out->innovation.dot(s.inverse() * out->innovation);
     return out->d2 <= options_.association_chi2();
   };
@@ -213,7 +236,7 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
       continue;
     }
     for (const int k : candidates) {
-      if ((seif_.landmark(k) - points[i]).squaredNorm() > kCandidateRadiusM * kCandidateRadiusM) {
+      if ((seif_.landmark(k) - points[i]).squaredNorm() > reach_m[i] * reach_m[i]) {
         continue;
       }
       PairCandidate c;
@@ -239,8 +262,8 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
         for (const auto& c : compatible[i]) {
           if (c.landmark == k) chosen = c.d2;
         }
-        const bool ambiguous = std::any_of(
-            compatible[i].begin(), compatible[i].end(), [&](const PairCandidate& c) {
+        const bool ambiguous =
+            std::any_of(compatible[i].begin(), compatible[i].end(), [&](const PairCandidate& c) {
               return c.landmark != k && c.d2 - chosen < options_.ambiguity_margin_chi2();
             });
         if (ambiguous) {

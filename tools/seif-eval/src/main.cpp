@@ -11,10 +11,10 @@
 #include "reloc/common/scenario.h"
 #include "reloc/detector/detector.h"
 #include "reloc/node/cli.h"
-#include "reloc/seif/local_mapper.h"
 #include "reloc/pipeline/oracle_option.h"
 #include "reloc/pipeline/pipeline.h"
 #include "reloc/relocator/rigid_fit.h"
+#include "reloc/seif/local_mapper.h"
 
 namespace {
 
@@ -40,9 +40,12 @@ struct Result {
   std::size_t map_size = 0;
 };
 
+// `until_s` > 0: the run stops at the first viewpoint that far after the start, and the map is
+// judged there (what the relocator has to work with by then).
 Result Evaluate(const reloc::config::Scenario& scenario,
                 bool batch,
-                const reloc::pipeline::Oracles& oracles) {
+                const reloc::pipeline::Oracles& oracles,
+                double until_s) {
   using namespace reloc;
   const auto source = pipeline::MakeSensorSource(scenario, 1);
   SensorSource& simulator = *source;
@@ -92,8 +95,13 @@ Result Evaluate(const reloc::config::Scenario& scenario,
   problem.bearing_sigma_rad = scenario.laser().bearing_sigma_deg() * M_PI / 180.0;
   problem.min_translation_sigma_m = scenario.seif().min_translation_sigma_m();
   problem.min_rotation_sigma_rad = scenario.seif().min_rotation_sigma_rad();
+  std::int64_t start_ns = -1;
+  Pose2 goal_in_world = simulator.true_poses().back();
   while (!simulator.done()) {
     const SensorViewpoint v = simulator.Next();
+    if (start_ns < 0) start_ns = v.scan.stamp.stamp_ns;
+    const bool last =
+        until_s > 0.0 && static_cast<double>(v.scan.stamp.stamp_ns - start_ns) * 1e-9 >= until_s;
     dead_reckoning = dead_reckoning * v.odometry.prev_from_current;
     const auto detection = detector.Process(v.odometry, v.scan);
     const Features features = pipeline::FeaturesOf(v, detection.static_indices, oracles);
@@ -132,6 +140,10 @@ Result Evaluate(const reloc::config::Scenario& scenario,
       if (truth != owner[k]) ++result.wrong_associations;
       if (!same_cluster(truth, owner[k])) ++result.wrong_cluster_associations;
     }
+    if (last) {
+      goal_in_world = v.truth.robot_in_world;
+      break;
+    }
   }
   const auto& filter = mapper.filter();
   double sum = 0.0, dr_sum = 0.0;
@@ -149,7 +161,7 @@ Result Evaluate(const reloc::config::Scenario& scenario,
     ++result.landmarks;
   }
   result.map_size = static_cast<std::size_t>(filter.landmark_count());
-  const Pose2 goal_in_local = local_from_world * simulator.true_poses().back();
+  const Pose2 goal_in_local = local_from_world * goal_in_world;
   if (Pose2 truth_from_map; relocator::FitRigid2d(mapped, true_positions, &truth_from_map)) {
     double shape = 0.0;
     for (std::size_t i = 0; i < mapped.size(); ++i) {
@@ -162,7 +174,7 @@ Result Evaluate(const reloc::config::Scenario& scenario,
   result.landmark_rms_m = std::sqrt(sum / std::max<std::uint64_t>(result.landmarks, 1));
   result.dead_reckoning_landmark_rms_m =
       std::sqrt(dr_sum / std::max<std::uint64_t>(result.landmarks, 1));
-  const Pose2 goal = local_from_world * simulator.true_poses().back();
+  const Pose2 goal = local_from_world * goal_in_world;
   result.goal_error_m = (filter.robot().translation() - goal.translation()).norm();
   result.robot_in_local = filter.robot();
   result.goal_error_along_m = filter.robot().x() - goal.x();
@@ -225,6 +237,12 @@ int main(int argc, char** argv) {
                "association): what a filter could at best reach");
   reloc::pipeline::Oracles oracles;
   reloc::pipeline::AddOracleOption(app, &oracles);
+  double until_s = 0.0;
+  app.add_option("--until-s",
+                 until_s,
+                 "Stop the run this many seconds after its start and judge the map there (what "
+                 "the relocator has by then); default: the whole run")
+      ->check(CLI::NonNegativeNumber);
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
   try {
     const std::string path = scenario_path.empty() ? reloc::DefaultScenarioPath() : scenario_path;
@@ -252,13 +270,14 @@ int main(int argc, char** argv) {
     for (const auto seed : seeds) {
       reloc::config::Scenario s = base;
       s.set_seed(seed);
-      const Result r = Evaluate(s, batch, oracles);
+      const Result r = Evaluate(s, batch, oracles, until_s);
       const double wrong =
           100.0 * r.wrong_associations / std::max<std::uint64_t>(r.associations, 1);
       if (json) {
         std::printf(
             "{\"seed\": %llu, \"associations\": %llu, \"wrong_associations\": %llu, "
-            "\"association_error\": %.6f, \"association_error_cluster\": %.6f, \"map_size\": %zu, \"spurious_landmarks\": %llu, "
+            "\"association_error\": %.6f, \"association_error_cluster\": %.6f, \"map_size\": %zu, "
+            "\"spurious_landmarks\": %llu, "
             "\"landmark_rms_m\": %.6f, \"dead_reckoning_landmark_rms_m\": %.6f, "
             "\"shape_rms_m\": %.6f, \"aligned_goal_error_m\": %.6f, "
             "\"goal_error_m\": %.6f, \"goal_error_along_m\": %.6f, \"goal_error_lateral_m\": %.6f, "
