@@ -294,6 +294,20 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
   p.Positive(reloc.relocated_max_false_alarms(), "relocator.relocated_max_false_alarms");
   p.NonNegative(reloc.follow_tolerance_m(), "relocator.follow_tolerance_m");
   p.NonNegative(reloc.regenerate_moved_m(), "relocator.regenerate_moved_m");
+  p.InRange(reloc.verify_features(),
+            0,
+            16,  // IncrementalRansac::kMaxVerifyFeatures
+            false,
+            "relocator.verify_features",
+            "[0, 16]");
+  if (reloc.verify_features() > 0) {
+    p.InRange(reloc.verify_min_inliers(),
+              1,
+              reloc.verify_features(),
+              false,
+              "relocator.verify_min_inliers",
+              "[1, relocator.verify_features]");
+  }
 
   const auto& timing = s.timing();
   if (timing.mode() == config::Timing::REALTIME) p.Positive(timing.rate_hz(), "timing.rate_hz");

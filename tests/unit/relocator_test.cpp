@@ -890,6 +890,49 @@ TEST(IncrementalRansac, FeaturesFirstSeenOffGenerateAgainOnceTheySettle) {
   }
 }
 
+TEST(IncrementalRansac, PreVerificationKeepsTrueHypothesesAndDropsMostFalseOnes) {
+  // The T(d,d) test: a congruent triple's hypothesis joins S_h only if 2 of 8 further covisible
+  // features land on landmarks. On the easy problem (90 % of the features inliers under the true
+  // psi, chance about 0.035 under a false one) most false hypotheses fail it and psi is found.
+  const Problem& problem = EasyProblem();
+  // A hypothesis is false when it maps the local origin more than a metre from where psi does.
+  const auto false_ones = [&](const IncrementalRansac& r) {
+    std::size_t count = 0;
+    for (std::size_t h = 0; h < r.hypothesis_count(); ++h) {
+      const Pose2 psi = r.hypothesis(h).global_from_local;
+      count += (psi.translation() - problem.global_from_local.translation()).norm() > 1.0;
+    }
+    return count;
+  };
+  IncrementalRansac plain(Options(config::Relocator::HYBRID), 1);
+  RunProblem(&plain, problem);
+  config::Relocator options = Options(config::Relocator::HYBRID);
+  options.set_verify_features(8);
+  options.set_verify_min_inliers(2);
+  IncrementalRansac relocator(options, 1);
+  const RunResult run = RunProblem(&relocator, problem);
+  ExpectRecovers(run.estimates.back(), problem);
+  EXPECT_GT(relocator.stats().verify_rejected, 0u);
+  // P(2 of 8 by chance) is about 0.03: at least ten times fewer false hypotheses; the true ones
+  // (each of their features an inlier at 0.9) mostly pass.
+  ASSERT_GT(false_ones(plain), 100u);
+  EXPECT_LT(false_ones(relocator) * 10, false_ones(plain));
+  EXPECT_GT(relocator.hypothesis_count() - false_ones(relocator),
+            (plain.hypothesis_count() - false_ones(plain)) / 2);
+  // No hypothesis scores a feature its verification used, and each used at most 8.
+  std::vector<std::unordered_set<std::uint32_t>> verified(relocator.hypothesis_count());
+  for (std::size_t h = 0; h < relocator.hypothesis_count(); ++h) {
+    const auto view = relocator.hypothesis(h);
+    EXPECT_LE(view.verified_ids.size(), 8u);
+    verified[h].insert(view.verified_ids.begin(), view.verified_ids.end());
+  }
+  int spent = 0;
+  for (const auto& trace : run.traces) {
+    for (const ScoredPair& p : trace) spent += verified[p.hypothesis].count(p.feature_id);
+  }
+  EXPECT_EQ(spent, 0);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Order rules, through the trace
 

@@ -511,6 +511,15 @@ void IncrementalRansac::GenerateFrom(std::uint32_t slot) {
   std::uniform_int_distribution<std::size_t> pick(0, candidates.size() - 1);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> used;
   std::vector<TriangleMatch> matches;
+  // Pre-verification: the candidates in a random order; a triple (anchor, a, b) is checked on
+  // the first verify_features of them that are neither a nor b.
+  const std::uint32_t verify = options_.verify_features();
+  std::vector<std::uint32_t> verifiers;
+  if (verify > 0) {
+    verifiers = candidates;
+    std::shuffle(verifiers.begin(), verifiers.end(), rng_);
+  }
+  std::array<std::uint32_t, kMaxVerifyFeatures> checked{};
   const std::uint32_t wanted = options_.triples_per_feature();
   for (int attempt = 0;
        attempt < kTripleAttempts * static_cast<int>(wanted) && used.size() < wanted;
@@ -534,24 +543,47 @@ void IncrementalRansac::GenerateFrom(std::uint32_t slot) {
     matches.clear();
     index_->triangles.Match(t, &matches);
     const std::array<std::uint32_t, 3> generators = {slot, a, b};
+    std::uint32_t checked_count = 0;
+    for (std::size_t k = 0; k < verifiers.size() && checked_count < verify; ++k) {
+      if (verifiers[k] != a && verifiers[k] != b) checked[checked_count++] = verifiers[k];
+    }
     for (const auto& m : matches) {
       const std::vector<Eigen::Vector2d> global = {index_->map.landmarks[m.landmarks[0]],
                                                    index_->map.landmarks[m.landmarks[1]],
                                                    index_->map.landmarks[m.landmarks[2]]};
       Pose2 psi;
-      if (FitRigid2d(t.data(), global.data(), 3, &psi)) {
-        AddHypothesis(psi, generators, m.landmarks);
+      if (!FitRigid2d(t.data(), global.data(), 3, &psi)) continue;
+      if (verify > 0) {
+        // The T(d,d) test: enough of the checked features must land on landmarks under psi
+        // (stop as soon as it passes, or can no longer).
+        const std::uint32_t needed = options_.verify_min_inliers();
+        std::uint32_t inliers = 0;
+        for (std::uint32_t k = 0; k < checked_count && inliers < needed; ++k) {
+          if (inliers + (checked_count - k) < needed) break;
+          const Feature& f = features_[checked[k]];
+          const Eigen::Vector2d g = psi * Eigen::Vector2d(f.x, f.y);
+          if (index_->grid.AnyWithin(g.x(), g.y())) ++inliers;
+        }
+        if (inliers < needed) {
+          ++stats_.verify_rejected;
+          continue;
+        }
       }
+      AddHypothesis(psi, generators, m.landmarks, checked.data(), verify > 0 ? checked_count : 0);
     }
   }
 }
 
 void IncrementalRansac::AddHypothesis(const Pose2& psi,
                                       const std::array<std::uint32_t, 3>& generators,
-                                      const std::array<int, 3>& landmarks) {
+                                      const std::array<int, 3>& landmarks,
+                                      const std::uint32_t* verified,
+                                      std::uint32_t verified_count) {
   Hypothesis h;
   SetPsi(h, psi);
   h.generators = generators;
+  h.verified_count = verified_count;
+  std::copy(verified, verified + verified_count, h.verified.begin());
   h.landmarks = landmarks;
   h.fitted_at = moves_;
   const auto index = static_cast<std::uint32_t>(hyps_.size());
@@ -615,6 +647,10 @@ bool IncrementalRansac::Informative(const Hypothesis& h,
   // The paper's literal scoring: every pair counts, outside the mapped area and h's own too.
   if (options_.literal_scoring()) return true;
   if (slot == h.generators[0] || slot == h.generators[1] || slot == h.generators[2]) return false;
+  // The features its pre-verification used: evidence already spent on its admission.
+  for (std::uint32_t k = 0; k < h.verified_count; ++k) {
+    if (h.verified[k] == slot) return false;
+  }
   return index_->map.mapped_area.Contains(Eigen::Vector2d(*gx, *gy));
 }
 
@@ -974,6 +1010,9 @@ IncrementalRansac::HypothesisView IncrementalRansac::hypothesis(std::size_t k) c
   view.inliers = h.inliers;
   view.scorings = h.scorings;
   for (int i = 0; i < 3; ++i) view.feature_ids[i] = features_[h.generators[i]].id;
+  for (std::uint32_t k = 0; k < h.verified_count; ++k) {
+    view.verified_ids.push_back(features_[h.verified[k]].id);
+  }
   return view;
 }
 

@@ -125,6 +125,7 @@ struct RelocatorStats {
   std::uint64_t refits = 0;  // hypotheses fitted again to their features' new positions
   std::uint64_t refits_refused = 0;  // ...not: the three pairs were no longer congruent
   std::uint64_t regenerations = 0;  // features queued again: moved beyond regenerate_moved_m
+  std::uint64_t verify_rejected = 0;  // congruent triples' hypotheses that failed pre-verification
   std::uint64_t unscorable_draws = 0;  // draws that found no informative pair (budget not met)
   std::uint64_t map_updates = 0;
   std::uint64_t local_map_restarts = 0;  // a local map with a new map_id (the mapper restarted)
@@ -190,14 +191,21 @@ class IncrementalRansac {
     Pose2 global_from_local;
     std::uint32_t inliers, scorings;
     std::array<std::uint32_t, 3> feature_ids;
+    std::vector<std::uint32_t> verified_ids;  // the features its pre-verification used
   };
   HypothesisView hypothesis(std::size_t h) const;
+
+  // verify_features at most (the scenario's validation holds it there).
+  static constexpr std::uint32_t kMaxVerifyFeatures = 16;
 
  private:
   struct Hypothesis {
     double x, y, c, s, theta;  // global = R(theta) local + (x, y); c, s = cos, sin theta
     std::uint32_t inliers = 0, scorings = 0;
     std::array<std::uint32_t, 3> generators;  // feature slots
+    // The features its pre-verification used (verified[0, verified_count)): never scored for it.
+    std::array<std::uint32_t, kMaxVerifyFeatures> verified;
+    std::uint32_t verified_count = 0;
     std::array<int, 3> landmarks;              // their global landmarks
     std::uint64_t fitted_at = 0;               // move counter when psi was fitted
     // Its walk through arrival_, each feature examined once in the hypothesis' life: forward
@@ -233,7 +241,9 @@ class IncrementalRansac {
   void GenerateFrom(std::uint32_t slot);
   void AddHypothesis(const Pose2& psi,
                      const std::array<std::uint32_t, 3>& generators,
-                     const std::array<int, 3>& landmarks);
+                     const std::array<int, 3>& landmarks,
+                     const std::uint32_t* verified = nullptr,
+                     std::uint32_t verified_count = 0);
   // psi fitted again to the current positions of h's features if one has moved since.
   void Follow(Hypothesis& h);
   void SetPsi(Hypothesis& h, const Pose2& psi);
