@@ -166,11 +166,12 @@ TEST(Scenario, TheSeifAndRelocatorSectionsAreValidated) {
               HasSubstr("relocator.regenerate_moved_m: is -1, allowed [0, inf)"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_verify_features(17); }),
               HasSubstr("relocator.verify_features: is 17, allowed [0, 16]"));
-  EXPECT_THAT(ProblemsAfter([](auto& s) {
-                s.mutable_relocator()->set_verify_features(4);
-                s.mutable_relocator()->set_verify_min_inliers(5);
-              }),
-              HasSubstr("relocator.verify_min_inliers: is 5, allowed [1, relocator.verify_features]"));
+  EXPECT_THAT(
+      ProblemsAfter([](auto& s) {
+        s.mutable_relocator()->set_verify_features(4);
+        s.mutable_relocator()->set_verify_min_inliers(5);
+      }),
+      HasSubstr("relocator.verify_min_inliers: is 5, allowed [1, relocator.verify_features]"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_inlier_radius_m(NAN); }),
               HasSubstr("relocator.inlier_radius_m"));
   EXPECT_THAT(
