@@ -300,6 +300,16 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
             false,
             "relocator.verify_features",
             "[0, 16]");
+  p.InRange(reloc.final_candidates(),
+            0,
+            1000,
+            false,
+            "relocator.final_candidates",
+            "[0, 1000]");
+  p.NonNegative(reloc.final_radius_m(), "relocator.final_radius_m");
+  p.Require(reloc.final_radius_m() <= reloc.inlier_radius_m(),
+            "relocator.final_radius_m",
+            "must not exceed relocator.inlier_radius_m");
   if (reloc.verify_features() > 0) {
     p.InRange(reloc.verify_min_inliers(),
               1,

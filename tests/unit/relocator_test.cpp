@@ -933,6 +933,46 @@ TEST(IncrementalRansac, PreVerificationKeepsTrueHypothesesAndDropsMostFalseOnes)
   EXPECT_EQ(spent, 0);
 }
 
+TEST(IncrementalRansac, FinalistsScoredOverEveryFeatureAtATightRadiusPartTrueFromLucky) {
+  // 90 % of the landmarks moved: the true hypothesis' ratio is about 0.1 above chance, and with
+  // each hypothesis scoring a feature at most once a lucky false one outranks it. Problems where
+  // the preference rule's best is false (seeds 10, 11, 30) and one where it is right (2): the
+  // finalist that matches most features at 0.1 m after refinement is the true one in all four.
+  for (const std::uint64_t seed : {10u, 11u, 30u, 2u}) {
+    SCOPED_TRACE(seed);
+    ProblemSpec spec;
+    spec.outlier_ratio = 0.0;
+    spec.moved_ratio = 0.9;
+    spec.seed = seed;
+    const Problem problem = MakeProblem(spec);
+    const auto error = [&](const RelocatorEstimate& e) {
+      return e.valid ? (e.robot_in_global.translation() -
+                        problem.robot_in_global.back().translation())
+                           .norm()
+                     : std::numeric_limits<double>::infinity();
+    };
+    const config::Relocator plain = Options(config::Relocator::HYBRID);
+    const RelocatorEstimate before = RunProblem(plain, problem).estimates.back();
+    EXPECT_EQ(before.final_inliers, 0u);
+    if (seed != 2) EXPECT_GT(error(before), 2.0) << "the preference rule alone must fail here";
+    config::Relocator options = plain;
+    options.set_final_candidates(16);
+    options.set_final_radius_m(0.1);
+    IncrementalRansac relocator(options, 1);
+    const RelocatorEstimate after = RunProblem(&relocator, problem).estimates.back();
+    EXPECT_LT(error(after), 0.3);
+    // final_inliers: the chosen psi, refined, matches that many features of the last map at 0.1 m.
+    const PointIndex2d landmarks(problem.map.landmarks);
+    std::uint32_t within = 0;
+    std::vector<std::size_t> near;
+    for (const LocalMapFeature& f : problem.local_maps.back().features) {
+      landmarks.RadiusSearch(after.global_from_local * f.position_m, 0.1, &near);
+      within += near.empty() ? 0 : 1;
+    }
+    EXPECT_EQ(after.final_inliers, within);
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Order rules, through the trace
 

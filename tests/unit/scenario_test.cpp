@@ -172,6 +172,10 @@ TEST(Scenario, TheSeifAndRelocatorSectionsAreValidated) {
         s.mutable_relocator()->set_verify_min_inliers(5);
       }),
       HasSubstr("relocator.verify_min_inliers: is 5, allowed [1, relocator.verify_features]"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_final_candidates(1001); }),
+              HasSubstr("relocator.final_candidates: is 1001, allowed [0, 1000]"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_final_radius_m(0.5); }),
+              HasSubstr("relocator.final_radius_m: must not exceed relocator.inlier_radius_m"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_inlier_radius_m(NAN); }),
               HasSubstr("relocator.inlier_radius_m"));
   EXPECT_THAT(

@@ -93,6 +93,9 @@ struct RelocatorEstimate {
   std::uint32_t best_inliers = 0;     // s_h
   std::uint32_t best_scorings = 0;    // q_h
   std::uint32_t refined_inliers = 0;  // features matched by the refinement
+  // final_candidates: the chosen finalist's features within final_radius_m after refinement
+  // (0 without finalists).
+  std::uint32_t final_inliers = 0;
   std::uint64_t best_id = 0;          // the best hypothesis' index (creation order)
   std::uint64_t hypotheses = 0;       // |S_h| after this viewpoint
   std::uint64_t features = 0;         // features in the local map that can be scored
@@ -263,6 +266,14 @@ class IncrementalRansac {
   int GroupOf(double ratio) const;
   double Preference(std::uint32_t s, std::uint32_t q) const;
   void Conclude(const LocalMap& local, RelocatorEstimate* out);
+  // psi refined by least squares over the active features it puts within the inlier radius of a
+  // landmark (kRefineRounds rounds); *matched: the features of the last fit (0: psi unchanged,
+  // fewer than 3 matched).
+  Pose2 Refine(const Pose2& psi, std::uint32_t* matched) const;
+  // Active features that psi puts within `radius` of a landmark.
+  std::uint32_t CountWithin(const Pose2& psi, double radius) const;
+  // The finalist that matches most features (final_candidates), or `best` itself.
+  std::int64_t ChooseFinalist(std::int64_t best, std::uint32_t* final_inliers) const;
 
   config::Relocator options_;
   std::uint64_t seed_;
