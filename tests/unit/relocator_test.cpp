@@ -954,7 +954,9 @@ TEST(IncrementalRansac, FinalistsScoredOverEveryFeatureAtATightRadiusPartTrueFro
     const config::Relocator plain = Options(config::Relocator::HYBRID);
     const RelocatorEstimate before = RunProblem(plain, problem).estimates.back();
     EXPECT_EQ(before.final_inliers, 0u);
-    if (seed != 2) EXPECT_GT(error(before), 2.0) << "the preference rule alone must fail here";
+    if (seed != 2) {
+      EXPECT_GT(error(before), 2.0) << "the preference rule alone must fail here";
+    }
     config::Relocator options = plain;
     options.set_final_candidates(16);
     options.set_final_radius_m(0.1);

@@ -41,6 +41,10 @@
 //
 // Deterministic: the same options, seed and local maps give the same estimates (no clock enters
 // the result unless time_budget_ms is set).
+//
+// Sources, one job each (src/): incremental_ransac.cpp (the maps in, the local map's features),
+// generation.cpp (step 2), scoring.cpp (step 3, the order rules), preference.cpp (the ranking
+// rules and the hybrid's groups), decision.cpp (step 4).
 
 #include <Eigen/Core>
 #include <array>
