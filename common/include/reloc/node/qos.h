@@ -32,8 +32,12 @@ inline constexpr int kStreamWriterHistory = 256;
 // history slot, a buffer as large as the largest sample it held: with 64 slots SEIF's memory was
 // 64 maps deep. A relocator needs the maps since its last acknowledged viewpoint (one or two in
 // lockstep), and a restarted one re-converges from the newest; in free mode a full history makes
-// the writer wait for the slowest relocator (nothing is dropped).
-inline constexpr int kLocalMapWriterHistory = 8;
+// the writer wait for the slowest relocator (nothing is dropped). What it also bounds: a
+// relocator whose reader matched SEIF (and so sent its ready ack) before SEIF's writer matched it
+// receives only the maps since then from that history: with 8, a free-mode run at 160 viewpoints
+// a second lost its first 8 local maps when that lag passed 50 ms on a loaded machine
+// (test_throughput.py); 32 covers 200 ms.
+inline constexpr int kLocalMapWriterHistory = 32;
 // Samples a stream reader holds until the node takes them: what a peer can make a stage hold, so
 // that a flood cannot exhaust its memory (tests/integration/test_flood.py). An unkeyed stream's
 // reader holds kStreamReaderLimit; a keyed one (ack, estimate) kStreamReaderPerInstance for each
