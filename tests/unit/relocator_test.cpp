@@ -238,6 +238,14 @@ std::vector<TracedPair> Flatten(const RunResult& run) {
   return all;
 }
 
+// The estimate's distance from the robot's true position at the problem's last viewpoint
+// (infinite without an estimate).
+double RobotError(const RelocatorEstimate& estimate, const Problem& problem) {
+  if (!estimate.valid) return std::numeric_limits<double>::infinity();
+  return (estimate.robot_in_global.translation() - problem.robot_in_global.back().translation())
+      .norm();
+}
+
 void ExpectRecovers(const RelocatorEstimate& estimate, const Problem& problem) {
   ASSERT_TRUE(estimate.valid);
   const Pose2& truth = problem.robot_in_global.back();
@@ -798,8 +806,7 @@ TEST(IncrementalRansac, HypothesesFollowTheirFeaturesWhenTheLocalMapIsRevised) {
     const RunResult run = RunProblem(&relocator, problem);
     const RelocatorEstimate& last = run.estimates.back();
     ASSERT_TRUE(last.valid);
-    const double error =
-        (last.robot_in_global.translation() - problem.robot_in_global.back().translation()).norm();
+    const double error = RobotError(last, problem);
     if (tolerance > 0.0) {
       EXPECT_GT(relocator.stats().refits, 0u);
       EXPECT_LT(error, 0.3);
@@ -872,11 +879,7 @@ TEST(IncrementalRansac, FeaturesFirstSeenOffGenerateAgainOnceTheySettle) {
     IncrementalRansac relocator(options, 1);
     const RunResult run = RunProblem(&relocator, problem);
     const RelocatorEstimate& last = run.estimates.back();
-    const double error =
-        last.valid
-            ? (last.robot_in_global.translation() - problem.robot_in_global.back().translation())
-                  .norm()
-            : std::numeric_limits<double>::infinity();
+    const double error = RobotError(last, problem);
     if (regenerate > 0.0) {
       EXPECT_GT(relocator.stats().regenerations, problem.position.size() / 2);
       ExpectRecovers(last, problem);
@@ -948,11 +951,7 @@ TEST(IncrementalRansac, FinalistsScoredOverEveryFeatureAtATightRadiusPartTrueFro
     spec.moved_ratio = 0.9;
     spec.seed = seed;
     const Problem problem = MakeProblem(spec);
-    const auto right = [&](const RelocatorEstimate& e) {
-      return e.valid && (e.robot_in_global.translation() -
-                         problem.robot_in_global.back().translation())
-                                .norm() < 0.3;
-    };
+    const auto right = [&](const RelocatorEstimate& e) { return RobotError(e, problem) < 0.3; };
     const config::Relocator plain = Options(config::Relocator::HYBRID);
     const RelocatorEstimate before = RunProblem(plain, problem).estimates.back();
     EXPECT_EQ(before.final_inliers, 0u);

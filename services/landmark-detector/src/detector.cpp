@@ -128,9 +128,7 @@ bool LandmarkDetector::CorrectEgoMotion(const OdometryStep& odometry,
 
 Eigen::Matrix2d LandmarkDetector::ReturnCovariance(const RangeBearing& r) const {
   // Range-bearing noise mapped to the odometry frame: J diag(sr^2, sb^2) J^T.
-  const double a = odom_from_robot_.theta() + r.bearing_rad;
-  Eigen::Matrix2d j;
-  j << std::cos(a), -r.range_m * std::sin(a), std::sin(a), r.range_m * std::cos(a);
+  const Eigen::Matrix2d j = ReturnJacobian(odom_from_robot_.theta(), r);
   const Eigen::Vector2d variances(range_sigma_m_ * range_sigma_m_,
                                   bearing_sigma_rad_ * bearing_sigma_rad_);
   const double floor = options_.position_floor_sigma_m() * options_.position_floor_sigma_m();

@@ -156,11 +156,10 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
   // covariance from the robot's pose and the return's noise (after a long stretch unobserved the
   // heading alone can move a far return by metres), plus a margin for the landmark's own.
   const auto reach = [&](const RangeBearing& z) {
-    const double a = robot.theta() + z.bearing_rad;
+    // d point / d robot = [I | d point / d bearing]: the heading turns the return like its bearing.
+    const Eigen::Matrix2d j_return = ReturnJacobian(robot.theta(), z);
     Eigen::Matrix<double, 2, 3> j_robot;
-    j_robot << 1.0, 0.0, -z.range_m * std::sin(a), 0.0, 1.0, z.range_m * std::cos(a);
-    Eigen::Matrix2d j_return;
-    j_return << std::cos(a), -z.range_m * std::sin(a), std::sin(a), z.range_m * std::cos(a);
+    j_robot << Eigen::Matrix2d::Identity(), j_return.col(1);
     const Eigen::Matrix2d cov =
         j_robot * robot_cov * j_robot.transpose() + j_return * q_ * j_return.transpose();
     const double largest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvalues()(1);

@@ -96,4 +96,13 @@ inline Eigen::Vector2d ReturnToPoint(const Pose2& robot, const RangeBearing& r) 
   return robot.translation() + r.range_m * Eigen::Vector2d(std::cos(a), std::sin(a));
 }
 
+// d ReturnToPoint / d (range, bearing) for a robot heading `theta`: maps a return's noise to the
+// point's covariance, J Q J^T.
+inline Eigen::Matrix2d ReturnJacobian(double theta, const RangeBearing& r) {
+  const double a = theta + r.bearing_rad;
+  Eigen::Matrix2d j;
+  j << std::cos(a), -r.range_m * std::sin(a), std::sin(a), r.range_m * std::cos(a);
+  return j;
+}
+
 }  // namespace reloc
