@@ -2,6 +2,7 @@
 viewpoint's local map reaches the consumer, and the last one is exactly what the same cores give
 in one process (seif-eval, same scenario and seed)."""
 
+import csv
 import json
 import unittest
 
@@ -30,9 +31,18 @@ class SeifPipelineTest(PipelineTestCase):
         self.assertGreater(last["observed"], 0)
         self.assertIn("400 local maps published", seif.wait_for_line("done:", 5))
 
-        code, out = self.run_tool("seif-eval", "--seeds", "1", "--json")
+        trace = self.tmp / "trace"
+        code, out = self.run_tool("seif-eval", "--seeds", "1", "--json", "--trace", trace)
         self.assertEqual(code, 0, out)
         in_process = json.loads(out.splitlines()[0])
+        # The trace: one line per return that reached SEIF; those placed on a landmark are the
+        # associations the summary counts, and every landmark was created by one of them.
+        with open(f"{trace}.csv", newline="") as f:
+            rows = list(csv.DictReader(f))
+        placed = [r for r in rows if int(r["landmark"]) >= 0]
+        self.assertEqual(len(placed), in_process["associations"])
+        self.assertEqual(sum(r["created"] == "1" for r in rows), in_process["map_size"])
+        self.assertEqual(int(rows[-1]["seq"]), 400)
         self.assertEqual(last["landmarks"], in_process["map_size"])
         for axis in ("robot_x_m", "robot_y_m", "robot_theta_rad"):
             self.assertAlmostEqual(last[axis], in_process[axis], places=9, msg=axis)

@@ -19,10 +19,14 @@
 namespace {
 
 struct Result {
+  // Returns SEIF placed on a landmark (creating it or updating it); wrong: from another true
+  // landmark than the map landmark's owner (the one most of its returns came from).
   std::uint64_t associations = 0, wrong_associations = 0, landmarks = 0, spurious_landmarks = 0;
-  // Wrong at the sensor's resolution: the return's landmark and the one that created the map
-  // landmark are in different clusters (true landmarks chained closer than 2 range sigmas).
+  // Wrong at the sensor's resolution: the return's landmark and the map landmark's owner are in
+  // different clusters (true landmarks chained closer than 2 range sigmas).
   std::uint64_t wrong_cluster_associations = 0;
+  // Map landmarks owned by a true landmark that owns another one already.
+  std::uint64_t duplicate_landmarks = 0;
   double landmark_rms_m = 0.0, dead_reckoning_landmark_rms_m = 0.0;
   double goal_error_m = 0.0, dead_reckoning_goal_error_m = 0.0, goal_heading_error_rad = 0.0;
   // After the best rigid alignment of the mapped landmarks onto their true positions: the map's
@@ -41,11 +45,13 @@ struct Result {
 };
 
 // `until_s` > 0: the run stops at the first viewpoint that far after the start, and the map is
-// judged there (what the relocator has to work with by then).
+// judged there (what the relocator has to work with by then). `trace`: one CSV line per feature
+// return (what SEIF made of it beside the truth), or null.
 Result Evaluate(const reloc::config::Scenario& scenario,
                 bool batch,
                 const reloc::pipeline::Oracles& oracles,
-                double until_s) {
+                double until_s,
+                std::FILE* trace) {
   using namespace reloc;
   const auto source = pipeline::MakeSensorSource(scenario, 1);
   SensorSource& simulator = *source;
@@ -83,7 +89,13 @@ Result Evaluate(const reloc::config::Scenario& scenario,
     return a == b || (a >= 0 && b >= 0 && root(a) == root(b));
   };
 
-  std::vector<int> owner;  // per SEIF landmark: the true landmark id that created it (-1: mover)
+  // Per SEIF landmark: the true landmark id of the return that created it (-1: a mover), and how
+  // many of the returns placed on it came from each true landmark (the creator included). Its
+  // owner, judged at the end, is the true landmark most of them came from: the creator alone
+  // would misjudge a landmark whose first sightings mixed two neighbours and that then tracked
+  // one of them.
+  std::vector<int> creator;
+  std::vector<std::map<int, std::uint64_t>> returns_from;
   std::vector<Eigen::Vector2d> dead_reckoning_position;
   Pose2 dead_reckoning;
   Result result;
@@ -123,22 +135,50 @@ Result Evaluate(const reloc::config::Scenario& scenario,
       true_problem.observations.push_back(eval::Observation{
           static_cast<std::size_t>(v.scan.stamp.seq), it->second, features.returns[f]});
     }
+    const Pose2 true_robot = local_from_world * v.truth.robot_in_world;
+    for (std::size_t f = 0; f < features.returns.size() && trace != nullptr; ++f) {
+      const int k = update.return_landmarks[f];
+      const int truth = v.truth.returns[features.scan_indices[f]].landmark_id;
+      const bool created = k >= static_cast<int>(creator.size());
+      const Eigen::Vector2d mapped =
+          k >= 0 ? mapper.filter().landmark(k) : Eigen::Vector2d::Constant(std::nan(""));
+      std::fprintf(trace,
+                   "%llu,%.3f,%zu,%.4f,%.5f,%d,%d,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.4f,%.4f,"
+                   "%.5f\n",
+                   static_cast<unsigned long long>(v.scan.stamp.seq),
+                   static_cast<double>(v.scan.stamp.stamp_ns - start_ns) * 1e-9,
+                   f,
+                   features.returns[f].range_m,
+                   features.returns[f].bearing_rad,
+                   truth,
+                   v.truth.returns[features.scan_indices[f]].object_id,
+                   k,
+                   created ? truth : (k >= 0 ? creator[k] : -1),
+                   created ? 1 : 0,
+                   mapped.x(),
+                   mapped.y(),
+                   update.robot_in_local.x(),
+                   update.robot_in_local.y(),
+                   update.robot_in_local.theta(),
+                   true_robot.x(),
+                   true_robot.y(),
+                   true_robot.theta(),
+                   NormalizeAngle(update.robot_in_local.theta() - true_robot.theta()));
+    }
     for (std::size_t f = 0; f < features.returns.size(); ++f) {
       const int k = update.return_landmarks[f];
       if (k < 0) continue;
       problem.observations.push_back(
           eval::Observation{static_cast<std::size_t>(v.scan.stamp.seq), k, features.returns[f]});
       const int truth = v.truth.returns[features.scan_indices[f]].landmark_id;
-      if (k >= static_cast<int>(owner.size())) {  // created now
-        owner.resize(k + 1, -1);
+      if (k >= static_cast<int>(creator.size())) {  // created now
+        creator.resize(k + 1, -1);
+        returns_from.resize(k + 1);
         dead_reckoning_position.resize(k + 1);
-        owner[k] = truth;
+        creator[k] = truth;
         dead_reckoning_position[k] = ReturnToPoint(dead_reckoning, features.returns[f]);
-        continue;
       }
-      ++result.associations;
-      if (truth != owner[k]) ++result.wrong_associations;
-      if (!same_cluster(truth, owner[k])) ++result.wrong_cluster_associations;
+      ++returns_from[k][truth];
     }
     if (last) {
       goal_in_world = v.truth.robot_in_world;
@@ -146,6 +186,24 @@ Result Evaluate(const reloc::config::Scenario& scenario,
     }
   }
   const auto& filter = mapper.filter();
+  std::vector<int> owner(creator.size(), -1);
+  std::map<int, int> copies;  // true landmark -> map landmarks it owns
+  for (std::size_t k = 0; k < owner.size(); ++k) {
+    std::uint64_t most = 0;
+    for (const auto& [truth, count] : returns_from[k]) {
+      if (count > most) {
+        most = count;
+        owner[k] = truth;
+      }
+    }
+    for (const auto& [truth, count] : returns_from[k]) {
+      result.associations += count;
+      if (truth != owner[k]) result.wrong_associations += count;
+      if (!same_cluster(truth, owner[k])) result.wrong_cluster_associations += count;
+    }
+    if (owner[k] >= 0) ++copies[owner[k]];
+  }
+  for (const auto& [truth, count] : copies) result.duplicate_landmarks += count - 1;
   double sum = 0.0, dr_sum = 0.0;
   std::vector<Eigen::Vector2d> mapped, true_positions;
   for (int k = 0; k < filter.landmark_count(); ++k) {
@@ -243,17 +301,24 @@ int main(int argc, char** argv) {
                  "Stop the run this many seconds after its start and judge the map there (what "
                  "the relocator has by then); default: the whole run")
       ->check(CLI::NonNegativeNumber);
+  std::string trace_path;
+  app.add_option("--trace",
+                 trace_path,
+                 "Write FILE.csv: every return that reached SEIF, its landmark and the true "
+                 "landmark that created it, SEIF's robot pose and the true one (in the start's "
+                 "frame); with several seeds, one file per seed (FILE-SEED.csv)");
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
   try {
     const std::string path = scenario_path.empty() ? reloc::DefaultScenarioPath() : scenario_path;
     const reloc::config::Scenario base = reloc::LoadScenario(path);
     if (!json) {
-      std::printf("%5s %9s %10s %9s %10s %9s %10s %9s %10s %9s %10s %9s\n",
+      std::printf("%5s %9s %10s %9s %10s %9s %9s %10s %9s %10s %9s %10s %9s\n",
                   "seed",
                   "assoc",
                   "wrong_%",
                   "map",
                   "spurious",
+                  "copies",
                   "rms_m",
                   "dr_rms_m",
                   "shape_m",
@@ -270,14 +335,30 @@ int main(int argc, char** argv) {
     for (const auto seed : seeds) {
       reloc::config::Scenario s = base;
       s.set_seed(seed);
-      const Result r = Evaluate(s, batch, oracles, until_s);
+      std::FILE* trace = nullptr;
+      if (!trace_path.empty()) {
+        const std::string file = seeds.size() == 1
+                                     ? trace_path + ".csv"
+                                     : trace_path + "-" + std::to_string(seed) + ".csv";
+        trace = std::fopen(file.c_str(), "w");
+        if (trace == nullptr) {
+          std::cerr << "seif-eval: cannot write " << file << "\n";
+          return 2;
+        }
+        std::fprintf(trace,
+                     "seq,t_s,return,range_m,bearing_rad,true_landmark,true_object,landmark,"
+                     "landmark_creator,created,landmark_x_m,landmark_y_m,robot_x_m,robot_y_m,"
+                     "robot_theta_rad,true_x_m,true_y_m,true_theta_rad,heading_error_rad\n");
+      }
+      const Result r = Evaluate(s, batch, oracles, until_s, trace);
+      if (trace != nullptr) std::fclose(trace);
       const double wrong =
           100.0 * r.wrong_associations / std::max<std::uint64_t>(r.associations, 1);
       if (json) {
         std::printf(
             "{\"seed\": %llu, \"associations\": %llu, \"wrong_associations\": %llu, "
             "\"association_error\": %.6f, \"association_error_cluster\": %.6f, \"map_size\": %zu, "
-            "\"spurious_landmarks\": %llu, "
+            "\"spurious_landmarks\": %llu, \"duplicate_landmarks\": %llu, "
             "\"landmark_rms_m\": %.6f, \"dead_reckoning_landmark_rms_m\": %.6f, "
             "\"shape_rms_m\": %.6f, \"aligned_goal_error_m\": %.6f, "
             "\"goal_error_m\": %.6f, \"goal_error_along_m\": %.6f, \"goal_error_lateral_m\": %.6f, "
@@ -294,6 +375,7 @@ int main(int argc, char** argv) {
                 static_cast<double>(std::max<std::uint64_t>(r.associations, 1)),
             r.map_size,
             static_cast<unsigned long long>(r.spurious_landmarks),
+            static_cast<unsigned long long>(r.duplicate_landmarks),
             r.landmark_rms_m,
             r.dead_reckoning_landmark_rms_m,
             r.shape_rms_m,
@@ -313,19 +395,21 @@ int main(int argc, char** argv) {
             r.true_batch_landmark_rms_m,
             r.true_batch_goal_error_m);
       } else {
-        std::printf("%5llu %9llu %10.4f %9zu %10llu %9.4f %10.4f %9.4f %10.4f %9.4f %10.4f %9.1f\n",
-                    static_cast<unsigned long long>(seed),
-                    static_cast<unsigned long long>(r.associations),
-                    wrong,
-                    r.map_size,
-                    static_cast<unsigned long long>(r.spurious_landmarks),
-                    r.landmark_rms_m,
-                    r.dead_reckoning_landmark_rms_m,
-                    r.shape_rms_m,
-                    r.aligned_goal_error_m,
-                    r.goal_error_m,
-                    r.dead_reckoning_goal_error_m,
-                    r.median_us);
+        std::printf(
+            "%5llu %9llu %10.4f %9zu %10llu %9llu %9.4f %10.4f %9.4f %10.4f %9.4f %10.4f %9.1f\n",
+            static_cast<unsigned long long>(seed),
+            static_cast<unsigned long long>(r.associations),
+            wrong,
+            r.map_size,
+            static_cast<unsigned long long>(r.spurious_landmarks),
+            static_cast<unsigned long long>(r.duplicate_landmarks),
+            r.landmark_rms_m,
+            r.dead_reckoning_landmark_rms_m,
+            r.shape_rms_m,
+            r.aligned_goal_error_m,
+            r.goal_error_m,
+            r.dead_reckoning_goal_error_m,
+            r.median_us);
         if (batch) {
           std::printf("%5s %9.4f %10.4f %9.4f %10.4f\n",
                       "",
