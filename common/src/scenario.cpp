@@ -261,6 +261,7 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
   p.NonNegative(seif.resolution_range_sigmas(), "seif.resolution_range_sigmas");
   p.NonNegative(seif.ambiguity_margin_chi2(), "seif.ambiguity_margin_chi2");
   p.NonNegative(seif.confirm_span_s(), "seif.confirm_span_s");
+  p.NonNegative(seif.publish_travel_m(), "seif.publish_travel_m");
   p.NonNegative(seif.drift_speed_mps(), "seif.drift_speed_mps");
   p.Positive(seif.drift_chi2(), "seif.drift_chi2");
 

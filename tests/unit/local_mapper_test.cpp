@@ -294,5 +294,45 @@ TEST(LocalMapper, ALandmarkIsPublishedOnlyOnceItsObservationsSpanTheConfirmation
   EXPECT_EQ(RunWithMover(options, 0.0, 8).published.size(), 2u);
 }
 
+TEST(LocalMapper, ALandmarkUnobservedOverTheTravelWindowLeavesThePublishedMapAndComesBack) {
+  // The robot drives along x at 0.1 m a viewpoint; landmark A (at x = 1) is seen for the first
+  // 10 viewpoints, B (at x = 3) throughout, A again from viewpoint 40 (at 4 m, looking back).
+  config::Laser laser;
+  laser.set_range_sigma_m(0.05);
+  laser.set_bearing_sigma_deg(0.5);
+  const auto run = [&](double window_m, int steps) {
+    config::Seif options;
+    options.set_publish_travel_m(window_m);
+    LocalMapper mapper(options, laser);
+    LocalMapUpdate update;
+    for (int t = 1; t <= steps; ++t) {
+      const StampedSeq stamp{
+          1, static_cast<std::uint64_t>(t), static_cast<std::int64_t>(t) * 250000000};
+      OdometryStep odometry;
+      odometry.stamp = stamp;
+      odometry.prev_from_current = Pose2(0.1, 0.0, 0.0);
+      odometry.sigma_forward_m = odometry.sigma_lateral_m = 0.001;
+      odometry.sigma_theta_rad = 0.0005;
+      const Eigen::Vector2d robot(0.1 * t, 0.0);
+      Features f;
+      f.stamp = stamp;
+      f.max_range_m = 10.0;
+      std::vector<Eigen::Vector2d> seen{Eigen::Vector2d(3.0, 1.0) - robot};
+      if (t <= 10 || t >= 40) seen.push_back(Eigen::Vector2d(1.0, -1.0) - robot);
+      for (const Eigen::Vector2d& p : seen) {
+        f.returns.push_back(RangeBearing{p.norm(), std::atan2(p.y(), p.x())});
+        f.scan_indices.push_back(static_cast<std::uint32_t>(f.scan_indices.size()));
+      }
+      update = mapper.Process(odometry, f);
+    }
+    return update.features.size();
+  };
+  // By viewpoint 35 the robot has travelled 2.5 m since it last saw A.
+  EXPECT_EQ(run(2.0, 35), 1u) << "A left the published map";
+  EXPECT_EQ(run(3.0, 35), 2u) << "not yet 3 m";
+  EXPECT_EQ(run(0.0, 35), 2u) << "0: every landmark stays";
+  EXPECT_EQ(run(2.0, 41), 2u) << "A observed again";
+}
+
 }  // namespace
 }  // namespace reloc::seif

@@ -156,6 +156,8 @@ TEST(Scenario, TheSeifAndRelocatorSectionsAreValidated) {
               HasSubstr("seif.drift_speed_mps: is -0.1, allowed [0, inf)"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_confirm_span_s(NAN); }),
               HasSubstr("seif.confirm_span_s"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_publish_travel_m(-2); }),
+              HasSubstr("seif.publish_travel_m: is -2, allowed [0, inf)"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_drift_chi2(0); }),
               HasSubstr("seif.drift_chi2: is 0, allowed (0, inf)"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_pairs_per_viewpoint(0); }),

@@ -6,7 +6,8 @@ namespace reloc::seif {
 
 void LandmarkRecord::Observe(const Eigen::Vector2d& point,
                              double t_s,
-                             const Eigen::Vector2d& odometry_variance) {
+                             const Eigen::Vector2d& odometry_variance,
+                             double travelled_m) {
   const double t = t_s - first_t_s;
   ++observations;
   last_t_s = std::max(last_t_s, t_s);
@@ -15,6 +16,7 @@ void LandmarkRecord::Observe(const Eigen::Vector2d& point,
   sp += point;
   stp += t * point;
   odometry_variance_at_last = odometry_variance;
+  travelled_at_last_m = travelled_m;
 }
 
 bool LandmarkRecord::Drifting(double speed_mps, double chi2, double position_variance) const {

@@ -56,7 +56,7 @@ bool LocalMapper::Move(const OdometryStep& odometry) {
   }
   seif_.Predict(odometry);
   last_step_ = odometry;
-  AccrueOdometryVariance(odometry);
+  AccrueOdometry(odometry);
   return true;
 }
 
@@ -70,10 +70,11 @@ void LocalMapper::PredictLostStep() {
       std::max(guess.sigma_lateral_m, options_.lost_step_translation_sigma_ratio() * length);
   guess.sigma_theta_rad = std::max(guess.sigma_theta_rad, options_.lost_step_rotation_sigma_rad());
   seif_.Predict(guess);
-  AccrueOdometryVariance(guess);
+  AccrueOdometry(guess);
 }
 
-void LocalMapper::AccrueOdometryVariance(const OdometryStep& step) {
+void LocalMapper::AccrueOdometry(const OdometryStep& step) {
+  travelled_m_ += step.prev_from_current.translation().norm();
   odometry_variance_ += Eigen::Vector2d(
       step.sigma_forward_m * step.sigma_forward_m + step.sigma_lateral_m * step.sigma_lateral_m,
       step.sigma_theta_rad * step.sigma_theta_rad);
@@ -89,7 +90,7 @@ std::vector<int> LocalMapper::RecentAndActive() const {
 }
 
 void LocalMapper::AddLandmarkRecord(std::uint64_t seq, double t_s) {
-  landmarks_.emplace_back(seq, t_s, odometry_variance_);
+  landmarks_.emplace_back(seq, t_s, odometry_variance_, travelled_m_);
 }
 
 LocalMapUpdate LocalMapper::Coast(const OdometryStep& odometry) {
@@ -359,7 +360,7 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
 
 void LocalMapper::Record(int k, const Eigen::Vector2d& point, double t_s) {
   LandmarkRecord& l = landmarks_[k];
-  l.Observe(point, t_s, odometry_variance_);
+  l.Observe(point, t_s, odometry_variance_, travelled_m_);
   // Each observed position carries (at least) the range noise in every direction.
   if (l.alive && l.Drifting(options_.drift_speed_mps(), options_.drift_chi2(), q_(0, 0))) {
     l.alive = false;
@@ -389,6 +390,10 @@ void LocalMapper::MergeUnresolved(const std::vector<int>& observed) {
 
 bool LocalMapper::Published(int k) const {
   const LandmarkRecord& l = landmarks_.at(static_cast<std::size_t>(k));
+  if (options_.publish_travel_m() > 0.0 &&
+      travelled_m_ - l.travelled_at_last_m > options_.publish_travel_m()) {
+    return false;
+  }
   return l.alive && l.span_s() >= options_.confirm_span_s();
 }
 

@@ -18,14 +18,26 @@ struct LandmarkRecord {
   double st = 0.0, stt = 0.0;
   Eigen::Vector2d sp = Eigen::Vector2d::Zero(), stp = Eigen::Vector2d::Zero();
   bool alive = true;  // false: merged into another, or drifting
-  // The mapper's dead-reckoning variance accumulated up to the last observation.
+  // The mapper's dead-reckoning variance accumulated up to the last observation, and the
+  // distance the robot had travelled by then.
   Eigen::Vector2d odometry_variance_at_last = Eigen::Vector2d::Zero();
+  double travelled_at_last_m = 0.0;
 
-  LandmarkRecord(std::uint64_t seq, double t_s, const Eigen::Vector2d& odometry_variance)
-      : first_seq(seq), first_t_s(t_s), last_t_s(t_s), odometry_variance_at_last(odometry_variance) {}
+  LandmarkRecord(std::uint64_t seq,
+                 double t_s,
+                 const Eigen::Vector2d& odometry_variance,
+                 double travelled_m = 0.0)
+      : first_seq(seq),
+        first_t_s(t_s),
+        last_t_s(t_s),
+        odometry_variance_at_last(odometry_variance),
+        travelled_at_last_m(travelled_m) {}
 
   // One observation: the return's point in the local frame at time t_s.
-  void Observe(const Eigen::Vector2d& point, double t_s, const Eigen::Vector2d& odometry_variance);
+  void Observe(const Eigen::Vector2d& point,
+               double t_s,
+               const Eigen::Vector2d& odometry_variance,
+               double travelled_m = 0.0);
   // Whether the fitted velocity is above speed_mps and significant at chi2, each observed
   // position having (at least) position_variance per axis. False before 3 observations, or with
   // speed_mps <= 0 (no test).

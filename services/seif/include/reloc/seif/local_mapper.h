@@ -89,7 +89,8 @@ class LocalMapper {
   LocalMapUpdate LoseStep(const StampedSeq& stamp);
 
   const Seif& filter() const { return seif_; }
-  // Whether landmark k (a filter index) is in the published map: alive and confirmed static.
+  // Whether landmark k (a filter index) is in the published map: alive, confirmed static, and
+  // observed within the last publish_travel_m of the robot's path (config::Seif).
   bool Published(int k) const;
   const MapperStats& stats() const { return stats_; }
 
@@ -103,7 +104,8 @@ class LocalMapper {
   LocalMapUpdate Associate(const OdometryStep& odometry,
                            const Features& features,
                            const std::vector<std::int64_t>* labels);
-  void AccrueOdometryVariance(const OdometryStep& step);
+  // The dead-reckoning variance and path length a (predicted) step adds.
+  void AccrueOdometry(const OdometryStep& step);
   // The landmarks observed in the last viewpoints and the active ones, ascending, once each.
   std::vector<int> RecentAndActive() const;
   void AddLandmarkRecord(std::uint64_t seq, double t_s);
@@ -123,6 +125,7 @@ class LocalMapper {
   // in the association tests: the robot's error relative to a landmark it has not seen for a
   // while grows with the motion since (the SEIF's conditional covariances do not show it).
   Eigen::Vector2d odometry_variance_ = Eigen::Vector2d::Zero();
+  double travelled_m_ = 0.0;  // the odometry's path length so far
   // Landmark means indexed every kIndexRebuildViewpoints (nanoflann, via PointIndex2d): the
   // association's candidates near each return, whatever the map size; landmarks created since
   // the last build are checked one by one.
