@@ -51,14 +51,14 @@ struct LocalMapUpdate {
 
 struct MapperStats {
   std::uint64_t viewpoints = 0;
-  std::uint64_t associations = 0;       // returns matched to an existing landmark
-  std::uint64_t absorbed_returns = 0;   // unpaired, within the resolution of a landmark
-  std::uint64_t ambiguous_returns = 0;  // compatible with two landmarks alike (margin)
-  std::uint64_t outlier_returns = 0;    // known correspondence failing the gate
-  std::uint64_t merged_landmarks = 0;   // left the map: within the resolution of another
-  std::uint64_t drifting_landmarks = 0;  // left the map: not static
+  std::uint64_t associations = 0;            // returns matched to an existing landmark
+  std::uint64_t absorbed_returns = 0;        // unpaired, within the resolution of a landmark
+  std::uint64_t ambiguous_returns = 0;       // compatible with two landmarks alike (margin)
+  std::uint64_t outlier_returns = 0;         // known correspondence failing the gate
+  std::uint64_t merged_landmarks = 0;        // left the map: within the resolution of another
+  std::uint64_t drifting_landmarks = 0;      // left the map: not static
   std::uint64_t joint_budget_exhausted = 0;  // viewpoints whose joint search hit its budget
-  std::uint64_t landmarks_created = 0;  // provisional entries promoted
+  std::uint64_t landmarks_created = 0;       // provisional entries promoted
   std::uint64_t provisional_dropped = 0;
   std::uint64_t rejected_returns = 0;   // non-finite or non-positive range
   std::uint64_t rejected_odometry = 0;  // non-finite odometry (replaced by a lost step)
@@ -108,6 +108,14 @@ class LocalMapper {
   void AccrueOdometry(const OdometryStep& step);
   // The landmarks observed in the last viewpoints and the active ones, ascending, once each.
   std::vector<int> RecentAndActive() const;
+  // The live landmarks a viewpoint's returns are tested against, ascending: the landmarks of the
+  // last viewpoints, the active ones, and any within a return's reach (the gate over the
+  // return's point covariance under the robot's, plus a margin: `reach_m`, per return) in the
+  // landmark index or created since it was built (rebuilt every kIndexRebuildViewpoints).
+  std::vector<int> Candidates(const Pose2& robot,
+                              const Eigen::Matrix3d& robot_cov,
+                              const Features& features,
+                              std::vector<double>* reach_m);
   void AddLandmarkRecord(std::uint64_t seq, double t_s);
   void Record(int k, const Eigen::Vector2d& point, double t_s);
   // Merges the landmarks observed now with any live landmark within the resolution radius.
