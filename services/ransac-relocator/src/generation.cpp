@@ -133,8 +133,9 @@ void IncrementalRansac::AddHypothesis(const Pose2& psi,
   Hypothesis h;
   SetPsi(h, psi);
   h.generators = generators;
+  h.verified_begin = static_cast<std::uint32_t>(verified_pool_.size());
   h.verified_count = verified_count;
-  std::copy(verified, verified + verified_count, h.verified.begin());
+  verified_pool_.insert(verified_pool_.end(), verified, verified + verified_count);
   h.landmarks = landmarks;
   h.fitted_at = moves_;
   const auto index = static_cast<std::uint32_t>(hyps_.size());

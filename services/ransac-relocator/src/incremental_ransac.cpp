@@ -128,6 +128,7 @@ void IncrementalRansac::Reset() {
   queue_.clear();
   queue_head_ = 0;
   hyps_.clear();
+  verified_pool_.clear();
   groups_.assign(options_.preference_groups(), {});
   touched_.clear();
   is_touched_.clear();
@@ -183,6 +184,7 @@ bool IncrementalRansac::SetGlobalMap(const GlobalMap& map, std::string* why) {
   if (replacing) {
     // Hypotheses refer to the old map: start over, but keep the features (re-queued).
     hyps_.clear();
+    verified_pool_.clear();
     groups_.assign(options_.preference_groups(), {});
     touched_.clear();
     is_touched_.clear();

@@ -26,7 +26,7 @@ bool IncrementalRansac::Informative(const Hypothesis& h,
   if (slot == h.generators[0] || slot == h.generators[1] || slot == h.generators[2]) return false;
   // The features its pre-verification used: evidence already spent on its admission.
   for (std::uint32_t k = 0; k < h.verified_count; ++k) {
-    if (h.verified[k] == slot) return false;
+    if (verified_pool_[h.verified_begin + k] == slot) return false;
   }
   return index_->map.mapped_area.Contains(Eigen::Vector2d(*gx, *gy));
 }

@@ -129,10 +129,10 @@ struct RelocatorStats {
   std::uint64_t triples = 0;
   std::uint64_t hypotheses = 0;
   std::uint64_t pairs_scored = 0;
-  std::uint64_t refits = 0;  // hypotheses fitted again to their features' new positions
-  std::uint64_t refits_refused = 0;  // ...not: the three pairs were no longer congruent
-  std::uint64_t regenerations = 0;  // features queued again: moved beyond regenerate_moved_m
-  std::uint64_t verify_rejected = 0;  // congruent triples' hypotheses that failed pre-verification
+  std::uint64_t refits = 0;            // hypotheses fitted again to their features' new positions
+  std::uint64_t refits_refused = 0;    // ...not: the three pairs were no longer congruent
+  std::uint64_t regenerations = 0;     // features queued again: moved beyond regenerate_moved_m
+  std::uint64_t verify_rejected = 0;   // congruent triples' hypotheses that failed pre-verification
   std::uint64_t unscorable_draws = 0;  // draws that found no informative pair (budget not met)
   std::uint64_t map_updates = 0;
   std::uint64_t local_map_restarts = 0;  // a local map with a new map_id (the mapper restarted)
@@ -210,11 +210,12 @@ class IncrementalRansac {
     double x, y, c, s, theta;  // global = R(theta) local + (x, y); c, s = cos, sin theta
     std::uint32_t inliers = 0, scorings = 0;
     std::array<std::uint32_t, 3> generators;  // feature slots
-    // The features its pre-verification used (verified[0, verified_count)): never scored for it.
-    std::array<std::uint32_t, kMaxVerifyFeatures> verified;
+    // The features its pre-verification used, never scored for it: verified_pool_[verified_begin,
+    // verified_begin + verified_count) (nothing held per hypothesis when verification is off).
+    std::uint32_t verified_begin = 0;
     std::uint32_t verified_count = 0;
-    std::array<int, 3> landmarks;              // their global landmarks
-    std::uint64_t fitted_at = 0;               // move counter when psi was fitted
+    std::array<int, 3> landmarks;  // their global landmarks
+    std::uint64_t fitted_at = 0;   // move counter when psi was fitted
     // Its walk through arrival_, each feature examined once in the hypothesis' life: forward
     // from `start` to the newest feature (`forward`), then from 0 up to `start` (`back`). The
     // depth-first and exhaustive rules start at 0; the hybrid at a random arrived feature.
@@ -298,6 +299,7 @@ class IncrementalRansac {
   std::size_t queue_head_ = 0;
 
   std::vector<Hypothesis> hyps_;
+  std::vector<std::uint32_t> verified_pool_;        // feature slots, see Hypothesis::verified_begin
   std::vector<std::vector<std::uint32_t>> groups_;  // hybrid: members per group
   std::vector<std::uint32_t> touched_;
   std::vector<bool> is_touched_;
