@@ -53,6 +53,12 @@ class SeifPipelineTest(PipelineTestCase):
         self.assertLessEqual(in_process["goal_error_m"], 0.5, out)
         self.assertLess(in_process["goal_error_m"], in_process["dead_reckoning_goal_error_m"], out)
 
+    def test_an_unwritable_trace_is_a_clear_error(self):
+        code, out = self.run_tool("seif-eval", "--seeds", "1", "--trace",
+                                  self.tmp / "missing" / "trace")
+        self.assertEqual(code, 2, out)
+        self.assertIn("seif-eval: cannot write", out)
+
 
 if __name__ == "__main__":
     unittest.main()
