@@ -203,6 +203,36 @@ TEST(LocalMapper, KnownCorrespondencesCreateALandmarkPerLabelAndUpdateItAfter) {
   EXPECT_THROW(mapper.ProcessWithKnownCorrespondences(v.odometry, f, {}), std::invalid_argument);
 }
 
+// Scripted scenes: a precise sensor, viewpoint t stamped t x dt_s, odometry `step` per viewpoint
+// with small sigmas, and features from points in the robot's frame.
+config::Laser PreciseLaser() {
+  config::Laser laser;
+  laser.set_range_sigma_m(0.05);
+  laser.set_bearing_sigma_deg(0.5);
+  return laser;
+}
+StampedSeq StampAt(int t, double dt_s) {
+  return StampedSeq{1, static_cast<std::uint64_t>(t), std::llround(t * dt_s * 1e9)};
+}
+OdometryStep PreciseStep(const StampedSeq& stamp, const Pose2& step) {
+  OdometryStep odometry;
+  odometry.stamp = stamp;
+  odometry.prev_from_current = step;
+  odometry.sigma_forward_m = odometry.sigma_lateral_m = 0.001;
+  odometry.sigma_theta_rad = 0.0005;
+  return odometry;
+}
+Features FeaturesAt(const StampedSeq& stamp, const std::vector<Eigen::Vector2d>& in_robot) {
+  Features f;
+  f.stamp = stamp;
+  f.max_range_m = 10.0;
+  for (const Eigen::Vector2d& p : in_robot) {
+    f.returns.push_back(RangeBearing{p.norm(), std::atan2(p.y(), p.x())});
+    f.scan_indices.push_back(static_cast<std::uint32_t>(f.scan_indices.size()));
+  }
+  return f;
+}
+
 // A robot at rest seeing a static point and, from viewpoint 1, an object moving at `speed` m/s
 // along y; `options` the mapper's. Returns the mapper after `steps` viewpoints 0.5 s apart, and
 // the landmark ids the last update published.
@@ -212,29 +242,14 @@ struct DriftRun {
   int static_landmark = -1;
 };
 DriftRun RunWithMover(const config::Seif& options, double speed, int steps) {
-  config::Laser laser;
-  laser.set_range_sigma_m(0.05);
-  laser.set_bearing_sigma_deg(0.5);
-  LocalMapper mapper(options, laser);
+  LocalMapper mapper(options, PreciseLaser());
   DriftRun run;
   LocalMapUpdate update;
   for (int t = 1; t <= steps; ++t) {
-    const StampedSeq stamp{
-        1, static_cast<std::uint64_t>(t), static_cast<std::int64_t>(t) * 500000000};
-    OdometryStep odometry;
-    odometry.stamp = stamp;
-    odometry.sigma_forward_m = odometry.sigma_lateral_m = 0.001;
-    odometry.sigma_theta_rad = 0.0005;
-    Features f;
-    f.stamp = stamp;
-    f.max_range_m = 10.0;
+    const StampedSeq stamp = StampAt(t, 0.5);
     const Eigen::Vector2d fixed(3.0, -1.0);
     const Eigen::Vector2d mover(4.0, 1.0 + speed * 0.5 * t);
-    for (const Eigen::Vector2d& p : {fixed, mover}) {
-      f.returns.push_back(RangeBearing{p.norm(), std::atan2(p.y(), p.x())});
-      f.scan_indices.push_back(static_cast<std::uint32_t>(f.scan_indices.size()));
-    }
-    update = mapper.Process(odometry, f);
+    update = mapper.Process(PreciseStep(stamp, Pose2()), FeaturesAt(stamp, {fixed, mover}));
     if (run.static_landmark < 0) run.static_landmark = update.return_landmarks[0];
   }
   for (const auto& feature : update.features) run.published.push_back(feature.id);
@@ -297,33 +312,17 @@ TEST(LocalMapper, ALandmarkIsPublishedOnlyOnceItsObservationsSpanTheConfirmation
 TEST(LocalMapper, ALandmarkUnobservedOverTheTravelWindowLeavesThePublishedMapAndComesBack) {
   // The robot drives along x at 0.1 m a viewpoint; landmark A (at x = 1) is seen for the first
   // 10 viewpoints, B (at x = 3) throughout, A again from viewpoint 40 (at 4 m, looking back).
-  config::Laser laser;
-  laser.set_range_sigma_m(0.05);
-  laser.set_bearing_sigma_deg(0.5);
   const auto run = [&](double window_m, int steps) {
     config::Seif options;
     options.set_publish_travel_m(window_m);
-    LocalMapper mapper(options, laser);
+    LocalMapper mapper(options, PreciseLaser());
     LocalMapUpdate update;
     for (int t = 1; t <= steps; ++t) {
-      const StampedSeq stamp{
-          1, static_cast<std::uint64_t>(t), static_cast<std::int64_t>(t) * 250000000};
-      OdometryStep odometry;
-      odometry.stamp = stamp;
-      odometry.prev_from_current = Pose2(0.1, 0.0, 0.0);
-      odometry.sigma_forward_m = odometry.sigma_lateral_m = 0.001;
-      odometry.sigma_theta_rad = 0.0005;
+      const StampedSeq stamp = StampAt(t, 0.25);
       const Eigen::Vector2d robot(0.1 * t, 0.0);
-      Features f;
-      f.stamp = stamp;
-      f.max_range_m = 10.0;
       std::vector<Eigen::Vector2d> seen{Eigen::Vector2d(3.0, 1.0) - robot};
       if (t <= 10 || t >= 40) seen.push_back(Eigen::Vector2d(1.0, -1.0) - robot);
-      for (const Eigen::Vector2d& p : seen) {
-        f.returns.push_back(RangeBearing{p.norm(), std::atan2(p.y(), p.x())});
-        f.scan_indices.push_back(static_cast<std::uint32_t>(f.scan_indices.size()));
-      }
-      update = mapper.Process(odometry, f);
+      update = mapper.Process(PreciseStep(stamp, Pose2(0.1, 0.0, 0.0)), FeaturesAt(stamp, seen));
     }
     return update.features.size();
   };
