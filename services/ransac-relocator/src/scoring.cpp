@@ -59,23 +59,24 @@ void IncrementalRansac::Score(RelocatorEstimate* out) {
   scored_now_.clear();  // the paper's memory of scored pairs lasts one viewpoint
   std::uint64_t scored = 0;
   const std::uint64_t budget = options_.pairs_per_viewpoint();
+  // One pass scores at most the budget; with a time budget, passes repeat until the deadline or
+  // until a pass scores nothing.
+  const auto passes = [&](auto pass) {
+    do {
+      const std::uint64_t before = scored;
+      pass();
+      if (scored == before) break;
+    } while (has_deadline_ && !DeadlinePassed());
+  };
   switch (options_.scheme()) {
     case config::Relocator::HYBRID:
       ScoreHybrid(out, &scored);
       break;
     case config::Relocator::DEPTH_FIRST:
-      do {
-        const std::uint64_t before = scored;
-        ScoreDepthFirst(budget, &scored);
-        if (scored == before) break;
-      } while (has_deadline_ && !DeadlinePassed());
+      passes([&] { ScoreDepthFirst(budget, &scored); });
       break;
     case config::Relocator::BREADTH_FIRST:
-      do {
-        const std::uint64_t before = scored;
-        ScoreBreadthFirst(budget, &scored);
-        if (scored == before) break;
-      } while (has_deadline_ && !DeadlinePassed());
+      passes([&] { ScoreBreadthFirst(budget, &scored); });
       break;
     case config::Relocator::EXHAUSTIVE:
       ScoreExhaustive(&scored);
