@@ -7,5 +7,5 @@ reloc_target_defaults(reloc_batch_reference)
 target_include_directories(reloc_batch_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(reloc_batch_reference PUBLIC reloc::common)
 
-reloc_executable(seif_eval OUTPUT_NAME seif-eval SOURCES src/main.cpp
+reloc_executable(seif_eval OUTPUT_NAME seif-eval SOURCES src/main.cpp src/seif_accuracy.cpp
                  LIBS reloc::batch_reference reloc::pipeline reloc::detector reloc::seif reloc::node)
