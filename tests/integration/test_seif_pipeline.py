@@ -52,6 +52,21 @@ class SeifPipelineTest(PipelineTestCase):
         self.assertLessEqual(in_process["landmark_rms_m"], 0.2, out)
         self.assertLessEqual(in_process["goal_error_m"], 0.5, out)
         self.assertLess(in_process["goal_error_m"], in_process["dead_reckoning_goal_error_m"], out)
+        # What the relocator was given, viewpoint by viewpoint: hardly a mover or a copy, and
+        # the rest in the true shape to centimetres.
+        self.assertLessEqual(in_process["published_mover_share"], 0.01, out)
+        self.assertLessEqual(in_process["published_copy_share"], 0.01, out)
+        self.assertGreaterEqual(in_process["published_shape_m"], 0.0, out)
+        self.assertLessEqual(in_process["published_shape_m"], 0.05, out)
+
+    def test_with_both_oracles_no_mover_or_copy_is_published(self):
+        code, out = self.run_tool("seif-eval", "--seeds", "1", "--json", "--oracle", "both")
+        self.assertEqual(code, 0, out)
+        r = json.loads(out.splitlines()[0])
+        self.assertEqual(r["published_mover_share"], 0.0, out)
+        self.assertEqual(r["published_copy_share"], 0.0, out)
+        self.assertEqual(r["duplicate_landmarks"], 0, out)
+        self.assertLessEqual(r["published_shape_m"], 0.05, out)
 
     def test_an_unwritable_trace_is_a_clear_error(self):
         code, out = self.run_tool("seif-eval", "--seeds", "1", "--trace",

@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
     const std::string path = scenario_path.empty() ? reloc::DefaultScenarioPath() : scenario_path;
     const reloc::config::Scenario base = reloc::LoadScenario(path);
     if (!json) {
-      std::printf("%5s %9s %10s %9s %10s %9s %9s %10s %9s %10s %9s %10s %9s\n",
+      std::printf("%5s %9s %10s %9s %10s %9s %9s %10s %9s %10s %9s %10s %9s %8s %8s %9s\n",
                   "seed",
                   "assoc",
                   "wrong_%",
@@ -56,7 +56,10 @@ int main(int argc, char** argv) {
                   "al_goal_m",
                   "goal_m",
                   "dr_goal_m",
-                  "med_us");
+                  "med_us",
+                  "pub_mov",
+                  "pub_copy",
+                  "pub_shape");
       if (batch) {
         // The batch reference's columns: with the SEIF's association, and with the true one.
         std::printf(
@@ -98,7 +101,9 @@ int main(int argc, char** argv) {
             "\"dead_reckoning_goal_error_m\": %.6f, \"median_us\": %.1f, \"max_us\": %.1f, "
             "\"robot_x_m\": %.17g, \"robot_y_m\": %.17g, \"robot_theta_rad\": %.17g, "
             "\"batch_landmark_rms_m\": %.6f, \"batch_goal_error_m\": %.6f, "
-            "\"true_batch_landmark_rms_m\": %.6f, \"true_batch_goal_error_m\": %.6f}\n",
+            "\"true_batch_landmark_rms_m\": %.6f, \"true_batch_goal_error_m\": %.6f, "
+            "\"published_mover_share\": %.6f, \"published_copy_share\": %.6f, "
+            "\"published_shape_m\": %.6f}\n",
             static_cast<unsigned long long>(seed),
             static_cast<unsigned long long>(r.associations),
             static_cast<unsigned long long>(r.wrong_associations),
@@ -125,10 +130,15 @@ int main(int argc, char** argv) {
             r.batch_landmark_rms_m,
             r.batch_goal_error_m,
             r.true_batch_landmark_rms_m,
-            r.true_batch_goal_error_m);
+            r.true_batch_goal_error_m,
+            r.published_mover_share,
+            r.published_copy_share,
+            r.published_shape_m);
       } else {
         std::printf(
-            "%5llu %9llu %10.4f %9zu %10llu %9llu %9.4f %10.4f %9.4f %10.4f %9.4f %10.4f %9.1f\n",
+            "%5llu %9llu %10.4f %9zu %10llu %9llu %9.4f %10.4f %9.4f %10.4f %9.4f %10.4f %9.1f "
+            "%8.3f "
+            "%8.3f %9.4f\n",
             static_cast<unsigned long long>(seed),
             static_cast<unsigned long long>(r.associations),
             wrong,
@@ -141,7 +151,10 @@ int main(int argc, char** argv) {
             r.aligned_goal_error_m,
             r.goal_error_m,
             r.dead_reckoning_goal_error_m,
-            r.median_us);
+            r.median_us,
+            r.published_mover_share,
+            r.published_copy_share,
+            r.published_shape_m);
         if (batch) {
           std::printf("%5s %9.4f %10.4f %9.4f %10.4f\n",
                       "",

@@ -12,6 +12,74 @@
 #include "reloc/seif/local_mapper.h"
 
 namespace reloc::eval {
+namespace {
+
+// The published local maps' composition, viewpoint by viewpoint (SeifAccuracy::published_*).
+class PublishedMapTally {
+ public:
+  template <typename TruePosition>
+  void Add(const std::vector<seif::MappedFeature>& features,
+           const std::vector<std::map<int, std::uint64_t>>& returns_from,
+           const TruePosition& true_position) {
+    if (features.empty()) return;
+    // Per owner, the published feature with the most returns from it; the others are copies.
+    std::map<int, std::pair<std::uint64_t, std::size_t>> best;  // owner -> (returns, feature)
+    std::size_t movers = 0, copies = 0;
+    for (std::size_t f = 0; f < features.size(); ++f) {
+      const std::size_t k = features[f].id;
+      int owner = -1;
+      std::uint64_t most = 0;
+      if (k < returns_from.size()) {
+        for (const auto& [truth, count] : returns_from[k]) {
+          if (count > most) {
+            most = count;
+            owner = truth;
+          }
+        }
+      }
+      if (owner < 0) {
+        ++movers;
+        continue;
+      }
+      const auto [it, added] = best.try_emplace(owner, most, f);
+      if (!added) {
+        ++copies;
+        if (most > it->second.first) it->second = {most, f};
+      }
+    }
+    const double n = static_cast<double>(features.size());
+    mover_share_ += static_cast<double>(movers) / n;
+    copy_share_ += static_cast<double>(copies) / n;
+    ++viewpoints_;
+    std::vector<Eigen::Vector2d> mapped, truth;
+    for (const auto& [owner, chosen] : best) {
+      mapped.push_back(features[chosen.second].position_m);
+      truth.push_back(true_position(owner));
+    }
+    Pose2 fit;
+    if (mapped.size() < 3 || !relocator::FitRigid2d(mapped, truth, &fit)) return;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < mapped.size(); ++i)
+      sum += (fit * mapped[i] - truth[i]).squaredNorm();
+    shapes_.push_back(std::sqrt(sum / static_cast<double>(mapped.size())));
+  }
+
+  void Finish(SeifAccuracy* result) {
+    if (viewpoints_ == 0) return;
+    result->published_mover_share = mover_share_ / static_cast<double>(viewpoints_);
+    result->published_copy_share = copy_share_ / static_cast<double>(viewpoints_);
+    if (shapes_.empty()) return;
+    std::nth_element(shapes_.begin(), shapes_.begin() + shapes_.size() / 2, shapes_.end());
+    result->published_shape_m = shapes_[shapes_.size() / 2];
+  }
+
+ private:
+  double mover_share_ = 0.0, copy_share_ = 0.0;
+  std::uint64_t viewpoints_ = 0;
+  std::vector<double> shapes_;
+};
+
+}  // namespace
 
 // `until_s` > 0: the run stops at the first viewpoint that far after the start, and the map is
 // judged there (what the relocator has to work with by then). `trace`: one CSV line per feature
@@ -75,6 +143,7 @@ SeifAccuracy MeasureSeif(const config::Scenario& scenario,
   problem.bearing_sigma_rad = scenario.laser().bearing_sigma_deg() * M_PI / 180.0;
   problem.min_translation_sigma_m = scenario.seif().min_translation_sigma_m();
   problem.min_rotation_sigma_rad = scenario.seif().min_rotation_sigma_rad();
+  PublishedMapTally published;
   std::int64_t start_ns = -1;
   Pose2 goal_in_world = simulator.true_poses().back();
   while (!simulator.done()) {
@@ -148,6 +217,8 @@ SeifAccuracy MeasureSeif(const config::Scenario& scenario,
       }
       ++returns_from[k][truth];
     }
+    published.Add(
+        update.features, returns_from, [&](int id) { return local_from_world * world.at(id); });
     if (last) {
       goal_in_world = v.truth.robot_in_world;
       break;
@@ -240,6 +311,7 @@ SeifAccuracy MeasureSeif(const config::Scenario& scenario,
     result.true_batch_goal_error_m =
         (truth_solution.poses.back().translation() - goal.translation()).norm();
   }
+  published.Finish(&result);
   std::sort(costs.begin(), costs.end());
   result.median_us = costs[costs.size() / 2];
   result.max_us = costs.back();

@@ -33,6 +33,12 @@ struct SeifAccuracy {
   // information the measurements hold, whatever the association.
   double true_batch_landmark_rms_m = -1.0,
          true_batch_goal_error_m = -1.0;  // the mapper's final estimate
+  // What the relocator is given: over the viewpoints with a published local map, the mean share
+  // of its features owned by a moving object, and by a true landmark that owns a published
+  // feature with more returns already (a copy); and the median over those viewpoints of the
+  // shape error of the rest (rms after their best rigid alignment onto the true positions). The
+  // owners are judged by the returns up to each viewpoint.
+  double published_mover_share = 0.0, published_copy_share = 0.0, published_shape_m = -1.0;
   double median_us = 0.0, max_us = 0.0;
   std::size_t map_size = 0;
 };
