@@ -89,6 +89,19 @@ class FloodTest(PipelineTestCase):
         self.assertIn("3 viewpoints published", final)
         self.assertRegex(final, r"[1-9]\d* of another run")
 
+    def test_a_write_a_full_reader_never_acknowledges_fails_its_line_instead_of_hanging(self):
+        # No run_info: the detector takes none of these, its reader fills, then the writer's
+        # history; the next plain write can never complete.
+        detector = self.start("landmark-detector", "--pair-timeout-s", "1")
+        detector.wait_for_line("landmark-detector 'landmark-detector'", 30)
+        script = self.tmp / "stall.script"
+        script.write_text(f"flood {FLOOD_SCANS} {RETURNS} run=999 seconds=4\n"
+                          f"scan 1 run=999 fill={RETURNS}\n")
+        inject = self.start("reloc-inject", "--script", script, "--timeout-s", "3")
+        self.assertEqual(inject.wait(60), 1, inject.output())
+        self.assertIn("script line 2: write failed, or its history stayed full for --timeout-s",
+                      inject.output())
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -1,7 +1,8 @@
 // reloc-inject: a scripted fake sensor source for the multi-process bad-input tests. It publishes
 // run_info, odometry and scan samples exactly as a script says (malformed ones included), waits
 // for a consumer's acknowledgements or features where the script says so, and writes a JSON
-// summary of the features and acks it received.
+// summary of the features and acks it received. A write that cannot complete within --timeout-s
+// (a reader that stopped acknowledging) fails its line with a message; it never hangs.
 //
 // Script, one command per line ('#' comments):
 //   run RUN_ID VIEWPOINTS                      publish run_info (latched); later lines use RUN_ID
@@ -100,7 +101,7 @@ class Injector {
       info.scenario_name("injected");
       info.viewpoint_count(viewpoints_);
       info.mode("lockstep");
-      return run_info_.Write(info);
+      return Send(run_info_, info, number);
     }
     if (command == "odometry" || command == "scan" || command == "features") {
       std::uint64_t seq = 0;
@@ -137,7 +138,7 @@ class Injector {
         o.dx_m(numbers[0]);
         o.dy_m(numbers[1]);
         o.dtheta_rad(numbers[2]);
-        return odometry_.Write(o);
+        return Send(odometry_, o, number);
       }
       if (command == "features") {
         msg::Features f;
@@ -145,13 +146,13 @@ class Injector {
         f.max_range_m(10.0);
         f.returns(returns);
         for (std::uint32_t i = 0; i < returns.size(); ++i) f.scan_indices().push_back(i);
-        return features_out_.Write(f);
+        return Send(features_out_, f, number);
       }
       msg::Scan s;
       s.header(header);
       s.max_range_m(10.0);
       s.returns(returns);
-      return scan_.Write(s);
+      return Send(scan_, s, number);
     }
     if (command == "global-map" || command == "local-map") {
       msg::Header header;
@@ -204,7 +205,7 @@ class Injector {
         filler.x_m(1.0);
         filler.y_m(1.0);
         m.landmarks().insert(m.landmarks().end(), fill, filler);
-        return global_map_out_.Write(m);
+        return Send(global_map_out_, m, number);
       }
       if (!numbers.empty()) return Fail(number, "local-map wants SEQ then ID:X:Y features");
       msg::LocalMap m;
@@ -227,7 +228,7 @@ class Injector {
         f.first_seq(header.seq());
         m.features().push_back(f);
       }
-      return local_map_out_.Write(m);
+      return Send(local_map_out_, m, number);
     }
     if (command == "truth" || command == "estimate" || command == "ack") {
       return WriteOther(command, in, number);
@@ -394,7 +395,7 @@ class Injector {
       msg::Ack a;
       a.consumer(name);
       a.header(header);
-      return acks_out_.Write(a);
+      return Send(acks_out_, a, number);
     }
     if (numbers.size() != 3) return Fail(number, command + " wants X Y THETA");
     msg::Pose2 pose;
@@ -410,7 +411,7 @@ class Injector {
       r.map_index(0);
       r.object_id(-1);
       t.returns().insert(t.returns().end(), fill, r);
-      return truth_out_.Write(t);
+      return Send(truth_out_, t, number);
     }
     msg::Estimate e;
     e.scheme(name);
@@ -422,7 +423,16 @@ class Injector {
     e.robot_in_global(pose);
     e.group_sizes().assign(groups, 1);
     e.group_draws().assign(groups, 1);
-    return estimates_out_.Write(e);
+    return Send(estimates_out_, e, number);
+  }
+
+  // Writes one sample of script line `number`, waiting at most --timeout-s while the writer's
+  // history is full: a reader that stops acknowledging fails the line instead of hanging it.
+  template <class Writer, class Sample>
+  bool Send(Writer& writer, const Sample& sample, int number) {
+    const auto deadline = Clock::now() + timeout_;
+    return writer.Write(sample, [&] { return Clock::now() < deadline && !ShutdownRequested(); }) ||
+           Fail(number, "write failed, or its history stayed full for --timeout-s");
   }
 
   template <class Predicate>
@@ -505,7 +515,10 @@ int main(int argc, char** argv) {
   double timeout_s = 30.0;
   app.add_option("--script", script_path, "Script file")->required();
   app.add_option("--summary", summary_path, "JSON summary file");
-  app.add_option("--timeout-s", timeout_s, "Longest wait of one wait command");
+  app.add_option("--timeout-s",
+                 timeout_s,
+                 "Longest wait of one wait command, and of one write while the writer's history is "
+                 "full (then the line fails)");
   reloc::AddCommonOptions(app, common);
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
   reloc::SetupCommon("reloc-inject", common);
