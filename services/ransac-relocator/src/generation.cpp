@@ -150,7 +150,7 @@ void IncrementalRansac::AddHypothesis(const Pose2& psi,
   groups_[0].push_back(index);
   hyps_.push_back(h);
   is_touched_.push_back(false);
-  unstarted_h_.push_back(index);
+  rule_->HypothesisAdded(index);
   ++stats_.hypotheses;
 }
 

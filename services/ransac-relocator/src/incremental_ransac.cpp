@@ -111,9 +111,15 @@ GlobalMapIndex::GlobalMapIndex(const GlobalMap& m, const config::Relocator& opti
 }
 
 IncrementalRansac::IncrementalRansac(const config::Relocator& options, std::uint64_t seed)
+    : IncrementalRansac(options, seed, MakeOrderRule(options.scheme())) {}
+
+IncrementalRansac::IncrementalRansac(const config::Relocator& options,
+                                     std::uint64_t seed,
+                                     std::unique_ptr<OrderRule> rule)
     : options_(options),
       seed_(seed),
       rng_(MakeRandomStream(seed, std::string("ransac-relocator/") + SchemeName(options.scheme()))),
+      rule_(std::move(rule)),
       nearest_choice_(options.scheme() == config::Relocator::HYBRID &&
                       options.feature_choice() == config::Relocator::NEAREST_TO_SAMPLE) {
   Reset();
@@ -133,14 +139,7 @@ void IncrementalRansac::Reset() {
   touched_.clear();
   is_touched_.clear();
   scored_now_.clear();
-  unstarted_h_.clear();
-  current_h_ = -1;
-  started_h_.clear();
-  revisit_h_ = 0;
-  unstarted_o_.clear();
-  current_o_ = -1;
-  started_o_.clear();
-  revisit_o_ = 0;
+  rule_->Restart();
   local_index_.reset();
   local_index_slots_.clear();
   last_seq_ = 0;
@@ -188,20 +187,13 @@ bool IncrementalRansac::SetGlobalMap(const GlobalMap& map, std::string* why) {
     groups_.assign(options_.preference_groups(), {});
     touched_.clear();
     is_touched_.clear();
-    unstarted_h_.clear();
-    current_h_ = -1;
-    started_h_.clear();
-    revisit_h_ = 0;
     queue_.clear();
     queue_head_ = 0;
-    unstarted_o_.clear();
-    started_o_.clear();
-    current_o_ = -1;
-    revisit_o_ = 0;
+    rule_->Restart();
     for (std::uint32_t slot = 0; slot < features_.size(); ++slot) {
       features_[slot].next_hypothesis = 0;
       queue_.push_back(slot);
-      unstarted_o_.push_back(slot);
+      rule_->FeatureArrived(slot);
     }
   }
   return true;
@@ -301,7 +293,7 @@ void IncrementalRansac::TakeLocalMap(const LocalMap& local, RelocatorEstimate* o
     arrival_.push_back(slot);
     queue_.push_back(slot);
     features_[slot].queued = true;
-    unstarted_o_.push_back(slot);
+    rule_->FeatureArrived(slot);
   }
   out->new_features = arrived.size();
   out->features = order_.size();

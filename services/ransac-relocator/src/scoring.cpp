@@ -1,5 +1,6 @@
-// Incremental RANSAC, scoring: the order rules (hybrid, depth-first, breadth-first, exhaustive)
-// spend the N_p budget on informative feature-hypothesis pairs.
+// Incremental RANSAC, scoring: what the order rules (order_rule.h, one per order_*.cpp) share:
+// which (hypothesis, feature) pairs are informative, scoring one, the hybrid's feature choice,
+// and the ScoringContext they spend the N_p budget through.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,7 +11,6 @@
 
 namespace reloc::relocator {
 using internal::Clock;
-using internal::kTriesPerPair;
 using internal::PairKey;
 
 bool IncrementalRansac::Informative(const Hypothesis& h,
@@ -42,6 +42,8 @@ bool IncrementalRansac::TryPair(std::uint32_t h_index, std::uint32_t slot, std::
   Touch(h_index);
   ++stats_.pairs_scored;
   if (trace_ != nullptr) trace_->push_back({h_index, features_[slot].id, inlier, group});
+  // NEAREST_TO_SAMPLE may draw a pair again within the viewpoint: remember it.
+  if (nearest_choice_) scored_now_.insert(PairKey(h_index, slot));
   return true;
 }
 
@@ -55,33 +57,47 @@ bool IncrementalRansac::DeadlinePassed() const {
   return has_deadline_ && Clock::now() >= deadline_;
 }
 
+// The ScoringContext over this relocator's state (order_rule.h), for the length of one Score.
+class IncrementalRansac::Context final : public ScoringContext {
+ public:
+  explicit Context(IncrementalRansac& r) : r_(r) {}
+  const config::Relocator& options() const override { return r_.options_; }
+  std::uint32_t hypothesis_count() const override {
+    return static_cast<std::uint32_t>(r_.hyps_.size());
+  }
+  std::uint32_t arrived_count() const override {
+    return static_cast<std::uint32_t>(r_.arrival_.size());
+  }
+  std::uint32_t arrived(std::uint32_t k) const override { return r_.arrival_[k]; }
+  bool active(std::uint32_t slot) const override { return r_.features_[slot].active; }
+  std::uint32_t& walk(std::uint32_t h) override { return r_.hyps_[h].forward; }
+  std::uint32_t& next_hypothesis(std::uint32_t slot) override {
+    return r_.features_[slot].next_hypothesis;
+  }
+  bool TryPair(std::uint32_t h, std::uint32_t slot, std::int32_t group) override {
+    return r_.TryPair(h, slot, group);
+  }
+  int NextFeature(std::uint32_t h) override {
+    int slot = -1;
+    if (r_.nearest_choice_) slot = r_.NearestToSample(h);
+    if (slot < 0) slot = r_.NextCursorFeature(r_.hyps_[h], h);
+    return slot;
+  }
+  const std::vector<std::vector<std::uint32_t>>& groups() const override { return r_.groups_; }
+  bool has_deadline() const override { return r_.has_deadline_; }
+  bool DeadlinePassed() const override { return r_.DeadlinePassed(); }
+  RandomStream& rng() override { return r_.rng_; }
+  void CountUnscorableDraw() override { ++r_.stats_.unscorable_draws; }
+
+ private:
+  IncrementalRansac& r_;
+};
+
 void IncrementalRansac::Score(RelocatorEstimate* out) {
   scored_now_.clear();  // the paper's memory of scored pairs lasts one viewpoint
   std::uint64_t scored = 0;
-  const std::uint64_t budget = options_.pairs_per_viewpoint();
-  // One pass scores at most the budget; with a time budget, passes repeat until the deadline or
-  // until a pass scores nothing.
-  const auto passes = [&](auto pass) {
-    do {
-      const std::uint64_t before = scored;
-      pass();
-      if (scored == before) break;
-    } while (has_deadline_ && !DeadlinePassed());
-  };
-  switch (options_.scheme()) {
-    case config::Relocator::HYBRID:
-      ScoreHybrid(out, &scored);
-      break;
-    case config::Relocator::DEPTH_FIRST:
-      passes([&] { ScoreDepthFirst(budget, &scored); });
-      break;
-    case config::Relocator::BREADTH_FIRST:
-      passes([&] { ScoreBreadthFirst(budget, &scored); });
-      break;
-    case config::Relocator::EXHAUSTIVE:
-      ScoreExhaustive(&scored);
-      break;
-  }
+  Context context(*this);
+  rule_->Score(context, out, &scored);
   out->pairs_scored = scored;
   Regroup();
 }
@@ -120,161 +136,6 @@ int IncrementalRansac::NearestToSample(std::uint32_t h_index) {
     return static_cast<int>(slot);
   }
   return -1;
-}
-
-void IncrementalRansac::ScoreHybrid(RelocatorEstimate* out, std::uint64_t* scored) {
-  const std::size_t g = groups_.size();
-  std::vector<std::uint32_t> sizes(g);
-  for (std::size_t i = 0; i < g; ++i) sizes[i] = static_cast<std::uint32_t>(groups_[i].size());
-  const std::vector<std::uint32_t> draws =
-      PlanGroupDraws(sizes, options_.preemption_exponent(), options_.pairs_per_viewpoint());
-  out->group_sizes = sizes;
-  out->group_draws = draws;
-  if (hyps_.empty()) return;
-  std::vector<std::int32_t> plan;
-  for (std::size_t i = 0; i < g; ++i)
-    plan.insert(plan.end(), draws[i], static_cast<std::int32_t>(i));
-  // The hypotheses a draw may still pick: a hypothesis that has no informative feature left
-  // leaves its group's list for the rest of the viewpoint, so that draws are not wasted on it.
-  std::vector<std::vector<std::uint32_t>> drawable = groups_;
-  // A draw from group i whose list is empty goes to the nearest group that still has one
-  // (higher first), so that N_p pairs are scored whenever that many informative pairs exist.
-  auto pick_group = [&](std::int32_t wanted) -> std::int32_t {
-    const auto n = static_cast<std::int32_t>(g);
-    for (std::int32_t d = 0; d < n; ++d) {
-      if (wanted + d < n && !drawable[wanted + d].empty()) return wanted + d;
-      if (wanted - d >= 0 && !drawable[wanted - d].empty()) return wanted - d;
-    }
-    return -1;
-  };
-  bool round_scored = true;
-  while (round_scored) {
-    round_scored = false;
-    std::shuffle(plan.begin(), plan.end(), rng_);
-    for (std::size_t k = 0; k < plan.size(); ++k) {
-      if (has_deadline_ && (k & 31) == 0 && DeadlinePassed()) return;
-      bool done = false;
-      while (!done) {
-        const std::int32_t group = pick_group(plan[k]);
-        if (group < 0) break;  // no informative pair left anywhere
-        auto& members = drawable[group];
-        std::uniform_int_distribution<std::size_t> pick(0, members.size() - 1);
-        const std::size_t at = pick(rng_);
-        const std::uint32_t h_index = members[at];
-        int slot = -1;
-        if (nearest_choice_) slot = NearestToSample(h_index);
-        if (slot < 0) slot = NextCursorFeature(hyps_[h_index], h_index);
-        if (slot < 0) {
-          members[at] = members.back();
-          members.pop_back();
-          continue;
-        }
-        const auto s = static_cast<std::uint32_t>(slot);
-        // The trace keeps the planned group: the draws per group are the plan's n'(i).
-        if (TryPair(h_index, s, plan[k])) {
-          if (nearest_choice_) scored_now_.insert(PairKey(h_index, s));
-          ++*scored;
-          if (group != plan[k]) ++out->moved_draws;
-          done = true;
-        }
-      }
-      if (!done) {
-        ++stats_.unscorable_draws;
-        break;  // nothing left to draw from at this viewpoint
-      }
-      round_scored = true;
-    }
-    if (!has_deadline_ || DeadlinePassed()) return;  // another round only under a time budget
-  }
-}
-
-void IncrementalRansac::ScoreDepthFirst(std::uint64_t budget, std::uint64_t* scored) {
-  std::uint64_t tries = 0;
-  std::uint64_t done = 0;
-  const std::uint64_t max_tries = kTriesPerPair * budget;
-  while (done < budget && tries < max_tries) {
-    if (has_deadline_ && (tries & 31) == 0 && DeadlinePassed()) break;
-    if (current_h_ < 0 || hyps_[current_h_].forward >= arrival_.size()) {
-      current_h_ = -1;
-      if (!unstarted_h_.empty()) {
-        // S_h in random order: a uniform unstarted hypothesis.
-        std::uniform_int_distribution<std::size_t> pick(0, unstarted_h_.size() - 1);
-        const std::size_t at = pick(rng_);
-        current_h_ = unstarted_h_[at];
-        unstarted_h_[at] = unstarted_h_.back();
-        unstarted_h_.pop_back();
-        started_h_.push_back(static_cast<std::uint32_t>(current_h_));
-      } else {
-        // Every hypothesis started: the first started one that has features left.
-        for (std::size_t k = 0; k < started_h_.size() && current_h_ < 0; ++k) {
-          const std::uint32_t h = started_h_[(revisit_h_ + k) % started_h_.size()];
-          if (hyps_[h].forward < arrival_.size()) {
-            current_h_ = h;
-            revisit_h_ = (revisit_h_ + k) % started_h_.size();
-          }
-        }
-        if (current_h_ < 0) break;  // every pair has been scored
-      }
-    }
-    Hypothesis& h = hyps_[current_h_];
-    const std::uint32_t slot = arrival_[h.forward++];
-    ++tries;
-    if (TryPair(static_cast<std::uint32_t>(current_h_), slot, -1)) ++done;
-  }
-  *scored += done;
-  if (done < budget && tries >= max_tries) ++stats_.unscorable_draws;
-}
-
-void IncrementalRansac::ScoreBreadthFirst(std::uint64_t budget, std::uint64_t* scored) {
-  std::uint64_t tries = 0;
-  std::uint64_t done = 0;
-  const std::uint64_t max_tries = kTriesPerPair * budget;
-  while (done < budget && tries < max_tries) {
-    if (has_deadline_ && (tries & 31) == 0 && DeadlinePassed()) break;
-    if (current_o_ < 0 || features_[current_o_].next_hypothesis >= hyps_.size() ||
-        !features_[current_o_].active) {
-      current_o_ = -1;
-      while (!unstarted_o_.empty() && current_o_ < 0) {
-        // S_o in random order: a uniform unstarted feature that is still in the map.
-        std::uniform_int_distribution<std::size_t> pick(0, unstarted_o_.size() - 1);
-        const std::size_t at = pick(rng_);
-        const std::uint32_t slot = unstarted_o_[at];
-        unstarted_o_[at] = unstarted_o_.back();
-        unstarted_o_.pop_back();
-        started_o_.push_back(slot);
-        if (features_[slot].active) current_o_ = slot;
-      }
-      if (current_o_ < 0) {
-        for (std::size_t k = 0; k < started_o_.size() && current_o_ < 0; ++k) {
-          const std::uint32_t slot = started_o_[(revisit_o_ + k) % started_o_.size()];
-          if (features_[slot].active && features_[slot].next_hypothesis < hyps_.size()) {
-            current_o_ = slot;
-            revisit_o_ = (revisit_o_ + k) % started_o_.size();
-          }
-        }
-        if (current_o_ < 0) break;
-      }
-    }
-    Feature& f = features_[current_o_];
-    // A newly started feature may have no hypothesis to meet yet (none made so far).
-    if (f.next_hypothesis >= hyps_.size()) break;
-    const std::uint32_t h = f.next_hypothesis++;
-    ++tries;
-    if (TryPair(h, static_cast<std::uint32_t>(current_o_), -1)) ++done;
-  }
-  *scored += done;
-  if (done < budget && tries >= max_tries) ++stats_.unscorable_draws;
-}
-
-void IncrementalRansac::ScoreExhaustive(std::uint64_t* scored) {
-  // Every hypothesis against every feature that arrived since it was last brought up to date:
-  // after each viewpoint, every (hypothesis, feature) pair so far has been scored once.
-  for (std::uint32_t h = 0; h < hyps_.size(); ++h) {
-    Hypothesis& hyp = hyps_[h];
-    while (hyp.forward < arrival_.size()) {
-      if (TryPair(h, arrival_[hyp.forward++], -1)) ++*scored;
-    }
-  }
 }
 
 }  // namespace reloc::relocator

@@ -43,8 +43,9 @@
 // the result unless time_budget_ms is set).
 //
 // Sources, one job each (src/): incremental_ransac.cpp (the maps in, the local map's features),
-// generation.cpp (step 2), scoring.cpp (step 3, the order rules), preference.cpp (the ranking
-// rules and the hybrid's groups), decision.cpp (step 4).
+// generation.cpp (step 2), scoring.cpp (step 3: what the order rules share; each rule in its
+// own order_*.cpp behind order_rule.h), preference.cpp (the ranking rules and the hybrid's
+// groups), decision.cpp (step 4).
 
 #include <Eigen/Core>
 #include <array>
@@ -63,6 +64,7 @@
 #include "reloc/common/se2.h"
 #include "reloc/common/types.h"
 #include "reloc/relocator/landmark_grid.h"
+#include "reloc/relocator/order_rule.h"
 #include "reloc/relocator/triangle_index.h"
 #include "scenario.pb.h"
 
@@ -174,6 +176,10 @@ struct GlobalMapIndex {
 class IncrementalRansac {
  public:
   IncrementalRansac(const config::Relocator& options, std::uint64_t seed);
+  // With an order rule of one's own instead of the scheme's (order_rule.h).
+  IncrementalRansac(const config::Relocator& options,
+                    std::uint64_t seed,
+                    std::unique_ptr<OrderRule> rule);
 
   // Indexes the map. An empty map, or one with no landmark inside a valid mapped area, is refused
   // (false, *why says why) and the relocator keeps waiting. A different map replaces the current
@@ -255,11 +261,10 @@ class IncrementalRansac {
   // psi fitted again to the current positions of h's features if one has moved since.
   void Follow(Hypothesis& h);
   void SetPsi(Hypothesis& h, const Pose2& psi);
+  // Step 3: the order rule spends the budget, through a Context (scoring.cpp: the
+  // ScoringContext over this relocator's state).
+  class Context;
   void Score(RelocatorEstimate* out);
-  void ScoreHybrid(RelocatorEstimate* out, std::uint64_t* scored);
-  void ScoreDepthFirst(std::uint64_t budget, std::uint64_t* scored);
-  void ScoreBreadthFirst(std::uint64_t budget, std::uint64_t* scored);
-  void ScoreExhaustive(std::uint64_t* scored);
   // Scores (h, feature slot) if informative; returns whether it was scored.
   bool TryPair(std::uint32_t h, std::uint32_t slot, std::int32_t group);
   bool Informative(const Hypothesis& h, std::uint32_t slot, double* gx, double* gy) const;
@@ -305,16 +310,7 @@ class IncrementalRansac {
   std::vector<bool> is_touched_;
   std::unordered_set<std::uint64_t> scored_now_;  // pairs scored at this viewpoint
 
-  // Depth-first: S_h (unstarted), the current hypothesis, started ones for revisits.
-  std::vector<std::uint32_t> unstarted_h_;
-  std::int64_t current_h_ = -1;
-  std::vector<std::uint32_t> started_h_;
-  std::size_t revisit_h_ = 0;
-  // Breadth-first: S_o (unstarted), the current feature, started ones for revisits.
-  std::vector<std::uint32_t> unstarted_o_;
-  std::int64_t current_o_ = -1;
-  std::vector<std::uint32_t> started_o_;
-  std::size_t revisit_o_ = 0;
+  OrderRuleHolder rule_;  // the scheme's order rule and its bookkeeping
 
   // NEAREST_TO_SAMPLE: the active features, rebuilt at every viewpoint (read-only: copies share).
   std::shared_ptr<const PointIndex2d> local_index_;
