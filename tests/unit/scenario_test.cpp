@@ -72,6 +72,35 @@ TEST(Scenario, ThePaperRegimeDiffersFromTheDefaultOnlyInTheRelocator) {
   EXPECT_EQ(loose.SerializeAsString(), paper.SerializeAsString());
 }
 
+// The scaling scenarios are the default scenario in a longer world at the same densities.
+TEST(Scenario, TheLargerWorldsDifferFromTheDefaultOnlyInLengthAtTheSameDensity) {
+  const config::Scenario paper = testing::PaperScenario();
+  const auto area = [](const config::Box& b) {
+    return (b.max_x_m() - b.min_x_m()) * (b.max_y_m() - b.min_y_m());
+  };
+  for (const char* name : {"paper-10x", "paper-100x", "paper-2m"}) {
+    SCOPED_TRACE(name);
+    config::Scenario big =
+        LoadScenario(testing::SourcePath(std::string("scenarios/") + name + ".textproto"));
+    const double scale = area(big.world().bounds()) / area(paper.world().bounds());
+    EXPECT_GE(scale, 10.0);
+    EXPECT_DOUBLE_EQ(big.world().landmark_count(), scale * paper.world().landmark_count());
+    EXPECT_DOUBLE_EQ(big.moving_objects().count(), scale * paper.moving_objects().count());
+    EXPECT_DOUBLE_EQ(area(big.mapped_area()), scale * area(paper.mapped_area()));
+    EXPECT_EQ(big.mapped_area().min_y_m(), paper.mapped_area().min_y_m());
+    EXPECT_EQ(big.mapped_area().max_y_m(), paper.mapped_area().max_y_m());
+    config::Scenario base = paper;
+    for (config::Scenario* s : {&big, &base}) {
+      s->clear_name();
+      s->mutable_world()->clear_bounds();
+      s->mutable_world()->clear_landmark_count();
+      s->clear_mapped_area();
+      s->mutable_moving_objects()->clear_count();
+    }
+    EXPECT_EQ(big.SerializeAsString(), base.SerializeAsString());
+  }
+}
+
 TEST(Scenario, AMalformedFileFailsWithFileLineAndColumn) {
   const std::string text = "name: \"x\"\nworld {\n  landmark_count: -3\n}\n";
   EXPECT_THAT(ErrorOf([&] { ParseScenarioText(text, "bad.textproto"); }),
