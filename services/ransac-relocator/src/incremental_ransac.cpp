@@ -119,7 +119,7 @@ IncrementalRansac::IncrementalRansac(const config::Relocator& options,
     : options_(options),
       seed_(seed),
       rng_(MakeRandomStream(seed, std::string("ransac-relocator/") + SchemeName(options.scheme()))),
-      rule_(std::move(rule)),
+      rule_(rule != nullptr ? std::move(rule) : MakeOrderRule(options.scheme())),
       nearest_choice_(options.scheme() == config::Relocator::HYBRID &&
                       options.feature_choice() == config::Relocator::NEAREST_TO_SAMPLE) {
   Reset();

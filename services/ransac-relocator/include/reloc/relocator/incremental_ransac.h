@@ -176,7 +176,7 @@ struct GlobalMapIndex {
 class IncrementalRansac {
  public:
   IncrementalRansac(const config::Relocator& options, std::uint64_t seed);
-  // With an order rule of one's own instead of the scheme's (order_rule.h).
+  // With an order rule of one's own instead of the scheme's (order_rule.h; null: the scheme's).
   IncrementalRansac(const config::Relocator& options,
                     std::uint64_t seed,
                     std::unique_ptr<OrderRule> rule);
