@@ -16,14 +16,4 @@ std::unique_ptr<OrderRule> MakeOrderRule(config::Relocator::Scheme scheme) {
   return MakeHybridRule();  // unreachable: the scenario's validation knows every scheme
 }
 
-void RepeatPasses(ScoringContext& context,
-                  std::uint64_t* scored,
-                  const std::function<void()>& pass) {
-  do {
-    const std::uint64_t before = *scored;
-    pass();
-    if (*scored == before) break;
-  } while (context.has_deadline() && !context.DeadlinePassed());
-}
-
 }  // namespace reloc::relocator

@@ -7,7 +7,6 @@
 // rule is another OrderRule and a case in MakeOrderRule. No DDS.
 
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <vector>
 
@@ -68,12 +67,6 @@ std::unique_ptr<OrderRule> MakeHybridRule();
 std::unique_ptr<OrderRule> MakeDepthFirstRule();
 std::unique_ptr<OrderRule> MakeBreadthFirstRule();
 std::unique_ptr<OrderRule> MakeExhaustiveRule();
-
-// Runs `pass` (which scores at most the budget) once; under a time budget again until the
-// deadline or until a pass scores nothing (depth-first and breadth-first).
-void RepeatPasses(ScoringContext& context,
-                  std::uint64_t* scored,
-                  const std::function<void()>& pass);
 
 // A copyable owner of an order rule (copies clone it): IncrementalRansac stays copyable.
 class OrderRuleHolder {
