@@ -18,6 +18,7 @@ add_library(reloc_node
     src/node/qos.cpp
     src/node/endpoints.cpp
     src/node/convert.cpp
+    src/node/map_parts.cpp
     src/node/ack_sender.cpp
     src/node/pairing_counters.cpp
     src/node/shutdown.cpp

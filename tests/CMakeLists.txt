@@ -25,7 +25,8 @@ reloc_unit_test(common_test
   SOURCES unit/se2_test.cpp unit/rng_test.cpp unit/sequence_test.cpp unit/lockstep_test.cpp
           unit/point_index_test.cpp unit/scenario_test.cpp unit/viewpoint_pairer_test.cpp)
 reloc_unit_test(node_test SOURCES unit/convert_test.cpp unit/dds_settings_test.cpp
-          unit/latency_log_test.cpp unit/sample_file_test.cpp LIBS reloc::node)
+          unit/latency_log_test.cpp unit/map_parts_test.cpp unit/sample_file_test.cpp
+          LIBS reloc::node)
 reloc_unit_test(detector_test SOURCES unit/detector_test.cpp
   LIBS reloc::detector reloc::simulator)
 reloc_unit_test(seif_test SOURCES unit/seif_test.cpp unit/local_mapper_test.cpp

@@ -7,7 +7,8 @@
 //
 // What a relocator must do on the topics (the same as ransac-relocator):
 //   run_info (latched)   follow the newest run (RunFollower); reset per-run state on a new one
-//   global_map (latched) index it (here with the project's GlobalMapIndex)
+//   global_map (latched, in parts) assemble it (dds::MapAssembler) and index it (here with the
+//                    project's GlobalMapIndex)
 //   local_map (stream)   one per viewpoint, the whole local map; drop repeats (SequenceTracker)
 //   estimate (stream)    one per local map, keyed by this relocator's --name
 //   ack                  in lockstep: ready (seq 0) once the map is in, then each viewpoint done
@@ -31,6 +32,7 @@
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
 #include "reloc/node/health.h"
+#include "reloc/node/map_parts.h"
 #include "reloc/node/run_follower.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
@@ -178,16 +180,23 @@ class Node {
       algorithm_.emplace(o_.relocator, o_.hypotheses, info.seed());
       tracker_ = SequenceTracker(1);
       ready_ = false;
+      has_map_for_run_ = false;
       last_seq_ = 0;
     }
-    std::vector<msg::GlobalMap> maps;
-    global_map_.Take(&maps);
-    if (!maps.empty()) map_ = maps.back();
+    // The map comes in parts (any order, before or after run_info); the assembler keeps them by
+    // run until one is whole.
+    std::vector<msg::GlobalMapPart> parts;
+    global_map_.Take(&parts);
+    for (const auto& part : parts) {
+      if (const auto why = maps_.Add(part); !why.empty()) spdlog::warn("map part refused: {}", why);
+    }
     if (!run_.run_id()) return;
-    if (map_ && map_->header().run_id() == *run_.run_id() && !has_map_for_run_) {
-      algorithm_->SetMap(FromIdl(*map_));
-      has_map_for_run_ = true;
-      spdlog::info("global map: {} landmarks", map_->landmarks().size());
+    if (!has_map_for_run_) {
+      if (auto map = maps_.TakeWhole(*run_.run_id())) {
+        algorithm_->SetMap(*map);
+        has_map_for_run_ = true;
+        spdlog::info("global map: {} landmarks", map->landmarks.size());
+      }
     }
     if (!ready_ && has_map_for_run_) {
       acks_.Send(*run_.run_id(), 0);
@@ -222,14 +231,14 @@ class Node {
   dds::Wakeup wakeup_;
   dds::Participant participant_;
   dds::Reader<msg::RunInfoPubSubType> run_info_;
-  dds::Reader<msg::GlobalMapPubSubType> global_map_;
+  dds::Reader<msg::GlobalMapPartPubSubType> global_map_;
   dds::Reader<msg::LocalMapPubSubType> local_map_;
   dds::Writer<msg::EstimatePubSubType> estimate_;
   dds::AckSender acks_;
   dds::RunFollower run_;
   SequenceTracker tracker_{1};
   std::optional<PlainRansac> algorithm_;
-  std::optional<msg::GlobalMap> map_;
+  dds::MapAssembler maps_;
   bool has_map_for_run_ = false;
   bool ready_ = false;
   std::uint64_t last_seq_ = 0;

@@ -10,6 +10,8 @@
 #include <string>
 
 #include "AckPubSubTypes.h"
+#include "reloc/node/convert.h"
+#include "reloc/node/map_parts.h"
 #include "reloc/node/recording.h"
 #include "reloc/node/sample_file.h"
 
@@ -136,6 +138,8 @@ int main(int argc, char** argv) {
   WriteTopicSeed<msg::LocalMapPubSubType>(topics, "local_map", 6, s.local_map);
   WriteTopicSeed<msg::EstimatePubSubType>(topics, "estimate", 7, s.estimate);
   WriteTopicSeed<msg::AckPubSubType>(topics, "ack", 8, s.ack);
+  const auto parts = reloc::dds::SplitMap(reloc::FromIdl(s.global_map));
+  WriteTopicSeed<msg::GlobalMapPartPubSubType>(topics, "global_map_part", 9, parts.front());
 
   namespace dds = reloc::dds;
   {
@@ -149,7 +153,8 @@ int main(int argc, char** argv) {
                     reinterpret_cast<const unsigned char*>(scenario.data()),
                     static_cast<std::uint32_t>(scenario.size()));
     out.Write<msg::RunInfoPubSubType>(dds::kTagRunInfo, s.run_info);
-    out.Write<msg::GlobalMapPubSubType>(dds::kTagGlobalMap, s.global_map);
+    out.Write<msg::GlobalMapPubSubType>(dds::kTagGlobalMap, s.global_map);  // format 1's
+    out.Write<msg::GlobalMapPartPubSubType>(dds::kTagGlobalMapPart, parts.front());
     out.Write<msg::OdometryPubSubType>(dds::kTagOdometry, s.odometry);
     out.Write<msg::ScanPubSubType>(dds::kTagScan, s.scan);
     out.Write<msg::GroundTruthPubSubType>(dds::kTagGroundTruth, s.truth);

@@ -1,8 +1,9 @@
 // Fuzz target: every topic type's deserialization from bytes off the wire (what a DataReader does
 // with a peer's payload) and its conversion to the core type (reloc/node/convert.h and the
-// relocator's estimate conversion). The first byte picks the type, the rest is the payload
-// (encapsulation header, then CDR). A payload that is not a sample must be refused, not crash or
-// exhaust memory; a sample must convert, and its conversion must convert back and serialize.
+// relocator's estimate conversion; a global map part through the assembler, map_parts.h). The first
+// byte picks the type, the rest is the payload (encapsulation header, then CDR). A payload that is
+// not a sample must be refused, not crash or exhaust memory; a sample must convert, and its
+// conversion must convert back and serialize.
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <cstdint>
@@ -18,6 +19,7 @@
 #include "RunInfoPubSubTypes.h"
 #include "ScanPubSubTypes.h"
 #include "reloc/node/convert.h"
+#include "reloc/node/map_parts.h"
 #include "reloc/relocator/estimate_convert.h"
 
 namespace {
@@ -57,7 +59,7 @@ void Check(const std::uint8_t* data, std::size_t size, const Convert& convert) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  const std::uint8_t which = data[0] % 9;
+  const std::uint8_t which = data[0] % 10;
   ++data;
   --size;
   namespace msg = reloc::msg;
@@ -93,6 +95,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case 7:
       Check<msg::EstimatePubSubType>(data, size, [](const msg::Estimate& s) {
         return reloc::relocator::ToIdl(reloc::relocator::FromIdl(s), s.scheme());
+      });
+      break;
+    case 9:
+      // A part goes through the assembler (refused, held, or whole) and the map back into parts.
+      Check<msg::GlobalMapPartPubSubType>(data, size, [](const msg::GlobalMapPart& s) {
+        reloc::dds::MapAssembler assembler;
+        if (!assembler.Add(s).empty()) return s;
+        const auto whole = assembler.TakeWhole(s.header().run_id());
+        return whole ? reloc::dds::SplitMap(*whole, s.landmarks().size() + 1).front() : s;
       });
       break;
     default:

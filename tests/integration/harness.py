@@ -194,13 +194,13 @@ class PipelineTestCase(unittest.TestCase):
         return json.loads(out)
 
     def start_pipeline(self, ratio, out, schemes=SCHEMES, dds=(), dds_per_stage=None,
-                       prefixes=None, scenario=None, source="sensor-simulator"):
+                       prefixes=None, scenario=None, source="sensor-simulator", source_args=()):
         """The whole pipeline in lockstep, one process per stage, the evaluator writing to `out`.
         `dds`: DDS options for every process, or `dds_per_stage[stage]` per stage;
         `prefixes[stage]`: a command prefix per stage (stages: simulator, detector, seif,
         evaluator, and each scheme); `scenario`: a scenario file for every stage (default: the
-        default scenario), played by `source` (sensor-simulator or dataset-player). Returns the
-        evaluator."""
+        default scenario), played by `source` (sensor-simulator or dataset-player) with
+        `source_args`. Returns the evaluator."""
         prefixes = prefixes or {}
         dds_per_stage = dds_per_stage or {}
         scenario_args = ("--scenario", scenario) if scenario else ()
@@ -214,7 +214,7 @@ class PipelineTestCase(unittest.TestCase):
         expect = []
         for name in ("landmark-detector", "seif", "evaluator", *schemes):
             expect += ["--expect", name]
-        start("simulator", source, "--change-ratio", ratio, *expect)
+        start("simulator", source, "--change-ratio", ratio, *expect, *source_args)
         start("detector", "landmark-detector", "--exit-when-done")
         start("seif", "seif", "--exit-when-done")
         for s in schemes:

@@ -28,12 +28,17 @@ wait-ack landmark-detector 0
 wait-ack seif 0
 wait-ack evaluator 0
 # The relocator is ready without a map after --map-wait-s; then global maps: no area, zero
-# landmarks, non-finite landmarks, more landmarks than allowed.
+# landmarks, non-finite landmarks, a part of more landmarks than allowed, a part beyond its
+# count, parts that overlap (the second starts the map again) and leave a landmark uncovered.
 wait-ack hybrid 0
 global-map 0 0 0 0
 global-map -50 -50 50 50
 global-map -50 -50 50 50 nan:0 5:0 0:5 inf:inf
-global-map -50 -50 50 50 fill=1048577
+global-map -50 -50 50 50 fill=65537
+global-map -50 -50 50 50 part=2 parts=2 0:0
+global-map -50 -50 50 50 part=0 parts=2 first=0 count=5 0:0 5:0 0:5
+global-map -50 -50 50 50 part=1 parts=2 first=2 count=5 7:7 1:1
+global-map -50 -50 50 50 part=0 parts=2 first=0 count=5 0:0 5:0
 # Odometry and scans (for the detector): NaN and infinite values, an empty and an oversized
 # scan, seq 0, huge seqs, viewpoint 5 before 4, a repeated scan, another run's odometry.
 odometry 1 nan 0 0
@@ -158,7 +163,7 @@ class MalformedSamplesTest(PipelineTestCase):
         self.assertIn("features seq 7 rejected: returns holds 65537", seif)
         relocator = stages["hybrid"].output()
         self.assertIn("global map refused", relocator)
-        self.assertIn("global map refused: landmarks holds 1048577 (at most 1048576)", relocator)
+        self.assertIn("global map part refused: landmarks holds 65537 (at most 65536)", relocator)
         self.assertIn("local_map seq 22 rejected: features holds 1048577", relocator)
         self.assertIn("local map 23: repeated or older", relocator)
         ev = evaluator.output()
@@ -200,7 +205,8 @@ class MalformedSamplesTest(PipelineTestCase):
         self.assertGreaterEqual(seif_junk["oversized"], 1, seif_junk)
         self.assertGreaterEqual(seif_junk["with a seq outside the run"], 2, seif_junk)
         reloc_junk = counts(last_line(stages["hybrid"], "run replaced:"))
-        self.assertGreaterEqual(reloc_junk["maps refused"], 4, reloc_junk)
+        self.assertGreaterEqual(reloc_junk["maps refused"], 3, reloc_junk)
+        self.assertGreaterEqual(reloc_junk["map parts refused"], 3, reloc_junk)
         self.assertGreaterEqual(reloc_junk["oversized"], 1, reloc_junk)
         self.assertGreaterEqual(reloc_junk["with a seq outside the run"], 2, reloc_junk)
         self.assertGreaterEqual(reloc_junk["non-finite features"], 1, reloc_junk)

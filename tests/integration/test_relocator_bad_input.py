@@ -17,9 +17,10 @@ run 77 6
 wait-ack hybrid 0
 local-map 1 1:0:0 2:5:0 3:0:5
 wait-estimate hybrid 1
-# An unusable map (no area), then a usable one.
+# An unusable map (no area), then a usable one in two parts, the second first.
 global-map 0 0 0 0
-global-map -50 -50 50 50 0:0 5:0 0:5 7:7 -20:3 12:-9
+global-map -50 -50 50 50 part=1 parts=2 first=3 count=6 7:7 -20:3 12:-9
+global-map -50 -50 50 50 part=0 parts=2 first=0 count=6 0:0 5:0 0:5
 # Two features only: nothing to make a triple of.
 local-map 2 1:0:0 2:5:0
 wait-estimate hybrid 2
@@ -59,6 +60,7 @@ class RelocatorBadInputTest(PipelineTestCase):
         out = relocator.output()
         self.assertIn("no usable global map after", out)
         self.assertIn("global map refused", out)
+        self.assertIn("global map whole: 6 landmarks", out)
         self.assertIn("local map 2: repeated or older", out)
         final = relocator.wait_for_line("done:", 5)
         for expected in ("6 estimates published", "1 of another run", "1 duplicates",

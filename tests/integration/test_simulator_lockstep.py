@@ -51,7 +51,8 @@ class SimulatorLockstepTest(PipelineTestCase):
 
     def test_a_late_joiner_still_receives_the_global_map_whole(self):
         world = self.describe()
-        sim = self.start("sensor-simulator", "--expect", "gate")
+        # In parts of 300 landmarks: 14 instances of the keyed topic, each latched.
+        sim = self.start("sensor-simulator", "--expect", "gate", "--map-part-landmarks", "300")
         # The map is published before any consumer exists; join only afterwards.
         sim.wait_for_line("published run_info and global map", 60)
         late = self.tmp / "late.json"
@@ -60,6 +61,8 @@ class SimulatorLockstepTest(PipelineTestCase):
         self.assertEqual(joiner.wait(90), 0, joiner.output())
         self.assertEqual(self.read_json(late)["global_map_landmarks"],
                          world["global_map_landmarks"])
+        self.assertEqual(self.read_json(late)["global_map_parts"],
+                         -(-world["global_map_landmarks"] // 300))
         # The simulator is still waiting for its lockstep consumer; let the run finish.
         gate = self.start("topic-monitor", "--name", "gate", "--ack", "--timeout-s", "120")
         self.assertEqual(gate.wait(150), 0, gate.output())

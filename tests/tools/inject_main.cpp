@@ -13,6 +13,8 @@
 //   wait-features SEQ                          until features of SEQ arrived
 //   wait-local-map SEQ                         until a local map of SEQ arrived
 //   global-map [run=ID] MINX MINY MAXX MAXY [X:Y ...]   the mapped area and its landmarks (latched)
+//              [part=K parts=N first=F count=C]       as part K of N, landmarks F.. of C (default:
+//                                              the whole map in one part)
 //   local-map SEQ [run=ID] [ID:X:Y ...]        as seif would publish it; all listed ids observed
 //   wait-estimate NAME SEQ                     until relocator NAME's estimate of SEQ arrived
 //   truth SEQ X Y THETA [run=ID] [fill=N]       ground truth: the robot's pose, N returns
@@ -167,13 +169,21 @@ class Injector {
       std::vector<std::vector<double>> tuples;
       std::string token;
       std::size_t fill = 0;
+      std::map<std::string, std::uint32_t> part_keys;  // global-map: part= parts= first= count=
       while (in >> token) {
         if (token.rfind("run=", 0) == 0) {
           header.run_id(std::stoull(token.substr(4)));
           continue;
         }
+
         if (token.rfind("fill=", 0) == 0) {
           fill = std::stoull(token.substr(5));
+          continue;
+        }
+        if (const auto eq = token.find('='); eq != std::string::npos) {
+          if (command != "global-map") return Fail(number, "unknown key in " + token);
+          part_keys[token.substr(0, eq)] =
+              static_cast<std::uint32_t>(std::stoul(token.substr(eq + 1)));
           continue;
         }
         std::vector<double> parts;
@@ -188,7 +198,7 @@ class Injector {
       }
       if (command == "global-map") {
         if (numbers.size() != 4) return Fail(number, "global-map wants MINX MINY MAXX MAXY");
-        msg::GlobalMap m;
+        msg::GlobalMapPart m;
         m.header(header);
         m.mapped_area().min_x_m(numbers[0]);
         m.mapped_area().min_y_m(numbers[1]);
@@ -205,6 +215,15 @@ class Injector {
         filler.x_m(1.0);
         filler.y_m(1.0);
         m.landmarks().insert(m.landmarks().end(), fill, filler);
+        // One whole map in one part unless the keys say otherwise.
+        const auto key = [&](const char* name, std::uint32_t otherwise) {
+          const auto it = part_keys.find(name);
+          return it == part_keys.end() ? otherwise : it->second;
+        };
+        m.part(key("part", 0));
+        m.part_count(key("parts", 1));
+        m.first_landmark(key("first", 0));
+        m.landmark_count(key("count", static_cast<std::uint32_t>(m.landmarks().size())));
         return Send(global_map_out_, m, number);
       }
       if (!numbers.empty()) return Fail(number, "local-map wants SEQ then ID:X:Y features");
@@ -489,7 +508,7 @@ class Injector {
   dds::Writer<msg::FeaturesPubSubType> features_out_;
   dds::Reader<msg::LocalMapPubSubType> local_map_;
   dds::Reader<msg::AckPubSubType> acks_;
-  dds::Writer<msg::GlobalMapPubSubType> global_map_out_;
+  dds::Writer<msg::GlobalMapPartPubSubType> global_map_out_;
   dds::Writer<msg::LocalMapPubSubType> local_map_out_;
   dds::Reader<msg::EstimatePubSubType> estimates_;
   dds::Writer<msg::GroundTruthPubSubType> truth_out_;

@@ -7,6 +7,8 @@
 
 #include "GroundTruthPubSubTypes.h"
 #include "reloc/common/config_error.h"
+#include "reloc/node/convert.h"
+#include "reloc/node/map_parts.h"
 #include "reloc/node/recording.h"
 
 namespace reloc::dds {
@@ -188,6 +190,50 @@ TEST(Recording, DamageBeforeTheFormatRecordIsNotARecording) {
     EXPECT_NE(std::string(e.what()).find("not a recording: "), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("offset 8"), std::string::npos) << e.what();
   }
+  std::filesystem::remove(path);
+}
+
+void WriteFormat(SampleFileWriter& writer) {
+  const std::string format = kRecordingFormat;
+  writer.WriteRecord(kTagFormat,
+                     reinterpret_cast<const unsigned char*>(format.data()),
+                     static_cast<std::uint32_t>(format.size()));
+}
+
+TEST(Recording, TheMapIsAssembledFromItsPartsAndAWholeOneOfFormatOneIsRead) {
+  GlobalMap map;
+  map.stamp = StampedSeq{5, 0, 0};
+  map.mapped_area = Box2{0.0, 0.0, 10.0, 10.0};
+  for (int i = 0; i < 9; ++i) map.landmarks.emplace_back(i, 9 - i);
+  const std::string path = TempPath("parts.relocrec");
+  {
+    SampleFileWriter writer(path, false);
+    WriteFormat(writer);
+    auto parts = SplitMap(map, 4);
+    auto contradicting = parts[0];
+    contradicting.part(5);  // of 3
+    writer.Write<msg::GlobalMapPartPubSubType>(kTagGlobalMapPart, parts[2]);
+    writer.Write<msg::GlobalMapPartPubSubType>(kTagGlobalMapPart, contradicting);
+    writer.Write<msg::GlobalMapPartPubSubType>(kTagGlobalMapPart, parts[0]);
+    writer.Write<msg::GlobalMapPartPubSubType>(kTagGlobalMapPart, parts[1]);
+  }
+  const Recording parted = ReadRecording(path);
+  ASSERT_TRUE(parted.global_map.has_value());
+  EXPECT_EQ(parted.global_map->landmarks, map.landmarks);
+  EXPECT_EQ(parted.global_map->stamp.run_id, 5u);
+  EXPECT_EQ(parted.refused_map_parts, 1u);
+
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) - 10);  // part 1 cut
+  EXPECT_FALSE(ReadRecording(path).global_map.has_value());
+
+  {
+    SampleFileWriter writer(path, false);
+    WriteFormat(writer);
+    writer.Write<msg::GlobalMapPubSubType>(kTagGlobalMap, ToIdl(map));
+  }
+  const Recording whole = ReadRecording(path);
+  ASSERT_TRUE(whole.global_map.has_value());
+  EXPECT_EQ(whole.global_map->landmarks, map.landmarks);
   std::filesystem::remove(path);
 }
 

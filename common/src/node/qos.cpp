@@ -27,6 +27,10 @@ void ApplyPreset(QosPreset preset, int per_instance, int instances, Qos& qos) {
   } else {
     qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     qos.history().depth = kLatchedHistoryDepth;
+    // The global map's parts are instances of one keyed topic: a late joiner gets all of them.
+    qos.resource_limits().max_samples_per_instance = kLatchedHistoryDepth;
+    qos.resource_limits().max_instances = kLatchedInstances;
+    qos.resource_limits().max_samples = kLatchedHistoryDepth * kLatchedInstances;
   }
 }
 

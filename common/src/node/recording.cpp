@@ -1,6 +1,8 @@
 #include "reloc/node/recording.h"
 
 #include "reloc/common/config_error.h"
+#include "reloc/node/convert.h"
+#include "reloc/node/map_parts.h"
 #include "reloc/node/sample_file.h"
 
 namespace reloc::dds {
@@ -20,6 +22,7 @@ Recording ReadRecording(const std::string& path) {
   if (!reader.ok()) throw ConfigError(reader.error());
   Recording out;
   SampleRecord record;
+  MapAssembler parts;
   bool format_seen = false;
   while (reader.Next(&record)) {
     ++out.records;
@@ -43,7 +46,17 @@ Recording ReadRecording(const std::string& path) {
       }
       case kTagGlobalMap: {
         msg::GlobalMap map;
-        if (Decode<msg::GlobalMapPubSubType>(record, &map, &out)) out.global_map = map;
+        if (Decode<msg::GlobalMapPubSubType>(record, &map, &out)) out.global_map = FromIdl(map);
+        break;
+      }
+      case kTagGlobalMapPart: {
+        msg::GlobalMapPart part;
+        if (!Decode<msg::GlobalMapPartPubSubType>(record, &part, &out)) break;
+        if (!parts.Add(part).empty()) {
+          ++out.refused_map_parts;
+        } else if (auto map = parts.TakeWhole(part.header().run_id())) {
+          out.global_map = std::move(*map);
+        }
         break;
       }
       case kTagOdometry: {

@@ -1,4 +1,5 @@
 #include "reloc/common/scenario.h"
+#include "reloc/node/sample_limits.h"
 #include "reloc/node/source_node.h"
 
 namespace reloc {
@@ -33,6 +34,11 @@ void AddSourceOptions(CLI::App& app, SourceCli& cli) {
                  cli.node.resume_wait_s,
                  "With --resume: how long to listen for the consumers' acknowledgements")
       ->check(CLI::Range(0.1, 60.0))
+      ->capture_default_str();
+  app.add_option("--map-part-landmarks",
+                 cli.node.map_part_landmarks,
+                 "Landmarks per part of the global map on the wire")
+      ->check(CLI::Range(std::size_t{1}, dds::kMaxPartLandmarks))
       ->capture_default_str();
   AddCommonOptions(app, cli.node.common);
 }

@@ -22,6 +22,7 @@
 #include "reloc/node/endpoints.h"
 #include "reloc/node/health.h"
 #include "reloc/node/lockstep_gate.h"
+#include "reloc/node/map_parts.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
 
@@ -72,8 +73,13 @@ class SourceNode {
     gate_.set_run(source_->run_id(), source_->viewpoint_count());
     const auto keep_trying = [] { return !ShutdownRequested(); };
     if (!run_info_.Write(ToIdl(source_->run_info(false)), keep_trying)) return 1;
-    if (!global_map_.Write(ToIdl(source_->global_map()), keep_trying)) return 1;
-    spdlog::info("published run_info and global map (latched)");
+    const GlobalMap map = source_->global_map();
+    const std::size_t parts =
+        dds::WriteMap(global_map_, map, options_.map_part_landmarks, keep_trying);
+    if (parts == 0) return 1;
+    spdlog::info("published run_info and global map ({} landmarks in {} parts; latched)",
+                 map.landmarks.size(),
+                 parts);
 
     if (lockstep) {
       spdlog::info("lockstep: waiting for consumers: {}", Join(gate_.book().expected()));
@@ -201,7 +207,7 @@ class SourceNode {
   std::unique_ptr<SensorSource> source_;  // the simulator or a dataset player
   dds::Participant participant_;
   dds::Writer<msg::RunInfoPubSubType> run_info_;
-  dds::Writer<msg::GlobalMapPubSubType> global_map_;
+  dds::Writer<msg::GlobalMapPartPubSubType> global_map_;
   dds::Writer<msg::OdometryPubSubType> odometry_;
   dds::Writer<msg::ScanPubSubType> scan_;
   dds::Writer<msg::GroundTruthPubSubType> ground_truth_;

@@ -16,6 +16,7 @@
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
 #include "reloc/node/health.h"
+#include "reloc/node/map_parts.h"
 #include "reloc/node/run_follower.h"
 #include "reloc/node/sample_limits.h"
 #include "reloc/node/shutdown.h"
@@ -77,9 +78,9 @@ class RelocatorNode {
     std::vector<msg::RunInfo> infos;
     run_info_.Take(&infos);
     for (const auto& info : infos) OnRunInfo(info);
-    std::vector<msg::GlobalMap> maps;
-    global_map_.Take(&maps);
-    for (const auto& m : maps) OnGlobalMap(m);
+    std::vector<msg::GlobalMapPart> parts;
+    global_map_.Take(&parts);
+    for (const auto& part : parts) OnMapPart(part);
     if (!run_.run_id()) return;  // local maps wait in the reader until the run is known
     if (!ready_sent_ && local_map_.matched() > 0) {
       const double waited = std::chrono::duration<double>(Clock::now() - run_start_).count();
@@ -120,28 +121,40 @@ class RelocatorNode {
     last_seq_ = 0;
     published_ = 0;
     run_start_ = Clock::now();
-    if (pending_map_ && pending_map_->header().run_id() == *run_.run_id()) {
-      ApplyMap(*pending_map_);
-    }
-    pending_map_.reset();
+    if (auto map = maps_.TakeWhole(*run_.run_id())) ApplyMap(*map);
   }
 
-  void OnGlobalMap(const msg::GlobalMap& m) {
-    if (const auto why = dds::Oversized(m); !why.empty()) {
-      ++maps_refused_;
-      spdlog::warn("global map refused: {}", why);
+  // Parts of the global map come in any order, before or after their run's run_info: the
+  // assembler keeps them by run until the map is whole.
+  void OnMapPart(const msg::GlobalMapPart& part) {
+    if (!first_part_at_) first_part_at_ = Clock::now();
+    const auto restarts = maps_.restarts();
+    if (const auto why = maps_.Add(part); !why.empty()) {
+      if (maps_.refused() == 1) {
+        spdlog::warn("global map part refused: {} (further ones counted)", why);
+      }
       return;
     }
-    if (!run_.run_id() || m.header().run_id() != *run_.run_id()) {
-      pending_map_ = m;  // a map of a run not announced yet (or the next one): keep the latest
-      return;
+    if (maps_.restarts() != restarts) {
+      spdlog::warn("global map part {} of run {:016x} starts its map again: {}",
+                   part.part(),
+                   part.header().run_id(),
+                   maps_.last_restart());
     }
-    ApplyMap(m);
+    if (!run_.run_id() || part.header().run_id() != *run_.run_id()) return;
+    if (auto map = maps_.TakeWhole(*run_.run_id())) ApplyMap(*map);
   }
 
-  void ApplyMap(const msg::GlobalMap& m) {
+  void ApplyMap(const GlobalMap& map) {
     std::string why;
-    const GlobalMap map = reloc::FromIdl(m);
+    const auto now = Clock::now();
+    spdlog::info(
+        "global map whole: {} landmarks, {:.2f} s after its first part came, {:.2f} s after the "
+        "run began",
+        map.landmarks.size(),
+        std::chrono::duration<double>(now - first_part_at_.value_or(now)).count(),
+        std::chrono::duration<double>(now - run_start_).count());
+    first_part_at_.reset();
     if (!relocator_->SetGlobalMap(map, &why)) {
       ++maps_refused_;
       spdlog::warn("global map refused ({} landmarks): {}; waiting for a usable one",
@@ -212,8 +225,8 @@ class RelocatorNode {
     spdlog::info(
         "{}: {} estimates published, {} hypotheses from {} triples, {} pairs scored; rejected: {}, "
         "{} duplicates, {} stale, {} missing local maps, {} non-finite "
-        "features, {} vanished features, {} duplicate feature ids, {} maps refused; {} draws "
-        "without an informative pair",
+        "features, {} vanished features, {} duplicate feature ids, {} maps refused, {} map parts "
+        "refused; {} draws without an informative pair",
         when,
         published_,
         s.hypotheses,
@@ -227,6 +240,7 @@ class RelocatorNode {
         s.vanished_features,
         s.duplicate_feature_ids,
         maps_refused_,
+        maps_.refused(),
         s.unscorable_draws);
   }
 
@@ -234,13 +248,13 @@ class RelocatorNode {
   dds::Wakeup wakeup_;
   dds::Participant participant_;
   dds::Reader<msg::RunInfoPubSubType> run_info_;
-  dds::Reader<msg::GlobalMapPubSubType> global_map_;
+  dds::Reader<msg::GlobalMapPartPubSubType> global_map_;
   dds::Reader<msg::LocalMapPubSubType> local_map_;
   dds::Writer<msg::EstimatePubSubType> estimate_;
   dds::AckSender acks_;
   dds::RunFollower run_;
   std::optional<IncrementalRansac> relocator_;
-  std::optional<msg::GlobalMap> pending_map_;
+  dds::MapAssembler maps_;
   std::vector<msg::LocalMap> early_local_;
   SequenceTracker tracker_{1};
   bool ready_sent_ = false;
@@ -250,6 +264,7 @@ class RelocatorNode {
   std::uint64_t maps_refused_ = 0;
   RelocationState last_state_ = RelocationState::kWaitingForMap;
   Clock::time_point run_start_ = Clock::now();
+  std::optional<Clock::time_point> first_part_at_;  // of the map being put together
   ShutdownCallback on_shutdown_;
 };
 

@@ -60,7 +60,7 @@ class RecordingSource : public SensorSource {
   }
   std::uint64_t run_id() const override { return run_id_; }
   GlobalMap global_map() const override {
-    GlobalMap map = FromIdl(*recording_.global_map);
+    GlobalMap map = *recording_.global_map;
     map.stamp.run_id = run_id_;
     return map;
   }
@@ -99,7 +99,7 @@ int PlayLocalMaps(const dds::Recording& r, std::uint32_t count, const SourceNode
   dds::Participant participant("player", options.common.domain, DdsSettingsOf(options.common));
   dds::Writer<msg::RunInfoPubSubType> run_info(
       participant, topics::kRunInfo, dds::QosPreset::kLatched);
-  dds::Writer<msg::GlobalMapPubSubType> global_map(
+  dds::Writer<msg::GlobalMapPartPubSubType> global_map(
       participant, topics::kGlobalMap, dds::QosPreset::kLatched);
   dds::Writer<msg::GroundTruthPubSubType> truth(
       participant, topics::kGroundTruth, dds::QosPreset::kStream);
@@ -115,9 +115,12 @@ int PlayLocalMaps(const dds::Recording& r, std::uint32_t count, const SourceNode
   info.header().run_id(run_id);
   info.viewpoint_count(count);
   info.finished(false);
-  msg::GlobalMap map = *r.global_map;
-  map.header().run_id(run_id);
-  if (!run_info.Write(info, keep_trying) || !global_map.Write(map, keep_trying)) return 1;
+  GlobalMap map = *r.global_map;
+  map.stamp.run_id = run_id;
+  if (!run_info.Write(info, keep_trying) ||
+      dds::WriteMap(global_map, map, options.map_part_landmarks, keep_trying) == 0) {
+    return 1;
+  }
   spdlog::info("run {:016x}: {} local maps; waiting for {}",
                run_id,
                count,

@@ -116,11 +116,11 @@ class Recorder {
         finished_ = finished_ || info.finished();
       }
     }
-    std::vector<msg::GlobalMap> maps;
-    global_map_.Take(&maps);
-    for (const auto& m : maps) {
+    std::vector<msg::GlobalMapPart> parts;
+    global_map_.Take(&parts);
+    for (const auto& m : parts) {
       if (run_.Admit(m, &early_maps_, "global_map"))
-        Record<msg::GlobalMapPubSubType>(dds::kTagGlobalMap, m);
+        Record<msg::GlobalMapPartPubSubType>(dds::kTagGlobalMapPart, m);
     }
     if (!run_.run_id()) return;
     if (!ready_sent_ && odometry_.reader.matched() > 0 && scan_.reader.matched() > 0) {
@@ -206,8 +206,8 @@ class Recorder {
                  info.scenario_name(),
                  info.viewpoint_count(),
                  path_);
-    run_.Replay(&early_maps_, [this](const msg::GlobalMap& m) {
-      Record<msg::GlobalMapPubSubType>(dds::kTagGlobalMap, m);
+    run_.Replay(&early_maps_, [this](const msg::GlobalMapPart& m) {
+      Record<msg::GlobalMapPartPubSubType>(dds::kTagGlobalMapPart, m);
     });
     ReplayEarly(odometry_);
     ReplayEarly(scan_);
@@ -240,7 +240,7 @@ class Recorder {
   dds::Wakeup wakeup_;
   dds::Participant participant_;
   dds::Reader<msg::RunInfoPubSubType> run_info_;
-  dds::Reader<msg::GlobalMapPubSubType> global_map_;
+  dds::Reader<msg::GlobalMapPartPubSubType> global_map_;
   Stream<msg::OdometryPubSubType> odometry_;
   Stream<msg::ScanPubSubType> scan_;
   Stream<msg::GroundTruthPubSubType> truth_;
@@ -249,7 +249,7 @@ class Recorder {
   dds::Reader<msg::EstimatePubSubType> estimates_;
   dds::AckSender acks_;
   dds::RunFollower run_;
-  std::vector<msg::GlobalMap> early_maps_;
+  std::vector<msg::GlobalMapPart> early_maps_;
   std::vector<msg::Estimate> early_estimates_;
   std::map<std::string, std::uint64_t> last_estimate_;
   std::string scenario_text_;

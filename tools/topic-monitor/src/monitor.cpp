@@ -23,6 +23,7 @@
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
 #include "reloc/node/health.h"
+#include "reloc/node/map_parts.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
 
@@ -188,22 +189,28 @@ class Monitor {
     for (const auto& info : infos) OnRunInfo(info);
     if (!run_id_) return;  // stream samples wait in the readers until the run is known
 
-    std::vector<msg::GlobalMap> maps;
-    global_map_.Take(&maps);
-    // A new run's map may come before its run_info: keep the latest map size of every run.
-    for (const auto& map : maps) {
-      if (map_sizes_by_run_.size() > 8) map_sizes_by_run_.erase(map_sizes_by_run_.begin());
-      map_sizes_by_run_[map.header().run_id()] = map.landmarks().size();
-      if (map.header().run_id() != *run_id_ || map_size_) continue;
-      spdlog::info("global map: {} landmarks in [{}, {}] x [{}, {}]",
-                   map.landmarks().size(),
-                   map.mapped_area().min_x_m(),
-                   map.mapped_area().max_x_m(),
-                   map.mapped_area().min_y_m(),
-                   map.mapped_area().max_y_m());
+    std::vector<msg::GlobalMapPart> parts;
+    global_map_.Take(&parts);
+    // A new run's map may come before its run_info, in parts in any order: the assembler keeps
+    // them by run until this run's is whole.
+    for (const auto& part : parts) {
+      if (const auto why = maps_.Add(part); !why.empty()) {
+        spdlog::warn("global map part refused: {}", why);
+      } else if (part.header().run_id() == *run_id_) {
+        map_parts_ = part.part_count();
+      }
     }
-    if (const auto it = map_sizes_by_run_.find(*run_id_); it != map_sizes_by_run_.end()) {
-      map_size_ = it->second;
+    if (!map_size_) {
+      if (auto map = maps_.TakeWhole(*run_id_)) {
+        map_size_ = map->landmarks.size();
+        spdlog::info("global map: {} landmarks in {} parts, in [{}, {}] x [{}, {}]",
+                     map->landmarks.size(),
+                     map_parts_,
+                     map->mapped_area.min_x_m,
+                     map->mapped_area.max_x_m,
+                     map->mapped_area.min_y_m,
+                     map->mapped_area.max_y_m);
+      }
     }
     if (options_.map_only) return;
     if (acks_ && !ready_sent_ && map_size_) {
@@ -323,9 +330,11 @@ class Monitor {
         << ", \"viewpoints_expected\": " << expected_viewpoints_
         << ", \"viewpoints_complete\": " << done_
         << ", \"global_map_landmarks\": " << (map_size_ ? static_cast<long long>(*map_size_) : -1)
-        << ", \"returns\": " << returns_ << ", \"moving_returns\": " << moving_returns_
-        << ", \"elapsed_s\": " << elapsed_s_ << ", \"odometry\": " << odometry_book_.Json()
-        << ", \"scan\": " << scan_book_.Json() << ", \"ground_truth\": " << truth_book_.Json();
+        << ", \"global_map_parts\": " << map_parts_
+        << ", \"global_map_parts_refused\": " << maps_.refused() << ", \"returns\": " << returns_
+        << ", \"moving_returns\": " << moving_returns_ << ", \"elapsed_s\": " << elapsed_s_
+        << ", \"odometry\": " << odometry_book_.Json() << ", \"scan\": " << scan_book_.Json()
+        << ", \"ground_truth\": " << truth_book_.Json();
     if (local_map_) {
       const auto& robot = last_local_map_.robot_in_local();
       out << ", \"local_map\": " << local_map_book_.Json()
@@ -381,7 +390,7 @@ class Monitor {
   // Delivery latency per topic (reception minus source time), declared before the readers.
   std::map<std::string, dds::LatencyLog> latency_;
   dds::Reader<msg::RunInfoPubSubType> run_info_;
-  dds::Reader<msg::GlobalMapPubSubType> global_map_;
+  dds::Reader<msg::GlobalMapPartPubSubType> global_map_;
   dds::Reader<msg::OdometryPubSubType> odometry_;
   dds::Reader<msg::ScanPubSubType> scan_;
   dds::Reader<msg::GroundTruthPubSubType> ground_truth_;
@@ -426,6 +435,7 @@ class Monitor {
   // Everything below run_id_ belongs to one run (ResetRunState).
   void ResetRunState() {
     map_size_.reset();
+    map_parts_ = 0;
     ready_sent_ = false;
     done_ = returns_ = moving_returns_ = 0;
     last_truth_ = msg::GroundTruth();
@@ -445,7 +455,8 @@ class Monitor {
     estimates_unexpected_ = 0;
   }
 
-  std::map<std::uint64_t, std::size_t> map_sizes_by_run_;
+  dds::MapAssembler maps_;
+  std::uint32_t map_parts_ = 0;
   std::optional<std::uint64_t> run_id_;
   std::optional<std::size_t> map_size_;
   std::uint32_t expected_viewpoints_ = 0;

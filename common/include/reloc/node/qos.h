@@ -6,8 +6,9 @@
 //   between matched endpoints, and a reader that matches a moment after a write (lockstep
 //   start-up) still receives it. A writer whose history is full blocks until the oldest sample is
 //   acknowledged; a reader holds a bounded number of samples too (kStreamReaderLimit).
-// kLatched: reliable, transient-local, keep-last of a few: the last value of state (the global
-//   map, run info) for late joiners. Depth > 1: with depth 1 a first sample was seen lost.
+// kLatched: reliable, transient-local, keep-last of a few per instance: the last value of state
+//   (the global map's parts, run info) for late joiners. Depth > 1: with depth 1 a first sample
+//   was seen lost.
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
@@ -51,5 +52,8 @@ inline constexpr int kStreamReaderLimit = 4096;
 inline constexpr int kStreamReaderPerInstance = 1024;
 inline constexpr int kStreamReaderInstances = 16;
 inline constexpr int kLatchedHistoryDepth = 4;
+// Instances a latched topic holds: the parts of one global map (sample_limits.h kMaxMapParts;
+// Fast DDS's default, 10, would hold a map of 10 parts).
+inline constexpr int kLatchedInstances = 256;
 
 }  // namespace reloc::dds

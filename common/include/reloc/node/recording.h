@@ -5,8 +5,9 @@
 //   kTagFormat    "reloc-recording 1" (UTF-8)
 //   kTagScenario  the scenario's text (the textproto the stages ran with; UTF-8)
 //   then every sample as it arrived, serialized as on the wire (encapsulation + CDR) of its IDL
-//   type (idl/*.idl): kTagRunInfo, kTagGlobalMap, kTagOdometry, kTagScan, kTagGroundTruth,
-//   kTagFeatures, kTagLocalMap, kTagEstimate.
+//   type (idl/*.idl): kTagRunInfo, kTagGlobalMapPart (the global map's parts; recorders before
+//   the map came in parts wrote it whole, kTagGlobalMap), kTagOdometry, kTagScan,
+//   kTagGroundTruth, kTagFeatures, kTagLocalMap, kTagEstimate.
 // docs/recording.md has the schema and how to read a recording without this code.
 
 #include <cstdint>
@@ -23,6 +24,7 @@
 #include "OdometryPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
 #include "ScanPubSubTypes.h"
+#include "reloc/common/types.h"
 
 namespace reloc::dds {
 
@@ -35,6 +37,7 @@ enum RecordingTag : std::uint32_t {
   kTagFeatures = 6,
   kTagLocalMap = 7,
   kTagEstimate = 8,
+  kTagGlobalMapPart = 9,
   kTagFormat = 100,
   kTagScenario = 101,
 };
@@ -53,7 +56,8 @@ struct RecordedViewpoint {
 struct Recording {
   std::string scenario_text;
   std::optional<msg::RunInfo> run_info;  // the last one recorded (finished, when it was)
-  std::optional<msg::GlobalMap> global_map;
+  std::optional<GlobalMap> global_map;   // whole (from its parts), or none
+  std::uint64_t refused_map_parts = 0;   // parts that contradict their map (MapAssembler)
   std::map<std::uint64_t, RecordedViewpoint> viewpoints;  // by seq
   std::string damage;  // empty, or where and why reading stopped (names the offset)
   std::uint64_t records = 0;

@@ -17,6 +17,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "GlobalMap.h"
 #include "RunInfo.h"
 #include "reloc/node/sample_limits.h"
 
@@ -91,9 +92,10 @@ class RunFollower {
 
  private:
   static constexpr const char* stream_of_early_ = "early";
-  // A global map is the run's state, not one of its viewpoints: its seq is 0.
+  // A global map (or a part of it) is the run's state, not one of its viewpoints: its seq is 0.
   template <class Sample>
-  static constexpr bool kIsViewpoint = !std::is_same_v<Sample, msg::GlobalMap>;
+  static constexpr bool kIsViewpoint =
+      !std::is_same_v<Sample, msg::GlobalMap> && !std::is_same_v<Sample, msg::GlobalMapPart>;
 
   bool InRun(const msg::Header& header, const char* stream) {
     // A run of unknown length (viewpoint_count 0) bounds seq from below only.

@@ -3,7 +3,10 @@
 // hostile sample cannot make a stage hold, or spend time on, more than a real one could need. A
 // sample over a bound is rejected whole (counted by the stage's RunFollower, logged).
 //   returns per scan / features / ground truth   65536  (a scan of the paper world: ~50)
-//   landmarks of a global map                    2^20   (the paper's mapped area: ~4000)
+//   landmarks of a global map (recording 1)      2^20   (the paper's mapped area: ~4000)
+//   landmarks of a global map part               2^16   (map_parts.h cuts 16384)
+//   parts of a global map                        256    (a run's early samples: 256)
+//   landmarks of a global map in parts           2^24   (the city-scale scenario: 2 * 10^6)
 //   features of a local map                      2^20   (a 5000-viewpoint soak: ~10^4)
 //   preference groups of an estimate             4096   (the paper: 10)
 // Fast CDR already refuses a sequence longer than the payload that carries it (fuzzed:
@@ -25,6 +28,9 @@ namespace reloc::dds {
 inline constexpr std::size_t kMaxReturns = 1u << 16;
 inline constexpr std::size_t kMaxMapPoints = 1u << 20;
 inline constexpr std::size_t kMaxPreferenceGroups = 1u << 12;
+inline constexpr std::size_t kMaxPartLandmarks = 1u << 16;
+inline constexpr std::size_t kMaxMapParts = 256;
+inline constexpr std::size_t kMaxPartedMapPoints = kMaxPartLandmarks * kMaxMapParts;
 
 namespace detail {
 inline std::string Over(const char* field, std::size_t size, std::size_t limit) {
@@ -48,6 +54,12 @@ inline std::string Oversized(const msg::GroundTruth& s) {
 }
 inline std::string Oversized(const msg::GlobalMap& s) {
   return detail::Over("landmarks", s.landmarks().size(), kMaxMapPoints);
+}
+inline std::string Oversized(const msg::GlobalMapPart& s) {
+  auto why = detail::Over("landmarks", s.landmarks().size(), kMaxPartLandmarks);
+  if (why.empty()) why = detail::Over("part_count", s.part_count(), kMaxMapParts);
+  return why.empty() ? detail::Over("landmark_count", s.landmark_count(), kMaxPartedMapPoints)
+                     : why;
 }
 inline std::string Oversized(const msg::LocalMap& s) {
   auto why = detail::Over("features", s.features().size(), kMaxMapPoints);

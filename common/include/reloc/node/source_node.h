@@ -2,11 +2,11 @@
 // The sensor-source node: publishes a SensorSource's run (the simulator's, a dataset player's) on
 // the pipeline's topics, and the command line every source shares.
 //
-// Publishes run_info and global_map (latched), then per viewpoint odometry, scan and ground_truth
-// (streams). Subscribes to ack. In lockstep it first waits for a ready acknowledgement (seq 0)
-// from every expected consumer, then publishes viewpoint t+1 only once all of them acknowledged t,
-// logging the missing ones every timing.lockstep_warn_after_s. Realtime publishes at rate_hz;
-// free as fast as the readers take it.
+// Publishes run_info and global_map (latched; the map in parts, map_parts.h), then per viewpoint
+// odometry, scan and ground_truth (streams). Subscribes to ack. In lockstep it first waits for a
+// ready acknowledgement (seq 0) from every expected consumer, then publishes viewpoint t+1 only
+// once all of them acknowledged t, logging the missing ones every timing.lockstep_warn_after_s.
+// Realtime publishes at rate_hz; free as fast as the readers take it.
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
@@ -18,6 +18,7 @@
 
 #include "reloc/common/sensor_source.h"
 #include "reloc/node/cli.h"
+#include "reloc/node/map_parts.h"
 #include "scenario.pb.h"
 
 namespace reloc {
@@ -38,6 +39,8 @@ struct SourceNodeOptions {
   // line: the scenario and seed must be the ones the run was started with.
   bool resume = false;
   double resume_wait_s = 3.0;
+  // Landmarks per part of the global map on the wire (map_parts.h).
+  std::size_t map_part_landmarks = dds::kDefaultPartLandmarks;
 };
 
 // Makes the source of a run with this id (a new run, or the one a resume takes over).
