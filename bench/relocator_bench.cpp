@@ -3,8 +3,8 @@
 // the landmark grid and on the k-d tree it replaced; and one viewpoint's total
 // (IncrementalRansac::Process: new features, generation, N_p = 1000 scorings, refinement) on the
 // default scenario, timed over the 10 viewpoints ending at 150, 200, 250, 300, 400 (the robot
-// sees the mapped area from about viewpoint 140 to 260). One iteration = all pairs of the set, or
-// 10 viewpoints.
+// sees the mapped area from about viewpoint 140 to 260), with each index of generation (pair
+// bands, triangle hash). One iteration = all pairs of the set, or 10 viewpoints.
 // Targets: >= 10 M pairs/s on one core for the grid's inlier test.
 #include <benchmark/benchmark.h>
 
@@ -148,6 +148,28 @@ void BM_PairScoringKdTree(benchmark::State& state) {
 }
 BENCHMARK(BM_PairScoringKdTree)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// Building the global map's index (GlobalMapIndex: the grid, then the pair bands or the triangle
+// hash) for the paper's map; the index's size as counters.
+void BM_IndexBuild(benchmark::State& state) {
+  config::Relocator options = testing::PaperScenario().relocator();
+  options.set_index(static_cast<config::Relocator::Index>(state.range(0)));
+  std::size_t entries = 0;
+  for (auto _ : state) {
+    const GlobalMapIndex index(PaperMap(), options);
+    entries = options.index() == config::Relocator::TRIANGLE_HASH ? index.hashed.triangle_count()
+                                                                  : index.triangles.pair_count();
+    state.counters["MB"] = static_cast<double>(options.index() == config::Relocator::TRIANGLE_HASH
+                                                   ? index.hashed.memory_bytes()
+                                                   : index.triangles.memory_bytes()) /
+                           (1 << 20);
+  }
+  state.counters["entries"] = static_cast<double>(entries);
+}
+BENCHMARK(BM_IndexBuild)
+    ->Arg(config::Relocator::PAIR_BANDS)
+    ->Arg(config::Relocator::TRIANGLE_HASH)
+    ->Unit(benchmark::kMillisecond);
+
 // The whole run's local maps (simulator, detector, SEIF; no relocator), once.
 struct Recorded {
   config::Scenario scenario;
@@ -198,7 +220,8 @@ void BM_RelocatorViewpoint(benchmark::State& state) {
   constexpr std::size_t kWindow = 10;
   const auto last = static_cast<std::size_t>(state.range(0));
   const Recorded& r = Run();
-  const config::Relocator options = pipeline::SchemeOptions(r.scenario, config::Relocator::HYBRID);
+  config::Relocator options = pipeline::SchemeOptions(r.scenario, config::Relocator::HYBRID);
+  options.set_index(static_cast<config::Relocator::Index>(state.range(1)));
   const IncrementalRansac before = Replay(options, last - kWindow);
   double generation_ms = 0.0, scoring_ms = 0.0;
   std::uint64_t hypotheses = 0, features = 0, pairs = 0, new_features = 0, new_hypotheses = 0;
@@ -232,7 +255,12 @@ void BM_RelocatorViewpoint(benchmark::State& state) {
   state.counters["features"] = static_cast<double>(features);
 }
 void Windows(benchmark::internal::Benchmark* b) {
-  for (const int last : {150, 200, 250, 300, 400}) b->Arg(last);
+  // Second argument: the index (0 pair bands, the default; 1 triangle hash), side by side.
+  for (const int last : {150, 200, 250, 300, 400}) {
+    for (const int index : {config::Relocator::PAIR_BANDS, config::Relocator::TRIANGLE_HASH}) {
+      b->Args({last, index});
+    }
+  }
   b->Unit(benchmark::kMillisecond);
   // A replay per iteration is untimed but costs up to 0.3 s: a fixed count instead of ~100.
   if (!std::is_copy_constructible_v<IncrementalRansac>) b->Iterations(20);

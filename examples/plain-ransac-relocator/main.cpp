@@ -84,7 +84,7 @@ class PlainRansac {
       const std::array<Eigen::Vector2d, 3> tri = {
           observed[pick(rng_)], observed[pick(rng_)], observed[pick(rng_)]};
       matches.clear();
-      index_->triangles.Match(tri, &matches);
+      index_->MatchTriangle(tri, &matches);
       for (const auto& m : matches) {
         std::vector<Eigen::Vector2d> to;
         for (const int l : m.landmarks) to.push_back(index_->grid.points()[l]);

@@ -1,6 +1,6 @@
 # The ransac-relocator: incremental RANSAC core (no DDS), its node and executable.
-add_library(reloc_relocator src/landmark_grid.cpp src/triangle_index.cpp src/rigid_fit.cpp
-  src/incremental_ransac.cpp src/generation.cpp src/scoring.cpp src/preference.cpp
+add_library(reloc_relocator src/landmark_grid.cpp src/triangle_index.cpp src/triangle_hash.cpp
+  src/rigid_fit.cpp src/incremental_ransac.cpp src/generation.cpp src/scoring.cpp src/preference.cpp
   src/decision.cpp src/order_rule.cpp src/order_hybrid.cpp src/order_depth_first.cpp
   src/order_breadth_first.cpp src/order_exhaustive.cpp)
 add_library(reloc::relocator ALIAS reloc_relocator)

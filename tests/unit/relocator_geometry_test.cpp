@@ -19,6 +19,7 @@
 
 #include "reloc/relocator/landmark_grid.h"
 #include "reloc/relocator/rigid_fit.h"
+#include "reloc/relocator/triangle_hash.h"
 #include "reloc/relocator/triangle_index.h"
 #include "relocator_test_support.h"
 
@@ -218,6 +219,7 @@ struct TriangleWorld {
   std::vector<Eigen::Vector2d> landmarks;
   LandmarkGrid grid;
   TriangleIndex index;
+  TriangleHash hash;
 };
 
 std::unique_ptr<TriangleWorld> MakeTriangleWorld(std::uint64_t seed) {
@@ -229,6 +231,7 @@ std::unique_ptr<TriangleWorld> MakeTriangleWorld(std::uint64_t seed) {
   for (int k = 0; k < count; ++k) w->landmarks.emplace_back(ux(rng), uy(rng));
   w->grid = LandmarkGrid(w->landmarks, kMappedArea, 0.3);
   w->index = TriangleIndex(w->grid, 2.0, 12.0, 0.08);  // the defaults' sides and tolerance
+  w->hash = TriangleHash(w->grid, 2.0, 12.0, 0.08);
   return w;
 }
 
@@ -319,6 +322,93 @@ TEST(TriangleIndex, MatchFindsATriangleWhoseSidesAllAgreeWithinTheTolerance) {
   index.Match(query, &matches);
   ASSERT_EQ(matches.size(), 1u);
   EXPECT_EQ(matches[0].landmarks, (std::array<int, 3>{0, 1, 2}));
+}
+
+// The hash finds every match of the pair index, for true triples with noise, for isosceles ones
+// (several labellings match) and for triangles of nothing; and more: the pair index looks for the
+// third vertex within a radius that a thin triangle's errors can exceed (two sides within the
+// tolerance, the third vertex further than predicted), the hash tests the three sides alone.
+TEST(TriangleHash, FindsEveryMatchOfThePairIndex) {
+  const auto world = MakeTriangleWorld(41);
+  const std::vector<Eigen::Vector2d>& lm = world->landmarks;
+  std::mt19937_64 rng(42);
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(lm.size()) - 1);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  std::uniform_real_distribution<double> side(-6.0, 6.0);
+  const Pose2 local_from_global = Pose2(13.0, -2.0, -0.7).Inverse();
+  const auto sorted = [](std::vector<TriangleMatch> m) {
+    std::vector<std::array<int, 3>> out;
+    for (const auto& x : m) out.push_back(x.landmarks);
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  int trials = 0, matched = 0;
+  std::size_t total_pairs = 0, total_hash = 0;
+  while (trials < 400) {
+    std::array<Eigen::Vector2d, 3> t;
+    if (trials % 4 == 3) {  // a random triangle, most likely of nothing
+      for (auto& v : t) v = Eigen::Vector2d(side(rng), side(rng));
+    } else {
+      const int a = pick(rng);
+      if (!world->grid.bounds().Contains(lm[a])) continue;
+      std::vector<std::size_t> near;
+      for (std::size_t k = 0; k < lm.size(); ++k) {
+        if ((lm[k] - lm[a]).norm() <= 12.0 && static_cast<int>(k) != a) near.push_back(k);
+      }
+      if (near.size() < 2) continue;
+      std::uniform_int_distribution<std::size_t> pn(0, near.size() - 1);
+      const std::array<Eigen::Vector2d, 3> g = {lm[a], lm[near[pn(rng)]], lm[near[pn(rng)]]};
+      for (int k = 0; k < 3; ++k) {
+        t[k] = local_from_global * g[k] + Eigen::Vector2d(noise(rng), noise(rng));
+      }
+      if (trials % 4 == 2) t[2] = t[0] + Eigen::Vector2d(-(t[1] - t[0]).y(), (t[1] - t[0]).x());
+    }
+    // Like generation: sides in [2, 12] m, least height >= 0.5 m (flatter, the pair index takes
+    // a mirror image too).
+    const double sides[3] = {(t[1] - t[0]).norm(), (t[2] - t[1]).norm(), (t[0] - t[2]).norm()};
+    const double longest = *std::max_element(sides, sides + 3);
+    if (*std::min_element(sides, sides + 3) < 2.0 || longest > 12.0) continue;
+    if (std::abs(Cross(t[1] - t[0], t[2] - t[0])) / longest < 0.5) continue;
+    ++trials;
+    std::vector<TriangleMatch> by_pairs, by_hash;
+    world->index.Match(t, &by_pairs);
+    const std::size_t added = world->hash.Match(t, &by_hash);
+    EXPECT_EQ(added, by_hash.size());
+    const auto hashed = sorted(by_hash), paired = sorted(by_pairs);
+    EXPECT_TRUE(std::includes(hashed.begin(), hashed.end(), paired.begin(), paired.end()))
+        << "trial " << trials;
+    ExpectCongruent(lm, t, by_hash, 0.08);
+    ExpectCongruent(lm, t, by_pairs, 0.08);
+    matched += paired.empty() ? 0 : 1;
+    total_pairs += paired.size();
+    total_hash += hashed.size();
+  }
+  EXPECT_GT(matched, 200);  // the premise: most queries match something
+  // More, but not many more: what the pair index misses lies at the tolerance's edge (here, with
+  // 2 cm of noise on 8 cm of tolerance, about a fifth more).
+  EXPECT_GT(total_hash, total_pairs);
+  EXPECT_LE(total_hash, total_pairs + total_pairs / 2);
+}
+
+TEST(TriangleHash, FindsATriangleWhoseSidesAllAgreeWithinTheTolerance) {
+  // TriangleIndex's regression case above: a short side and a far third vertex.
+  const std::vector<Eigen::Vector2d> landmarks = {
+      {29.5501, 12.8780}, {28.1843, 3.3281}, {30.6807, 14.6023}};
+  const LandmarkGrid grid(landmarks, kMappedArea, 0.3);
+  const TriangleHash hash(grid, 2.0, 12.0, 0.08);
+  EXPECT_EQ(hash.triangle_count(), 1u);
+  const std::array<Eigen::Vector2d, 3> query = {Eigen::Vector2d(29.5434, 12.9020),
+                                                Eigen::Vector2d(28.2012, 3.3351),
+                                                Eigen::Vector2d(30.7161, 14.5968)};
+  std::vector<TriangleMatch> matches;
+  hash.Match(query, &matches);
+  ASSERT_EQ(matches.size(), 1u);
+  EXPECT_EQ(matches[0].landmarks, (std::array<int, 3>{0, 1, 2}));
+  const std::array<Eigen::Vector2d, 3> mirror = {Eigen::Vector2d(-29.5434, 12.9020),
+                                                 Eigen::Vector2d(-28.2012, 3.3351),
+                                                 Eigen::Vector2d(-30.7161, 14.5968)};
+  matches.clear();
+  EXPECT_EQ(hash.Match(mirror, &matches), 0u);
 }
 
 }  // namespace

@@ -92,7 +92,7 @@ void IncrementalRansac::GenerateFrom(std::uint32_t slot) {
     used.emplace_back(a, b);
     ++stats_.triples;
     matches.clear();
-    index_->triangles.Match(t, &matches);
+    index_->MatchTriangle(t, &matches);
     const std::array<std::uint32_t, 3> generators = {slot, a, b};
     std::uint32_t checked_count = 0;
     for (std::size_t k = 0; k < verifiers.size() && checked_count < verify; ++k) {

@@ -100,14 +100,35 @@ bool ParseFeatureChoice(const std::string& name, config::Relocator::FeatureChoic
 GlobalMapIndex::GlobalMapIndex(const GlobalMap& m, const config::Relocator& options) : map(m) {
   const Clock::time_point start = Clock::now();
   grid = LandmarkGrid(map.landmarks, map.mapped_area, options.inlier_radius_m());
-  triangles = TriangleIndex(grid,
-                            options.min_triangle_side_m(),
-                            options.max_triangle_side_m(),
-                            options.triangle_tolerance_m());
+  kind = options.index();
+  if (kind == config::Relocator::TRIANGLE_HASH) {
+    hashed = TriangleHash(grid,
+                          options.min_triangle_side_m(),
+                          options.max_triangle_side_m(),
+                          options.triangle_tolerance_m());
+  } else {
+    triangles = TriangleIndex(grid,
+                              options.min_triangle_side_m(),
+                              options.max_triangle_side_m(),
+                              options.triangle_tolerance_m());
+  }
   const double density = static_cast<double>(grid.size()) / map.mapped_area.Area();
   const double r = options.inlier_radius_m();
   chance_rate = 1.0 - std::exp(-density * M_PI * r * r);
   build_ms = ElapsedMs(start);
+}
+
+std::size_t GlobalMapIndex::MatchTriangle(const std::array<Eigen::Vector2d, 3>& triangle,
+                                          std::vector<TriangleMatch>* out) const {
+  return kind == config::Relocator::TRIANGLE_HASH ? hashed.Match(triangle, out)
+                                                  : triangles.Match(triangle, out);
+}
+
+std::string GlobalMapIndex::Describe() const {
+  const bool hash = kind == config::Relocator::TRIANGLE_HASH;
+  return std::to_string(hash ? hashed.triangle_count() : triangles.pair_count()) +
+         (hash ? " triangles (" : " landmark pairs (") +
+         std::to_string((hash ? hashed.memory_bytes() : triangles.memory_bytes()) >> 20) + " MB)";
 }
 
 IncrementalRansac::IncrementalRansac(const config::Relocator& options, std::uint64_t seed)

@@ -164,10 +164,10 @@ class RelocatorNode {
     }
     const auto* index = relocator_->map_index();
     spdlog::info(
-        "global map: {} landmarks in the mapped area, {} landmark pairs indexed, chance rate "
-        "{:.4f}, built in {:.1f} ms",
+        "global map: {} landmarks in the mapped area, {} indexed, chance rate {:.4f}, built in "
+        "{:.1f} ms",
         index->grid.size(),
-        index->triangles.pair_count(),
+        index->Describe(),
         index->chance_rate,
         index->build_ms);
   }

@@ -65,6 +65,7 @@
 #include "reloc/common/types.h"
 #include "reloc/relocator/landmark_grid.h"
 #include "reloc/relocator/order_rule.h"
+#include "reloc/relocator/triangle_hash.h"
 #include "reloc/relocator/triangle_index.h"
 #include "scenario.pb.h"
 
@@ -163,12 +164,19 @@ double ChanceSurprise(std::uint32_t s, std::uint32_t q, double p0);
 // The global map, indexed once: inlier grid, landmark pairs by distance, chance rate.
 struct GlobalMapIndex {
   GlobalMapIndex(const GlobalMap& map, const config::Relocator& options);
-  // `triangles` points at `grid`: never copied or moved (held by shared_ptr).
+  // `triangles` and `hashed` point at `grid`: never copied or moved (held by shared_ptr).
   GlobalMapIndex(const GlobalMapIndex&) = delete;
   GlobalMapIndex& operator=(const GlobalMapIndex&) = delete;
+  // Congruent map triangles by the scenario's index (one of the two below is built).
+  std::size_t MatchTriangle(const std::array<Eigen::Vector2d, 3>& triangle,
+                            std::vector<TriangleMatch>* out) const;
+  // What the index holds, for a log line: "N landmark pairs" or "N triangles", and its bytes.
+  std::string Describe() const;
   GlobalMap map;
   LandmarkGrid grid;
-  TriangleIndex triangles;
+  config::Relocator::Index kind = config::Relocator::PAIR_BANDS;
+  TriangleIndex triangles;   // PAIR_BANDS
+  TriangleHash hashed;       // TRIANGLE_HASH
   double chance_rate = 0.0;  // P(a uniform point of the mapped area is within r of a landmark)
   double build_ms = 0.0;
 };
