@@ -40,7 +40,8 @@ reloc_unit_test(simulator_test
 reloc_unit_test(dataset_test SOURCES unit/dataset_test.cpp LIBS reloc::dataset)
 reloc_unit_test(run_record_test SOURCES unit/run_record_test.cpp LIBS reloc::evaluation)
 reloc_unit_test(relocator_test
-  SOURCES unit/relocator_test.cpp unit/relocator_geometry_test.cpp unit/relocator_preference_test.cpp
+  SOURCES unit/relocator_test.cpp unit/relocator_geometry_test.cpp unit/relocator_index_test.cpp
+          unit/relocator_preference_test.cpp
           unit/relocator_order_test.cpp unit/relocator_order_rule_test.cpp
           unit/relocator_bad_input_test.cpp
   LIBS reloc::relocator reloc::pipeline)
