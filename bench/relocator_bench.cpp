@@ -170,6 +170,31 @@ BENCHMARK(BM_IndexBuild)
     ->Arg(config::Relocator::TRIANGLE_HASH)
     ->Unit(benchmark::kMillisecond);
 
+// The pair bands' build for a map `scale` times the paper's at its density (uniform landmarks in
+// a mapped band scale x 800 m long, 40 m wide): 100 is the 100x scenario's, 500 the city-scale
+// one's (2 000 000 landmarks; issue 17: index build <= 30 s). One iteration each.
+void BM_IndexBuildScaled(benchmark::State& state) {
+  const double length = 800.0 * static_cast<double>(state.range(0));
+  GlobalMap map;
+  map.mapped_area = Box2{-length / 2, -20.0, length / 2, 20.0};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> x(-length / 2, length / 2), y(-20.0, 20.0);
+  const auto count = static_cast<std::size_t>(0.126 * length * 40.0);
+  for (std::size_t i = 0; i < count; ++i) map.landmarks.emplace_back(x(rng), y(rng));
+  const config::Relocator options = testing::PaperScenario().relocator();
+  for (auto _ : state) {
+    const GlobalMapIndex index(map, options);
+    state.counters["pairs"] = static_cast<double>(index.triangles.pair_count());
+  }
+  state.counters["landmarks"] = static_cast<double>(count);
+}
+BENCHMARK(BM_IndexBuildScaled)
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(500)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+
 // The whole run's local maps (simulator, detector, SEIF; no relocator), once.
 struct Recorded {
   config::Scenario scenario;
