@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <new>
+#include <stdexcept>
 
 #include "incremental_ransac_internal.h"
 #include "reloc/relocator/rigid_fit.h"
@@ -199,7 +201,18 @@ bool IncrementalRansac::SetGlobalMap(const GlobalMap& map, std::string* why) {
     return true;  // the same map again (a re-sent latched sample)
   }
   const bool replacing = index_ != nullptr;
-  index_ = std::make_shared<const GlobalMapIndex>(map, options_);
+  try {
+    index_ = std::make_shared<const GlobalMapIndex>(map, options_);
+  } catch (const std::bad_alloc&) {
+    // The triangle hash holds every triangle: a map far larger than the machine's memory allows
+    // is refused, not a crash (the pair bands need about 12 bytes a pair).
+    *why = "the map's index does not fit in memory (" + std::to_string(map.landmarks.size()) +
+           " landmarks; relocator.index " + config::Relocator::Index_Name(options_.index()) + ")";
+    return false;
+  } catch (const std::length_error& e) {
+    *why = std::string("the map's index is too large: ") + e.what();
+    return false;
+  }
   ++stats_.map_updates;
   if (replacing) {
     // Hypotheses refer to the old map: start over, but keep the features (re-queued).
