@@ -39,6 +39,8 @@ reloc_unit_test(simulator_test
   LIBS reloc::simulator)
 reloc_unit_test(dataset_test SOURCES unit/dataset_test.cpp LIBS reloc::dataset)
 reloc_unit_test(run_record_test SOURCES unit/run_record_test.cpp LIBS reloc::evaluation)
+reloc_unit_test(estimate_convert_test SOURCES unit/estimate_convert_test.cpp
+                LIBS reloc::relocator_node)
 reloc_unit_test(relocator_test
   SOURCES unit/relocator_test.cpp unit/relocator_geometry_test.cpp unit/relocator_index_test.cpp
           unit/relocator_preference_test.cpp

@@ -187,6 +187,7 @@ TEST(LandmarkDetector, ObjectsEnteringAndLeavingRangeAreRejectedAndTheirTracksDr
   // After it left, its track was deleted within the lifetime: no more tracks than landmarks in
   // view plus those coasting out.
   for (int k = 0; k < 5; ++k) scene.Next(detector);
+  ASSERT_FALSE(detector.tracks().empty()) << "the landmarks in view keep their tracks";
   for (const auto& track : detector.tracks()) EXPECT_LT(track.speed(), 0.5);
   EXPECT_GT(tracks_while_seen, 0u);
 }
