@@ -1,5 +1,5 @@
 // Landmark-detector cost per viewpoint on the default scenario (scenarios/paper.textproto):
-// about 45 returns and 50 live tracks a viewpoint. Target (issue 3): median < 0.1 ms.
+// about 45 returns and 50 live tracks a viewpoint. Target: median < 0.1 ms.
 #include <benchmark/benchmark.h>
 
 #include "reloc/detector/detector.h"

@@ -172,7 +172,7 @@ BENCHMARK(BM_IndexBuild)
 
 // The pair bands' build for a map `scale` times the paper's at its density (uniform landmarks in
 // a mapped band scale x 800 m long, 40 m wide): 100 is the 100x scenario's, 500 the city-scale
-// one's (2 000 000 landmarks; issue 17: index build <= 30 s). One iteration each.
+// one's (2 000 000 landmarks; target: index build <= 30 s). One iteration each.
 void BM_IndexBuildScaled(benchmark::State& state) {
   const double length = 800.0 * static_cast<double>(state.range(0));
   GlobalMap map;

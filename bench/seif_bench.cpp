@@ -1,7 +1,7 @@
 // SEIF local mapper: the full update (motion, association, measurements, sparsification,
 // amortized recovery) on the default scenario, timed over the 10 viewpoints ending at 50, 100,
 // ..., 400 (single viewpoints vary with their number of returns). One iteration = 10 viewpoints.
-// Targets (issue 4): <= 1 ms per viewpoint; the window at 400 <= 1.5 x the window at 50.
+// Targets: <= 1 ms per viewpoint; the window at 400 <= 1.5 x the window at 50.
 #include <benchmark/benchmark.h>
 
 #include "reloc/detector/detector.h"

@@ -1,5 +1,5 @@
 // Sensor-simulator costs on the paper's world (scenarios/paper.textproto).
-// Targets (issue 2): world generation for 20000 landmarks < 50 ms; one viewpoint's scan < 0.2 ms.
+// Targets: world generation for 20000 landmarks < 50 ms; one viewpoint's scan < 0.2 ms.
 #include <benchmark/benchmark.h>
 
 #include "reloc/simulator/simulator.h"
