@@ -170,9 +170,10 @@ BENCHMARK(BM_IndexBuild)
     ->Arg(config::Relocator::TRIANGLE_HASH)
     ->Unit(benchmark::kMillisecond);
 
-// The pair bands' build for a map `scale` times the paper's at its density (uniform landmarks in
-// a mapped band scale x 800 m long, 40 m wide): 100 is the 100x scenario's, 500 the city-scale
-// one's (2 000 000 landmarks; target: index build <= 30 s). One iteration each.
+// The index's build for a map `scale` times the paper's at its density (uniform landmarks in a
+// mapped band scale x 800 m long, 40 m wide): 100 is the 100x scenario's, 500 the city-scale
+// one's (2 000 000 landmarks; target: index build <= 30 s). Second argument: the index (0 pair
+// bands, 1 triangle hash; the hash at 100x holds 1.4 GB). One iteration each.
 void BM_IndexBuildScaled(benchmark::State& state) {
   const double length = 800.0 * static_cast<double>(state.range(0));
   GlobalMap map;
@@ -181,17 +182,22 @@ void BM_IndexBuildScaled(benchmark::State& state) {
   std::uniform_real_distribution<double> x(-length / 2, length / 2), y(-20.0, 20.0);
   const auto count = static_cast<std::size_t>(0.126 * length * 40.0);
   for (std::size_t i = 0; i < count; ++i) map.landmarks.emplace_back(x(rng), y(rng));
-  const config::Relocator options = testing::PaperScenario().relocator();
+  config::Relocator options = testing::PaperScenario().relocator();
+  options.set_index(static_cast<config::Relocator::Index>(state.range(1)));
   for (auto _ : state) {
     const GlobalMapIndex index(map, options);
-    state.counters["pairs"] = static_cast<double>(index.triangles.pair_count());
+    state.counters["entries"] = static_cast<double>(
+        options.index() == config::Relocator::TRIANGLE_HASH ? index.hashed.triangle_count()
+                                                            : index.triangles.pair_count());
   }
   state.counters["landmarks"] = static_cast<double>(count);
 }
 BENCHMARK(BM_IndexBuildScaled)
-    ->Arg(10)
-    ->Arg(100)
-    ->Arg(500)
+    ->Args({10, config::Relocator::PAIR_BANDS})
+    ->Args({100, config::Relocator::PAIR_BANDS})
+    ->Args({500, config::Relocator::PAIR_BANDS})
+    ->Args({10, config::Relocator::TRIANGLE_HASH})
+    ->Args({100, config::Relocator::TRIANGLE_HASH})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 

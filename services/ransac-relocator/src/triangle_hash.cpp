@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
-#include "reloc/common/point_index.h"
+#include "landmark_pairs.h"
 
 namespace reloc::relocator {
 namespace {
@@ -31,46 +32,27 @@ int TriangleHash::Axis(double side) const {
 }
 
 // Every map triangle with all sides in [lo, hi] and its vertices in the grid, once, as
-// fn(i, j, k, sorted sides) with i < j < k; in a fixed order. The neighbours of i are copied
-// next to each other first (a map's landmarks lie in no spatial order: reading them where they
-// are cost a cache miss per pair).
+// fn(i, j, k, sorted sides) with i < j < k.
 template <class Fn>
 void TriangleHash::ForEachTriangle(Fn&& fn) const {
-  struct Near {
-    std::uint32_t id;
-    double x, y, d;  // position, distance from i
-  };
-  const std::vector<Eigen::Vector2d>& p = grid_->points();
-  PointIndex2d tree(p);
-  std::vector<std::size_t> near;
-  std::vector<Near> later;
   const double lo2 = lo_ * lo_, hi2 = hi_ * hi_;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (!grid_->bounds().Contains(p[i])) continue;
-    tree.RadiusSearch(p[i], hi_, &near);
-    std::sort(near.begin(), near.end());
-    later.clear();
-    for (const std::size_t j : near) {
-      if (j <= i || !grid_->bounds().Contains(p[j])) continue;
-      const double d = (p[j] - p[i]).norm();
-      if (d >= lo_ && d <= hi_)
-        later.push_back({static_cast<std::uint32_t>(j), p[j].x(), p[j].y(), d});
-    }
-    for (std::size_t a = 0; a < later.size(); ++a) {
-      const Near& j = later[a];
-      for (std::size_t b = a + 1; b < later.size(); ++b) {
-        const Near& k = later[b];
-        const double dx = k.x - j.x, dy = k.y - j.y;
-        const double d2 = dx * dx + dy * dy;
-        if (d2 < lo2 || d2 > hi2) continue;
-        std::array<double, 3> sides = {j.d, k.d, std::sqrt(d2)};
-        if (sides[0] > sides[1]) std::swap(sides[0], sides[1]);
-        if (sides[1] > sides[2]) std::swap(sides[1], sides[2]);
-        if (sides[0] > sides[1]) std::swap(sides[0], sides[1]);
-        fn(static_cast<std::uint32_t>(i), j.id, k.id, sides);
-      }
-    }
-  }
+  internal::ForEachLandmarkWithLaterNeighbours(
+      *grid_, lo_, hi_, [&](std::uint32_t i, const std::vector<internal::Neighbour>& later) {
+        for (std::size_t a = 0; a < later.size(); ++a) {
+          const internal::Neighbour& j = later[a];
+          for (std::size_t b = a + 1; b < later.size(); ++b) {
+            const internal::Neighbour& k = later[b];
+            const double dx = k.x - j.x, dy = k.y - j.y;
+            const double d2 = dx * dx + dy * dy;
+            if (d2 < lo2 || d2 > hi2) continue;
+            std::array<double, 3> sides = {j.d, k.d, std::sqrt(d2)};
+            if (sides[0] > sides[1]) std::swap(sides[0], sides[1]);
+            if (sides[1] > sides[2]) std::swap(sides[1], sides[2]);
+            if (sides[0] > sides[1]) std::swap(sides[0], sides[1]);
+            fn(i, j.id, k.id, sides);
+          }
+        }
+      });
 }
 
 TriangleHash::TriangleHash(const LandmarkGrid& grid,
@@ -93,9 +75,13 @@ TriangleHash::TriangleHash(const LandmarkGrid& grid,
   ForEachTriangle([&](std::uint32_t, std::uint32_t, std::uint32_t, const std::array<double, 3>& s) {
     ++offsets_[cell_of(s) + 1];
   });
-  for (std::size_t c = 0; c < cells; ++c) offsets_[c + 1] += offsets_[c];
-  if (offsets_[cells] > std::numeric_limits<std::uint32_t>::max() - 1) {
-    throw std::length_error("TriangleHash: more than 2^32 triangles");
+  std::uint64_t total = 0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    total += offsets_[c + 1];
+    if (total > std::numeric_limits<std::uint32_t>::max()) {
+      throw std::length_error("TriangleHash: more than 2^32 triangles");
+    }
+    offsets_[c + 1] = static_cast<std::uint32_t>(total);
   }
   triangles_.resize(offsets_[cells]);
   std::vector<std::uint32_t> next(offsets_.begin(), offsets_.end() - 1);
@@ -103,6 +89,10 @@ TriangleHash::TriangleHash(const LandmarkGrid& grid,
       [&](std::uint32_t i, std::uint32_t j, std::uint32_t k, const std::array<double, 3>& s) {
         triangles_[next[cell_of(s)]++] = {i, j, k};
       });
+  // Each cell in the order (i, j, k), whatever order the landmarks were visited in.
+  for (std::size_t c = 0; c < cells; ++c) {
+    std::sort(triangles_.begin() + offsets_[c], triangles_.begin() + offsets_[c + 1]);
+  }
 }
 
 std::size_t TriangleHash::Match(const std::array<Eigen::Vector2d, 3>& t,

@@ -5,74 +5,22 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "landmark_pairs.h"
+
 namespace reloc::relocator {
 namespace {
 
 Eigen::Vector2d Perp(const Eigen::Vector2d& v) { return Eigen::Vector2d(-v.y(), v.x()); }
 
-}  // namespace
-
-namespace {
-
 using Pair = std::pair<float, std::pair<std::uint32_t, std::uint32_t>>;
 
-// Every pair (i < j) of grid landmarks whose distance lies in [lo, hi]. The landmarks are
-// bucketed in square cells of side >= hi (a partner lies in its landmark's cell or one of the 8
-// around it) and read cell by cell from a copy in that order: a map's landmarks lie in no
-// spatial order, and a k-d tree's radius search per landmark and the reads of each partner where
-// it lies cost most of the build on a map of millions.
+// Every pair (i < j) of grid landmarks whose distance lies in [lo, hi].
 std::vector<Pair> PairsInRange(const LandmarkGrid& grid, double lo, double hi) {
-  const std::vector<Eigen::Vector2d>& landmarks = grid.points();
-  const Box2& box = grid.bounds();
-  constexpr double kMaxCells = 1 << 24;
-  double side = hi;
-  while (std::ceil(box.Width() / side) * std::ceil(box.Height() / side) > kMaxCells) side *= 2.0;
-  const int nx = std::max(1, static_cast<int>(std::ceil(box.Width() / side)));
-  const int ny = std::max(1, static_cast<int>(std::ceil(box.Height() / side)));
-  const auto cell_of = [&](const Eigen::Vector2d& p) {
-    const int cx = std::min(nx - 1, static_cast<int>((p.x() - box.min_x_m) / side));
-    const int cy = std::min(ny - 1, static_cast<int>((p.y() - box.min_y_m) / side));
-    return static_cast<std::size_t>(cy) * nx + cx;
-  };
-  std::vector<std::uint32_t> start(static_cast<std::size_t>(nx) * ny + 1, 0);
-  for (const auto& p : landmarks) {
-    if (box.Contains(p)) ++start[cell_of(p) + 1];
-  }
-  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
-  struct Entry {
-    double x, y;
-    std::uint32_t id;
-  };
-  std::vector<Entry> sorted(start.back());
-  {
-    std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < landmarks.size(); ++i) {
-      const auto& p = landmarks[i];
-      if (box.Contains(p))
-        sorted[next[cell_of(p)]++] = {p.x(), p.y(), static_cast<std::uint32_t>(i)};
-    }
-  }
   std::vector<Pair> pairs;
-  for (int cy = 0; cy < ny; ++cy) {
-    for (int cx = 0; cx < nx; ++cx) {
-      const std::size_t c = static_cast<std::size_t>(cy) * nx + cx;
-      for (std::uint32_t a = start[c]; a < start[c + 1]; ++a) {
-        const Entry& u = sorted[a];
-        for (int oy = std::max(0, cy - 1); oy <= std::min(ny - 1, cy + 1); ++oy) {
-          for (int ox = std::max(0, cx - 1); ox <= std::min(nx - 1, cx + 1); ++ox) {
-            const std::size_t o = static_cast<std::size_t>(oy) * nx + ox;
-            for (std::uint32_t b = start[o]; b < start[o + 1]; ++b) {
-              const Entry& v = sorted[b];
-              if (v.id <= u.id) continue;
-              const double d = (Eigen::Vector2d(v.x, v.y) - Eigen::Vector2d(u.x, u.y)).norm();
-              if (d < lo || d > hi) continue;
-              pairs.push_back({static_cast<float>(d), {u.id, v.id}});
-            }
-          }
-        }
-      }
-    }
-  }
+  internal::ForEachLandmarkWithLaterNeighbours(
+      grid, lo, hi, [&](std::uint32_t i, const std::vector<internal::Neighbour>& later) {
+        for (const auto& j : later) pairs.push_back({static_cast<float>(j.d), {i, j.id}});
+      });
   return pairs;
 }
 
