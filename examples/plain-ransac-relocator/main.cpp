@@ -188,7 +188,9 @@ class Node {
     std::vector<msg::GlobalMapPart> parts;
     global_map_.Take(&parts);
     for (const auto& part : parts) {
-      if (const auto why = maps_.Add(part); !why.empty()) spdlog::warn("map part refused: {}", why);
+      if (const auto why = maps_.Add(part); !why.empty() && maps_.refused() == 1) {
+        spdlog::warn("global map part refused: {} (further ones not logged)", why);
+      }
     }
     if (!run_.run_id()) return;
     if (!has_map_for_run_) {

@@ -195,7 +195,9 @@ class Monitor {
     // them by run until this run's is whole.
     for (const auto& part : parts) {
       if (const auto why = maps_.Add(part); !why.empty()) {
-        spdlog::warn("global map part refused: {}", why);
+        if (maps_.refused() == 1) {
+          spdlog::warn("global map part refused: {} (further ones counted)", why);
+        }
       } else if (part.header().run_id() == *run_id_) {
         map_parts_ = part.part_count();
       }
