@@ -49,6 +49,7 @@ struct Options {
   CommonOptions common;
   std::string name = "plain-ransac";
   std::string scenario_path;
+  std::vector<std::string> settings;  // --set FIELD=VALUE
   int hypotheses = 200;  // triangles drawn per viewpoint
   bool exit_when_done = false;
   config::Relocator relocator;  // the scenario's: inlier radius, triangle sides and tolerance
@@ -258,6 +259,7 @@ int main(int argc, char** argv) {
   app.add_option("--name", o.name, "Estimate key and lockstep consumer name")
       ->capture_default_str();
   app.add_option("--scenario", o.scenario_path, "Scenario file for the relocator section");
+  AddSetOption(app, o.settings);
   app.add_option("--hypotheses", o.hypotheses, "Triangles drawn per viewpoint")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
@@ -268,7 +270,7 @@ int main(int argc, char** argv) {
   try {
     SetupCommon("plain-ransac-relocator/" + o.name, o.common);
     const std::string path = o.scenario_path.empty() ? DefaultScenarioPath() : o.scenario_path;
-    o.relocator = ReadScenarioFile(path).relocator();
+    o.relocator = LoadScenario(path, o.settings).relocator();
     Node node(o);
     return node.Run();
   } catch (const ConfigError& e) {

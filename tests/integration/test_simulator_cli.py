@@ -53,9 +53,25 @@ class SimulatorCliTest(PipelineTestCase):
     def test_help_documents_every_option(self):
         code, out = self.run_tool("sensor-simulator", "--help")
         self.assertEqual(code, 0, out)
-        for flag in ("--scenario", "--change-ratio", "--seed", "--mode", "--rate", "--domain",
-                     "--log-level", "--expect", "--dds-profile"):
+        for flag in ("--scenario", "--set", "--change-ratio", "--seed", "--mode", "--rate",
+                     "--domain", "--log-level", "--expect", "--dds-profile",
+                     "--map-part-landmarks"):
             self.assertIn(flag, out)
+
+    def test_set_overrides_a_scenario_field_and_its_flag_wins_after_it(self):
+        world = self.describe("--set", "world.landmark_count=10000", "--set", "change.ratio=0.1",
+                              "--set", "path.goal={x_m: 0 y_m: 0}", "--change-ratio", "0.25")
+        self.assertEqual(world["landmarks"], 10000)
+        self.assertEqual(world["changed"], 2500)
+        self.assertEqual(world["viewpoints"], 200)
+
+    def test_a_bad_set_exits_2_naming_it(self):
+        code, out = self.run_tool("sensor-simulator", "--expect", "x", "--set", "world.count=3")
+        self.assertEqual(code, 2, out)
+        self.assertIn("--set 'world.count=3': World has no field 'count'", out)
+        code, out = self.run_tool("sensor-simulator", "--expect", "x", "--set", "change.ratio=2")
+        self.assertEqual(code, 2, out)
+        self.assertIn("change.ratio: is 2, allowed [0, 1)", out)
 
     def test_describe_reports_the_papers_world(self):
         world = self.describe("--change-ratio", "0.25", "--seed", "3")

@@ -11,6 +11,7 @@
 namespace reloc {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 std::string ErrorOf(const std::function<void()>& f) {
@@ -242,6 +243,57 @@ TEST(Scenario, PathLengthFollowsTheWaypoints) {
   path.set_step_m(0.5);
   EXPECT_DOUBLE_EQ(PathLength(path), 11.0);
   EXPECT_EQ(ViewpointCount(path), 22u);
+}
+
+// --set FIELD=VALUE: what every tool that reads a scenario takes after it.
+TEST(ScenarioSettings, AFieldPathSetsScalarsEnumsStringsMessagesAndRepeatedFields) {
+  config::Scenario s = testing::PaperScenario();
+  ApplySettings(&s,
+                {"relocator.index=TRIANGLE_HASH",
+                 "relocator.triples_per_feature=64",
+                 "change.ratio=0.35",
+                 "seed=12",
+                 "name=renamed",
+                 "relocator.refine=false",
+                 "path.start={x_m: 1.5 y_m: -10}",
+                 "timing.lockstep_consumers=seif,hybrid"});
+  EXPECT_EQ(s.relocator().index(), config::Relocator::TRIANGLE_HASH);
+  EXPECT_EQ(s.relocator().triples_per_feature(), 64u);
+  EXPECT_EQ(s.change().ratio(), 0.35);
+  EXPECT_EQ(s.seed(), 12u);
+  EXPECT_EQ(s.name(), "renamed");
+  EXPECT_FALSE(s.relocator().refine());
+  EXPECT_EQ(s.path().start().x_m(), 1.5);
+  EXPECT_EQ(s.path().start().y_m(), -10.0);
+  EXPECT_EQ(s.path().goal().y_m(), testing::PaperScenario().path().goal().y_m());  // untouched
+  ASSERT_EQ(s.timing().lockstep_consumers_size(), 2);
+  EXPECT_EQ(s.timing().lockstep_consumers(1), "hybrid");
+  // A repeated field is replaced, not appended to; a later setting wins.
+  ApplySettings(&s, {"timing.lockstep_consumers=evaluator", "seed=13", "name=\"quoted\""});
+  ASSERT_EQ(s.timing().lockstep_consumers_size(), 1);
+  EXPECT_EQ(s.seed(), 13u);
+  EXPECT_EQ(s.name(), "quoted");
+  EXPECT_NO_THROW(CheckScenario(s, "settings"));
+}
+
+TEST(ScenarioSettings, ABadSettingIsAClearErrorNamingIt) {
+  config::Scenario s = testing::PaperScenario();
+  const auto error = [&](const std::string& setting) {
+    return ErrorOf([&] { ApplySetting(&s, setting); });
+  };
+  EXPECT_THAT(error("relocator.index"), HasSubstr("want FIELD=VALUE"));
+  EXPECT_THAT(error("relocator.indx=TRIANGLE_HASH"),
+              AllOf(HasSubstr("--set 'relocator.indx=TRIANGLE_HASH'"),
+                    HasSubstr("Relocator has no field 'indx'"),
+                    HasSubstr("triples_per_feature")));
+  EXPECT_THAT(error("seed.x=1"), HasSubstr("'seed' is a value, not a section"));
+  EXPECT_THAT(error("relocator.triples_per_feature=many"),
+              HasSubstr("not a value of Relocator.triples_per_feature"));
+  EXPECT_THAT(error("relocator.index=SOMETHING"), HasSubstr("not a value of Relocator.index"));
+  // Nothing of a refused setting is applied; a value out of range is CheckScenario's to refuse.
+  EXPECT_EQ(s.relocator().index(), config::Relocator::PAIR_BANDS);
+  ApplySetting(&s, "change.ratio=1.5");
+  EXPECT_THAT(ErrorOf([&] { CheckScenario(s, "x"); }), HasSubstr("change.ratio"));
 }
 
 }  // namespace

@@ -78,6 +78,15 @@ void AddStageOptions(CLI::App& app, StageOptions& options) {
                "Exit once the run's last viewpoint is processed");
 }
 
+void AddSetOption(CLI::App& app, std::vector<std::string>& settings) {
+  app.add_option("--set",
+                 settings,
+                 "Override a scenario field, FIELD=VALUE with FIELD a dotted path (e.g. "
+                 "relocator.index=TRIANGLE_HASH); repeatable")
+      ->take_all()
+      ->allow_extra_args(false);
+}
+
 std::string DefaultScenarioPath() {
   return dds::FindProjectFile("scenarios/paper.textproto", "scenarios/paper.textproto");
 }

@@ -7,6 +7,7 @@ namespace reloc {
 void AddSourceOptions(CLI::App& app, SourceCli& cli) {
   app.add_option(
       "--scenario", cli.scenario_path, "Scenario file (default: scenarios/paper.textproto)");
+  AddSetOption(app, cli.settings);
   app.add_option("--change-ratio", cli.change_ratio, "Override change.ratio, in [0, 1)");
   app.add_option("--seed", cli.seed, "Override the scenario seed");
   app.add_option("--mode", cli.mode, "Override timing.mode")
@@ -46,6 +47,7 @@ void AddSourceOptions(CLI::App& app, SourceCli& cli) {
 void ApplySourceOptions(SourceCli& cli, bool needs_consumers) {
   const std::string path = cli.scenario_path.empty() ? DefaultScenarioPath() : cli.scenario_path;
   config::Scenario scenario = ReadScenarioFile(path);
+  ApplySettings(&scenario, cli.settings);
   if (cli.change_ratio) scenario.mutable_change()->set_ratio(*cli.change_ratio);
   if (cli.seed) scenario.set_seed(*cli.seed);
   if (cli.rate_hz) scenario.mutable_timing()->set_rate_hz(*cli.rate_hz);

@@ -9,6 +9,7 @@ void AddDetectorOptions(CLI::App& app, DetectorCli& cli) {
       "--scenario",
       cli.scenario_path,
       "Scenario file for the detector and laser sections (default: scenarios/paper.textproto)");
+  AddSetOption(app, cli.settings);
   app.add_option(
       "--speed-threshold", cli.speed_threshold_mps, "Override detector.speed_threshold_mps (m/s)");
   app.add_option(
@@ -25,6 +26,7 @@ void AddDetectorOptions(CLI::App& app, DetectorCli& cli) {
 void ApplyDetectorOptions(DetectorCli& cli) {
   const std::string path = cli.scenario_path.empty() ? DefaultScenarioPath() : cli.scenario_path;
   config::Scenario scenario = ReadScenarioFile(path);
+  ApplySettings(&scenario, cli.settings);
   auto* detector = scenario.mutable_detector();
   if (cli.speed_threshold_mps) detector->set_speed_threshold_mps(*cli.speed_threshold_mps);
   if (cli.gating_distance_m) detector->set_gating_distance_m(*cli.gating_distance_m);

@@ -279,6 +279,7 @@ void AddRelocatorOptions(CLI::App& app, RelocatorCli& cli) {
   app.add_option("--scenario",
                  cli.scenario_path,
                  "Scenario file for the relocator section (default: scenarios/paper.textproto)");
+  AddSetOption(app, cli.settings);
   app.add_option("--scheme",
                  cli.scheme,
                  "Order rule: hybrid, depth-first, breadth-first, exhaustive (default: the "
@@ -309,7 +310,7 @@ void AddRelocatorOptions(CLI::App& app, RelocatorCli& cli) {
 
 void ApplyRelocatorOptions(RelocatorCli& cli) {
   const std::string path = cli.scenario_path.empty() ? DefaultScenarioPath() : cli.scenario_path;
-  config::Scenario scenario = LoadScenario(path);
+  config::Scenario scenario = LoadScenario(path, cli.settings);
   config::Relocator* r = scenario.mutable_relocator();
   if (!cli.scheme.empty()) {
     config::Relocator::Scheme scheme;

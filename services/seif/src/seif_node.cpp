@@ -200,13 +200,14 @@ void AddSeifOptions(CLI::App& app, SeifCli& cli) {
       "--scenario",
       cli.scenario_path,
       "Scenario file for the seif and laser sections (default: scenarios/paper.textproto)");
+  AddSetOption(app, cli.settings);
   AddStageOptions(app, cli.node.stage);
   AddCommonOptions(app, cli.node.common);
 }
 
 void ApplySeifOptions(SeifCli& cli) {
   const std::string path = cli.scenario_path.empty() ? DefaultScenarioPath() : cli.scenario_path;
-  cli.node.scenario = LoadScenario(path);
+  cli.node.scenario = LoadScenario(path, cli.settings);
 }
 
 }  // namespace reloc::seif

@@ -13,6 +13,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"detector-eval: landmark-detector precision and recall against ground truth"};
   std::string scenario_path;
+  std::vector<std::string> settings;
   std::vector<std::uint64_t> seeds{1, 2, 3};
   std::vector<std::uint32_t> object_counts;
   std::vector<std::string> speeds;
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   std::optional<std::uint32_t> lifetime;
   bool json = false;
   app.add_option("--scenario", scenario_path, "Scenario file (default scenarios/paper.textproto)");
+  reloc::AddSetOption(app, settings);
   app.add_option("--seeds", seeds, "Seeds to aggregate over")->delimiter(',');
   app.add_option("--objects", object_counts, "Moving-object counts (default: the scenario's)")
       ->delimiter(',');
@@ -36,7 +38,7 @@ int main(int argc, char** argv) {
 
   try {
     const std::string path = scenario_path.empty() ? reloc::DefaultScenarioPath() : scenario_path;
-    reloc::config::Scenario base = reloc::LoadScenario(path);
+    reloc::config::Scenario base = reloc::LoadScenario(path, settings);
     if (gating) base.mutable_detector()->set_gating_distance_m(*gating);
     if (lifetime) base.mutable_detector()->set_track_lifetime_viewpoints(*lifetime);
     if (object_counts.empty()) object_counts.push_back(base.moving_objects().count());

@@ -245,11 +245,13 @@ std::vector<std::string> SplitList(const std::vector<std::string>& items) {
 int main(int argc, char** argv) {
   CLI::App app{"reloc-eval: the in-process pipeline over change ratios x schemes x seeds"};
   std::string scenario_path;
+  std::vector<std::string> settings;
   std::vector<std::string> ratio_args, scheme_args, seed_args, np_args;
   std::string out_dir;
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
   bool viewpoints = false;
   app.add_option("--scenario", scenario_path, "Scenario file (default scenarios/paper.textproto)");
+  reloc::AddSetOption(app, settings);
   app.add_option("--ratios",
                  ratio_args,
                  "Change ratios, comma-separated (default: 0.00 to 0.99 in steps of 0.01)");
@@ -279,7 +281,7 @@ int main(int argc, char** argv) {
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
   try {
     const std::string path = scenario_path.empty() ? reloc::DefaultScenarioPath() : scenario_path;
-    const reloc::config::Scenario base = reloc::LoadScenario(path);
+    const reloc::config::Scenario base = reloc::LoadScenario(path, settings);
     std::vector<double> ratios;
     for (const auto& r : SplitList(ratio_args)) ratios.push_back(std::stod(r));
     if (ratios.empty()) {

@@ -14,9 +14,11 @@
 int main(int argc, char** argv) {
   CLI::App app{"seif-eval: SEIF local-map accuracy against ground truth, in-process"};
   std::string scenario_path;
+  std::vector<std::string> settings;
   std::vector<std::uint64_t> seeds{1, 2, 3};
   bool json = false;
   app.add_option("--scenario", scenario_path, "Scenario file (default scenarios/paper.textproto)");
+  reloc::AddSetOption(app, settings);
   app.add_option("--seeds", seeds, "Seeds")->delimiter(',');
   app.add_flag("--json", json, "One JSON object per seed");
   bool batch = false;
@@ -41,7 +43,7 @@ int main(int argc, char** argv) {
   if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
   try {
     const std::string path = scenario_path.empty() ? reloc::DefaultScenarioPath() : scenario_path;
-    const reloc::config::Scenario base = reloc::LoadScenario(path);
+    const reloc::config::Scenario base = reloc::LoadScenario(path, settings);
     if (!json) {
       std::printf("%5s %9s %10s %9s %10s %9s %9s %10s %9s %10s %9s %10s %9s %8s %8s %9s\n",
                   "seed",

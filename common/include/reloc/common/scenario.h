@@ -30,6 +30,17 @@ void CheckScenario(const config::Scenario& scenario, const std::string& source_n
 // Reads, parses and validates. Throws ConfigError.
 config::Scenario LoadScenario(const std::string& path);
 
+// One command-line override of a scenario field, "FIELD=VALUE" with FIELD a dotted path of the
+// scenario's fields (`relocator.index=TRIANGLE_HASH`, `path.start.y_m=-10`): VALUE in text format
+// (a number, true / false, an enum name; a string with or without its quotes; for a message field
+// its fields, `path.start={x_m: 0 y_m: -10}`; for a repeated field a comma-separated list, which
+// replaces it). Throws ConfigError naming the setting and what is wrong (an unknown field, with
+// the section's fields listed; a value of the wrong type). Not validated: call CheckScenario.
+void ApplySetting(config::Scenario* scenario, const std::string& setting);
+void ApplySettings(config::Scenario* scenario, const std::vector<std::string>& settings);
+// Reads and parses `path`, applies `settings` in order, validates. Throws ConfigError.
+config::Scenario LoadScenario(const std::string& path, const std::vector<std::string>& settings);
+
 // Path length of start -> waypoints -> goal, and the number of viewpoints along it.
 double PathLength(const config::Path& path);
 std::uint32_t ViewpointCount(const config::Path& path);

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "reloc/node/dds_settings.h"
 
@@ -40,6 +41,10 @@ void AddStageOptions(CLI::App& app, StageOptions& options);
 
 // The default scenario of every service and tool: scenarios/paper.textproto (FindProjectFile).
 std::string DefaultScenarioPath();
+
+// --set FIELD=VALUE, repeatable: overrides of the scenario's fields after the file is read, in
+// order (ApplySetting, reloc/common/scenario.h); a stage's own flags apply after them.
+void AddSetOption(CLI::App& app, std::vector<std::string>& settings);
 
 // Parses the command line. Returns -1 to go on; otherwise the exit status to return at once:
 // 0 after --help, 2 after a usage error (message on stderr), like every configuration error.

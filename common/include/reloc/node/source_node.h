@@ -54,6 +54,7 @@ int RunSourceNode(const SourceNodeOptions& options, SourceFactory factory);
 struct SourceCli {
   SourceNodeOptions node;
   std::string scenario_path;  // empty: scenarios/paper.textproto
+  std::vector<std::string> settings;  // --set FIELD=VALUE
   std::optional<double> change_ratio;
   std::optional<std::uint64_t> seed;
   std::optional<std::string> mode;

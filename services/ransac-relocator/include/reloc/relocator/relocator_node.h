@@ -32,6 +32,7 @@ int RunRelocatorNode(const RelocatorNodeOptions& options);
 struct RelocatorCli {
   RelocatorNodeOptions node;
   std::string scenario_path;
+  std::vector<std::string> settings;  // --set FIELD=VALUE
   std::string scheme;
   std::string preference;
   std::string feature_choice;

@@ -25,6 +25,7 @@ int RunSeifNode(const SeifNodeOptions& options);
 struct SeifCli {
   SeifNodeOptions node;
   std::string scenario_path;
+  std::vector<std::string> settings;  // --set FIELD=VALUE
 };
 void AddSeifOptions(CLI::App& app, SeifCli& cli);
 void ApplySeifOptions(SeifCli& cli);  // loads and validates; throws ConfigError
