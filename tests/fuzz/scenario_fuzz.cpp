@@ -1,6 +1,8 @@
 // Fuzz target: the scenario text parser and validator (common/src/scenario.cpp). Any text must
 // either parse or fail with a ConfigError, and a parsed scenario must validate without crashing;
-// a valid one must give a path length and a viewpoint count.
+// a valid one must give a path length and a viewpoint count. Each line of the input is also tried
+// as a --set FIELD=VALUE on an empty scenario (ApplySetting): applied or a ConfigError.
+#include <algorithm>
 #include <cstdint>
 #include <string>
 
@@ -16,5 +18,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   } catch (const reloc::ConfigError&) {
   }
+  reloc::config::Scenario settings;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t end = std::min(text.find('\n', begin), text.size());
+    try {
+      reloc::ApplySetting(&settings, text.substr(begin, end - begin));
+    } catch (const reloc::ConfigError&) {
+    }
+    begin = end + 1;
+  }
+  (void)reloc::ValidateScenario(settings);
   return 0;
 }
