@@ -353,7 +353,7 @@ void ApplySetting(config::Scenario* scenario, const std::string& setting) {
   for (std::string name; std::getline(path, name, '.');) names.push_back(name);
   // Walk the descriptors: every name but the last a section (a singular message field).
   const pb::Descriptor* section = config::Scenario::descriptor();
-  pb::Message* target = scenario;
+  std::vector<const pb::FieldDescriptor*> sections;
   std::string open, close;
   const pb::FieldDescriptor* leaf = nullptr;
   for (std::size_t k = 0; k < names.size(); ++k) {
@@ -375,7 +375,7 @@ void ApplySetting(config::Scenario* scenario, const std::string& setting) {
     }
     open += field->name() + " { ";
     close += " }";
-    target = target->GetReflection()->MutableMessage(target, field);
+    sections.push_back(field);
     section = field->message_type();
   }
   // The value as text format, inside its sections, parsed on its own and merged in: a singular
@@ -388,8 +388,9 @@ void ApplySetting(config::Scenario* scenario, const std::string& setting) {
     if (leaf->cpp_type() == pb::FieldDescriptor::CPPTYPE_STRING &&
         !(v.size() >= 2 && v.front() == '"' && v.back() == '"')) {
       std::string quoted = "\"";
-      for (const char c : v)
+      for (const char c : v) {
         quoted += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+      }
       return leaf->name() + ": " + quoted + "\"";
     }
     return leaf->name() + ": " + v;
@@ -409,7 +410,12 @@ void ApplySetting(config::Scenario* scenario, const std::string& setting) {
     throw ConfigError(what + ": not a value of " + section->name() + "." + leaf->name() + ":\n" +
                       errors.str());
   }
-  if (leaf->is_repeated()) target->GetReflection()->ClearField(target, leaf);
+  if (leaf->is_repeated()) {  // replaced, not appended to: cleared where it lies first
+    pb::Message* target = scenario;
+    for (const auto* field : sections)
+      target = target->GetReflection()->MutableMessage(target, field);
+    target->GetReflection()->ClearField(target, leaf);
+  }
   scenario->MergeFrom(parsed);
 }
 

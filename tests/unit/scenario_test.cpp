@@ -290,8 +290,11 @@ TEST(ScenarioSettings, ABadSettingIsAClearErrorNamingIt) {
   EXPECT_THAT(error("relocator.triples_per_feature=many"),
               HasSubstr("not a value of Relocator.triples_per_feature"));
   EXPECT_THAT(error("relocator.index=SOMETHING"), HasSubstr("not a value of Relocator.index"));
-  // Nothing of a refused setting is applied; a value out of range is CheckScenario's to refuse.
+  // Nothing of a refused setting is applied (not even its section: a dataset section would make
+  // the scenario a dataset's); a value out of range is CheckScenario's to refuse.
   EXPECT_EQ(s.relocator().index(), config::Relocator::PAIR_BANDS);
+  EXPECT_THAT(error("dataset.robot=two"), HasSubstr("not a value of Dataset.robot"));
+  EXPECT_FALSE(s.has_dataset());
   ApplySetting(&s, "change.ratio=1.5");
   EXPECT_THAT(ErrorOf([&] { CheckScenario(s, "x"); }), HasSubstr("change.ratio"));
 }
