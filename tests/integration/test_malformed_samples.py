@@ -35,6 +35,9 @@ global-map 0 0 0 0
 global-map -50 -50 50 50
 global-map -50 -50 50 50 nan:0 5:0 0:5 inf:inf
 global-map -50 -50 50 50 fill=65537
+# Those four are part 0 of their maps: the keyed topic keeps the last 4 of each part, so the
+# relocator takes them before more of part 0 come.
+sleep 1
 global-map -50 -50 50 50 part=2 parts=2 0:0
 global-map -50 -50 50 50 part=0 parts=2 first=0 count=5 0:0 5:0 0:5
 global-map -50 -50 50 50 part=1 parts=2 first=2 count=5 7:7 1:1
