@@ -17,21 +17,24 @@ class RecordingTest(PipelineTestCase):
     def record_live_run(self):
         live = self.tmp / "live"
         rec = self.tmp / "rec"
+        # Every stage and the recorder with the same --set: the recording embeds the scenario
+        # as the stages ran it (its name names the file too).
+        renamed = ("--set", "name=paper-set")
         self.start("sensor-simulator", "--change-ratio", "0.3", "--expect",
-                   "landmark-detector,seif,hybrid,evaluator,recorder")
-        self.start("landmark-detector", "--exit-when-done")
-        self.start("seif", "--exit-when-done")
-        self.start("ransac-relocator", "--scheme", "hybrid", "--exit-when-done")
+                   "landmark-detector,seif,hybrid,evaluator,recorder", *renamed)
+        self.start("landmark-detector", "--exit-when-done", *renamed)
+        self.start("seif", "--exit-when-done", *renamed)
+        self.start("ransac-relocator", "--scheme", "hybrid", "--exit-when-done", *renamed)
         evaluator = self.start("evaluator", "--schemes", "hybrid", "--out", live, "--timeout-s",
                                "150")
         recorder = self.start("recorder", "--out", rec, "--schemes", "hybrid", "--timeout-s",
-                              "150")
+                              "150", *renamed)
         self.assertEqual(evaluator.wait(180), 0, self.outputs())
         self.assertEqual(recorder.wait(60), 0, recorder.output())
         for p in self.processes:
             p.wait(30)
         self.processes.clear()
-        files = list(rec.glob("*.relocrec"))
+        files = list(rec.glob("paper-set-*.relocrec"))
         self.assertEqual(len(files), 1, files)
         return read_viewpoints(live / "viewpoints.csv"), files[0]
 
@@ -61,7 +64,8 @@ class RecordingTest(PipelineTestCase):
         self.assertEqual(len(live), 400)
         code, text = self.run_tool("player", "--recording", recording, "--print-scenario")
         self.assertEqual(code, 0, text)
-        self.assertIn('name: "paper"', text)
+        self.assertIn('name: "paper-set"', text)
+        self.assertIn("landmark_count: 20000", text)  # the rest of the file, as it was
         from_maps = self.replay(recording, "local-map", self.tmp / "from-maps", ())
         self.assert_equal_estimates(from_maps, live)
         from_sensors = self.replay(recording, "sensors", self.tmp / "from-sensors",

@@ -5,6 +5,7 @@
 // streams are reliable and follow. It closes the file once the run's last viewpoint is recorded
 // on every stream it has seen a writer of (and, with --schemes, those schemes' estimates), on a
 // signal, or after --timeout-s.
+#include <google/protobuf/text_format.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -37,6 +38,7 @@ struct RecorderOptions {
   CommonOptions common;
   std::string out_dir;
   std::string scenario_path;
+  std::vector<std::string> settings;  // --set FIELD=VALUE, as the stages ran with
   std::string name = "recorder";
   std::vector<std::string> schemes;
   double timeout_s = 0.0;
@@ -68,10 +70,16 @@ class Recorder {
         estimates_(participant_, topics::kEstimate, dds::QosPreset::kStream, &wakeup_),
         acks_(participant_, o.name),
         on_shutdown_([this] { wakeup_.Notify(); }) {
-    std::ifstream in(o.scenario_path);
-    std::ostringstream text;
-    text << in.rdbuf();
-    scenario_text_ = text.str();
+    if (o.settings.empty()) {
+      std::ifstream in(o.scenario_path);
+      std::ostringstream text;
+      text << in.rdbuf();
+      scenario_text_ = text.str();
+    } else {
+      // The scenario the stages ran with is the file with the settings applied: embed that one.
+      google::protobuf::TextFormat::PrintToString(
+          reloc::LoadScenario(o.scenario_path, o.settings), &scenario_text_);
+    }
   }
 
   int Run() {
@@ -275,6 +283,7 @@ int main(int argc, char** argv) {
                  options.scenario_path,
                  "The scenario the stages run with, embedded in the recording (default: "
                  "scenarios/paper.textproto)");
+  reloc::AddSetOption(app, options.settings);
   app.add_option("--name", options.name, "Lockstep consumer name")->capture_default_str();
   app.add_option("--schemes",
                  options.schemes,
@@ -287,7 +296,7 @@ int main(int argc, char** argv) {
   try {
     reloc::SetupCommon("recorder", options.common);
     if (options.scenario_path.empty()) options.scenario_path = reloc::DefaultScenarioPath();
-    reloc::LoadScenario(options.scenario_path);  // the one embedded must be valid
+    reloc::LoadScenario(options.scenario_path, options.settings);  // the one embedded: valid
     reloc::Recorder recorder(options);
     return recorder.Run();
   } catch (const reloc::ConfigError& e) {
