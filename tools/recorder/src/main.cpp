@@ -77,8 +77,8 @@ class Recorder {
       scenario_text_ = text.str();
     } else {
       // The scenario the stages ran with is the file with the settings applied: embed that one.
-      google::protobuf::TextFormat::PrintToString(
-          reloc::LoadScenario(o.scenario_path, o.settings), &scenario_text_);
+      google::protobuf::TextFormat::PrintToString(reloc::LoadScenario(o.scenario_path, o.settings),
+                                                  &scenario_text_);
     }
   }
 
