@@ -156,12 +156,8 @@ void BM_IndexBuild(benchmark::State& state) {
   std::size_t entries = 0;
   for (auto _ : state) {
     const GlobalMapIndex index(PaperMap(), options);
-    entries = options.index() == config::Relocator::TRIANGLE_HASH ? index.hashed.triangle_count()
-                                                                  : index.triangles.pair_count();
-    state.counters["MB"] = static_cast<double>(options.index() == config::Relocator::TRIANGLE_HASH
-                                                   ? index.hashed.memory_bytes()
-                                                   : index.triangles.memory_bytes()) /
-                           (1 << 20);
+    entries = index.index_entries();
+    state.counters["MB"] = static_cast<double>(index.index_bytes()) / (1 << 20);
   }
   state.counters["entries"] = static_cast<double>(entries);
 }
@@ -186,9 +182,7 @@ void BM_IndexBuildScaled(benchmark::State& state) {
   options.set_index(static_cast<config::Relocator::Index>(state.range(1)));
   for (auto _ : state) {
     const GlobalMapIndex index(map, options);
-    state.counters["entries"] = static_cast<double>(
-        options.index() == config::Relocator::TRIANGLE_HASH ? index.hashed.triangle_count()
-                                                            : index.triangles.pair_count());
+    state.counters["entries"] = static_cast<double>(index.index_entries());
   }
   state.counters["landmarks"] = static_cast<double>(count);
 }

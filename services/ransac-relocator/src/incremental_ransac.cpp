@@ -126,11 +126,20 @@ std::size_t GlobalMapIndex::MatchTriangle(const std::array<Eigen::Vector2d, 3>& 
                                                   : triangles.Match(triangle, out);
 }
 
+std::size_t GlobalMapIndex::index_entries() const {
+  return kind == config::Relocator::TRIANGLE_HASH ? hashed.triangle_count()
+                                                  : triangles.pair_count();
+}
+
+std::size_t GlobalMapIndex::index_bytes() const {
+  return kind == config::Relocator::TRIANGLE_HASH ? hashed.memory_bytes()
+                                                  : triangles.memory_bytes();
+}
+
 std::string GlobalMapIndex::Describe() const {
-  const bool hash = kind == config::Relocator::TRIANGLE_HASH;
-  return std::to_string(hash ? hashed.triangle_count() : triangles.pair_count()) +
-         (hash ? " triangles (" : " landmark pairs (") +
-         std::to_string((hash ? hashed.memory_bytes() : triangles.memory_bytes()) >> 20) + " MB)";
+  return std::to_string(index_entries()) +
+         (kind == config::Relocator::TRIANGLE_HASH ? " triangles (" : " landmark pairs (") +
+         std::to_string(index_bytes() >> 20) + " MB)";
 }
 
 IncrementalRansac::IncrementalRansac(const config::Relocator& options, std::uint64_t seed)

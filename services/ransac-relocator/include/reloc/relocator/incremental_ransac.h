@@ -170,7 +170,10 @@ struct GlobalMapIndex {
   // Congruent map triangles by the scenario's index (one of the two below is built).
   std::size_t MatchTriangle(const std::array<Eigen::Vector2d, 3>& triangle,
                             std::vector<TriangleMatch>* out) const;
-  // What the index holds, for a log line: "N landmark pairs" or "N triangles", and its bytes.
+  // What the scenario's index holds (landmark pairs or triangles) and its bytes.
+  std::size_t index_entries() const;
+  std::size_t index_bytes() const;
+  // For a log line: "N landmark pairs (M MB)" or "N triangles (M MB)".
   std::string Describe() const;
   GlobalMap map;
   LandmarkGrid grid;
