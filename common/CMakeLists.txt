@@ -3,6 +3,7 @@
 add_library(reloc_common
     src/rng.cpp
     src/scenario.cpp
+    src/scenario_settings.cpp
     src/sequence.cpp
     src/lockstep.cpp
     src/point_index.cpp)
