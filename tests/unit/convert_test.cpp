@@ -13,6 +13,14 @@ void ExpectSameStamp(const StampedSeq& a, const StampedSeq& b) {
   EXPECT_EQ(a.stamp_ns, b.stamp_ns);
 }
 
+void ExpectSameReturns(const std::vector<RangeBearing>& a, const std::vector<RangeBearing>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].range_m, b[i].range_m) << "return " << i;
+    EXPECT_EQ(a[i].bearing_rad, b[i].bearing_rad) << "return " << i;
+  }
+}
+
 // Every field of every topic round-trips with a value of its own, none a default: a field the
 // conversion dropped or swapped with another would come back wrong.
 TEST(Convert, OdometryRoundTrips) {
@@ -38,10 +46,7 @@ TEST(Convert, ScanRoundTrips) {
   ExpectSameStamp(out.stamp, in.stamp);
   EXPECT_EQ(out.max_range_m, 10.0);
   ASSERT_EQ(out.returns.size(), 2u);
-  for (std::size_t i = 0; i < 2; ++i) {
-    EXPECT_EQ(out.returns[i].range_m, in.returns[i].range_m);
-    EXPECT_EQ(out.returns[i].bearing_rad, in.returns[i].bearing_rad);
-  }
+  ExpectSameReturns(out.returns, in.returns);
 }
 
 TEST(Convert, FeaturesRoundTrip) {
@@ -50,10 +55,7 @@ TEST(Convert, FeaturesRoundTrip) {
   ExpectSameStamp(out.stamp, in.stamp);
   EXPECT_EQ(out.max_range_m, 7.5);
   ASSERT_EQ(out.returns.size(), 3u);
-  for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_EQ(out.returns[i].range_m, in.returns[i].range_m);
-    EXPECT_EQ(out.returns[i].bearing_rad, in.returns[i].bearing_rad);
-  }
+  ExpectSameReturns(out.returns, in.returns);
   EXPECT_EQ(out.scan_indices, in.scan_indices);
 }
 

@@ -133,14 +133,20 @@ TEST(SampleFile, GarbageIsRefusedWithAReasonNotRead) {
 namespace reloc::dds {
 namespace {
 
+// The format record every recording begins with.
+void WriteFormat(SampleFileWriter& writer) {
+  const std::string format = kRecordingFormat;
+  writer.WriteRecord(kTagFormat,
+                     reinterpret_cast<const unsigned char*>(format.data()),
+                     static_cast<std::uint32_t>(format.size()));
+}
+
 TEST(Recording, IsReadUpToItsDamageAndRefusedWhenItIsNotOne) {
   const std::string path = TempPath("run.relocrec");
   {
     SampleFileWriter writer(path, false);
-    const std::string format = kRecordingFormat, scenario = "name: \"x\"\n";
-    writer.WriteRecord(kTagFormat,
-                       reinterpret_cast<const unsigned char*>(format.data()),
-                       static_cast<std::uint32_t>(format.size()));
+    WriteFormat(writer);
+    const std::string scenario = "name: \"x\"\n";
     writer.WriteRecord(kTagScenario,
                        reinterpret_cast<const unsigned char*>(scenario.data()),
                        static_cast<std::uint32_t>(scenario.size()));
@@ -177,10 +183,7 @@ TEST(Recording, DamageBeforeTheFormatRecordIsNotARecording) {
   const std::string path = TempPath("damaged.relocrec");
   {
     SampleFileWriter writer(path, false);
-    const std::string format = kRecordingFormat;
-    writer.WriteRecord(kTagFormat,
-                       reinterpret_cast<const unsigned char*>(format.data()),
-                       static_cast<std::uint32_t>(format.size()));
+    WriteFormat(writer);
   }
   std::filesystem::resize_file(path, std::filesystem::file_size(path) - 1);
   try {
@@ -191,13 +194,6 @@ TEST(Recording, DamageBeforeTheFormatRecordIsNotARecording) {
     EXPECT_NE(std::string(e.what()).find("offset 8"), std::string::npos) << e.what();
   }
   std::filesystem::remove(path);
-}
-
-void WriteFormat(SampleFileWriter& writer) {
-  const std::string format = kRecordingFormat;
-  writer.WriteRecord(kTagFormat,
-                     reinterpret_cast<const unsigned char*>(format.data()),
-                     static_cast<std::uint32_t>(format.size()));
 }
 
 TEST(Recording, TheMapIsAssembledFromItsPartsAndAWholeOneOfFormatOneIsRead) {
