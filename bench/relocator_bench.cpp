@@ -255,7 +255,7 @@ void BM_RelocatorViewpoint(benchmark::State& state) {
     IncrementalRansac relocator = StateBefore(before, options, last - kWindow);
     state.ResumeTiming();
     for (std::size_t k = last - kWindow; k < last; ++k) {
-      const std::optional<RelocatorEstimate> e = relocator.Process(r.local_maps[k]);
+      const std::optional<Estimate> e = relocator.Process(r.local_maps[k]);
       benchmark::DoNotOptimize(e);
       generation_ms += e->generation_ms;
       scoring_ms += e->scoring_ms;

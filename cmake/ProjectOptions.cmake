@@ -36,3 +36,9 @@ function(reloc_executable target)
     set_target_properties(${target} PROPERTIES OUTPUT_NAME ${ARG_OUTPUT_NAME})
   endif()
 endfunction()
+
+# Targets that must not see DDS (DESIGN.md, layering): the cores, reloc::app and the in-process
+# tools. The test build.layering checks what they include and link.
+function(reloc_no_dds)
+  set_property(GLOBAL APPEND PROPERTY RELOC_NO_DDS_TARGETS ${ARGN})
+endfunction()

@@ -2,6 +2,7 @@
 # sequence and lockstep bookkeeping). No DDS, no logging.
 add_library(reloc_common
     src/rng.cpp
+    src/estimate.cpp
     src/scenario.cpp
     src/scenario_settings.cpp
     src/sequence.cpp
@@ -11,35 +12,45 @@ add_library(reloc::common ALIAS reloc_common)
 reloc_target_defaults(reloc_common)
 target_include_directories(reloc_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(reloc_common PUBLIC Eigen3::Eigen reloc::config_proto PRIVATE nanoflann::nanoflann)
+reloc_no_dds(reloc_common)
+
+# reloc::app: what every executable shares, DDS or not: the command line (exit codes, RunMain,
+# --scenario and --set), logging, the project's shipped files. The in-process tools link this and
+# no DDS.
+add_library(reloc_app app/src/cli.cpp app/src/logging.cpp app/src/project_files.cpp)
+add_library(reloc::app ALIAS reloc_app)
+reloc_target_defaults(reloc_app)
+target_include_directories(reloc_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app/include)
+target_compile_definitions(reloc_app PRIVATE RELOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(reloc_app PUBLIC reloc::common spdlog::spdlog CLI11::CLI11)
+reloc_no_dds(reloc_app)
 
 # reloc::node: what every node (the thin DDS adapter around a core) shares: participant and typed
-# endpoints, QoS presets, IDL conversions, CLI, logging and shutdown.
+# endpoints, QoS presets, IDL conversions, DDS options, health and shutdown. Its headers are in
+# their own folder (node/include), which no core target sees.
 add_library(reloc_node
-    src/node/participant.cpp
-    src/node/qos.cpp
-    src/node/endpoints.cpp
-    src/node/convert.cpp
-    src/node/map_parts.cpp
-    src/node/ack_sender.cpp
-    src/node/pairing_counters.cpp
-    src/node/shutdown.cpp
-    src/node/logging.cpp
-    src/node/health.cpp
-    src/node/sample_file.cpp
-    src/node/recording.cpp
-    src/node/lockstep_gate.cpp
-    src/node/source_node.cpp
-    src/node/source_cli.cpp
-    src/node/cli.cpp)
+    node/src/participant.cpp
+    node/src/qos.cpp
+    node/src/endpoints.cpp
+    node/src/convert.cpp
+    node/src/map_parts.cpp
+    node/src/ack_sender.cpp
+    node/src/pairing_counters.cpp
+    node/src/shutdown.cpp
+    node/src/health.cpp
+    node/src/sample_file.cpp
+    node/src/recording.cpp
+    node/src/lockstep_gate.cpp
+    node/src/source_node.cpp
+    node/src/source_cli.cpp
+    node/src/cli.cpp)
 add_library(reloc::node ALIAS reloc_node)
 reloc_target_defaults(reloc_node)
-target_include_directories(reloc_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_definitions(reloc_node PRIVATE
-    RELOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(reloc_node PUBLIC reloc::common reloc::msgs spdlog::spdlog CLI11::CLI11
-                                        Threads::Threads)
+target_include_directories(reloc_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node/include)
+target_link_libraries(reloc_node PUBLIC reloc::app reloc::msgs Threads::Threads)
 
-# Profiles and scenarios travel with the executables: build/share/reloc/ (see participant.h).
+# Profiles and scenarios travel with the executables: build/share/reloc/
+# (FindProjectFile, reloc/app/project_files.h).
 file(GLOB profile_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/profiles/*.xml)
 foreach(file ${profile_files})
   get_filename_component(name ${file} NAME)
@@ -58,3 +69,4 @@ add_library(reloc::eval ALIAS reloc_eval)
 reloc_target_defaults(reloc_eval)
 target_include_directories(reloc_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(reloc_eval PUBLIC reloc::common)
+reloc_no_dds(reloc_eval)

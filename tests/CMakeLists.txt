@@ -24,7 +24,8 @@ endfunction()
 reloc_unit_test(common_test
   SOURCES unit/se2_test.cpp unit/rng_test.cpp unit/sequence_test.cpp unit/lockstep_test.cpp
           unit/point_index_test.cpp unit/scenario_test.cpp unit/viewpoint_pairer_test.cpp)
-reloc_unit_test(node_test SOURCES unit/convert_test.cpp unit/dds_settings_test.cpp
+reloc_unit_test(node_test SOURCES unit/convert_test.cpp unit/convert_estimate_test.cpp
+          unit/dds_settings_test.cpp
           unit/latency_log_test.cpp unit/map_parts_test.cpp unit/sample_file_test.cpp
           LIBS reloc::node)
 reloc_unit_test(detector_test SOURCES unit/detector_test.cpp
@@ -39,8 +40,6 @@ reloc_unit_test(simulator_test
   LIBS reloc::simulator)
 reloc_unit_test(dataset_test SOURCES unit/dataset_test.cpp LIBS reloc::dataset)
 reloc_unit_test(run_record_test SOURCES unit/run_record_test.cpp LIBS reloc::evaluation)
-reloc_unit_test(estimate_convert_test SOURCES unit/estimate_convert_test.cpp
-                LIBS reloc::relocator_node)
 reloc_unit_test(relocator_test
   SOURCES unit/relocator_test.cpp unit/relocator_geometry_test.cpp unit/relocator_index_test.cpp
           unit/relocator_preference_test.cpp
@@ -52,6 +51,25 @@ reloc_unit_test(relocator_test
 reloc_executable(reloc_inject OUTPUT_NAME reloc-inject SOURCES tools/inject_main.cpp LIBS reloc::node)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+# The layering (DESIGN.md): what the cores and in-process tools include and link (build.layering),
+# and the check itself on made-up dependency logs (build.layering_check).
+get_property(no_dds_targets GLOBAL PROPERTY RELOC_NO_DDS_TARGETS)
+set(no_dds_executables)
+foreach(target ${no_dds_targets})
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "EXECUTABLE")
+    list(APPEND no_dds_executables $<TARGET_FILE:${target}>)
+  endif()
+endforeach()
+add_test(NAME build.layering
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/build/check_layering.py
+                 --build ${CMAKE_BINARY_DIR} --forbid-dir ${CMAKE_BINARY_DIR}/generated/msg
+                 --targets ${no_dds_targets} --executables ${no_dds_executables})
+add_test(NAME build.layering_check
+         COMMAND ${Python3_EXECUTABLE} -m unittest -v test_check_layering
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/build)
+set_tests_properties(build.layering build.layering_check PROPERTIES LABELS build)
 function(reloc_integration_test name script domain)
   add_test(NAME ${name}
            COMMAND ${Python3_EXECUTABLE} -m unittest -v ${script}

@@ -36,21 +36,17 @@
 #include "reloc/node/run_follower.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
-#include "reloc/relocator/estimate_convert.h"
 #include "reloc/relocator/incremental_ransac.h"
 #include "reloc/relocator/rigid_fit.h"
 
 namespace reloc::example {
 using relocator::GlobalMapIndex;
-using relocator::RelocationState;
-using relocator::RelocatorEstimate;
 
 struct Options {
   CommonOptions common;
   std::string name = "plain-ransac";
-  std::string scenario_path;
-  std::vector<std::string> settings;  // --set FIELD=VALUE
-  int hypotheses = 200;  // triangles drawn per viewpoint
+  ScenarioOptions scenario;  // --scenario, --set
+  int hypotheses = 200;      // triangles drawn per viewpoint
   bool exit_when_done = false;
   config::Relocator relocator;  // the scenario's: inlier radius, triangle sides and tolerance
 };
@@ -63,9 +59,9 @@ class PlainRansac {
 
   void SetMap(const GlobalMap& map) { index_ = std::make_shared<GlobalMapIndex>(map, options_); }
 
-  RelocatorEstimate Process(const LocalMap& local) {
+  Estimate Process(const LocalMap& local) {
     const auto start = std::chrono::steady_clock::now();
-    RelocatorEstimate out;
+    Estimate out;
     out.stamp = local.stamp;
     out.features = local.features.size();
     if (index_ == nullptr) return out;  // waiting-for-map
@@ -215,14 +211,14 @@ class Node {
           verdict == SequenceTracker::Verdict::kStale) {
         continue;
       }
-      const RelocatorEstimate e = algorithm_->Process(FromIdl(m));
-      estimate_.Write(relocator::ToIdl(e, o_.name), [] { return !ShutdownRequested(); });
+      const Estimate e = algorithm_->Process(FromIdl(m));
+      estimate_.Write(ToIdl(e, o_.name), [] { return !ShutdownRequested(); });
       acks_.Send(*run_.run_id(), m.header().seq());
       last_seq_ = m.header().seq();
       if (last_seq_ % 50 == 0) {
         spdlog::info("viewpoint {}: {}, best {} inliers, robot at ({:.2f}, {:.2f})",
                      last_seq_,
-                     relocator::ToString(e.state),
+                     ToString(e.state),
                      e.best_inliers,
                      e.robot_in_global.x(),
                      e.robot_in_global.y());
@@ -258,26 +254,17 @@ int main(int argc, char** argv) {
   Options o;
   app.add_option("--name", o.name, "Estimate key and lockstep consumer name")
       ->capture_default_str();
-  app.add_option("--scenario", o.scenario_path, "Scenario file for the relocator section");
-  AddSetOption(app, o.settings);
+  AddScenarioOptions(app, o.scenario, " for the relocator section");
   app.add_option("--hypotheses", o.hypotheses, "Triangles drawn per viewpoint")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   app.add_flag("--exit-when-done", o.exit_when_done, "Exit after the run's last viewpoint");
   AddCommonOptions(app, o.common);
   InstallShutdownHandler();
-  if (const int code = ParseCommandLine(app, argc, argv); code >= 0) return code;
-  try {
+  return RunMain("plain-ransac-relocator", app, argc, argv, [&] {
     SetupCommon("plain-ransac-relocator/" + o.name, o.common);
-    const std::string path = o.scenario_path.empty() ? DefaultScenarioPath() : o.scenario_path;
-    o.relocator = LoadScenario(path, o.settings).relocator();
+    o.relocator = o.scenario.Load().relocator();
     Node node(o);
     return node.Run();
-  } catch (const ConfigError& e) {
-    spdlog::error("{}", e.what());
-    return kConfigErrorExit;
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return 1;
-  }
+  });
 }

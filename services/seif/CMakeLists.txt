@@ -6,6 +6,7 @@ add_library(reloc::seif ALIAS reloc_seif)
 reloc_target_defaults(reloc_seif)
 target_include_directories(reloc_seif PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(reloc_seif PUBLIC reloc::common)
+reloc_no_dds(reloc_seif)
 
 add_library(reloc_seif_node src/seif_node.cpp)
 add_library(reloc::seif_node ALIAS reloc_seif_node)

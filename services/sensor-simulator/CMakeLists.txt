@@ -7,6 +7,7 @@ add_library(reloc::simulator ALIAS reloc_simulator)
 reloc_target_defaults(reloc_simulator)
 target_include_directories(reloc_simulator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(reloc_simulator PUBLIC reloc::common)
+reloc_no_dds(reloc_simulator)
 
 add_library(reloc_simulator_node
     src/simulator_node.cpp

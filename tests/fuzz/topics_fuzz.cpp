@@ -20,7 +20,6 @@
 #include "ScanPubSubTypes.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/map_parts.h"
-#include "reloc/relocator/estimate_convert.h"
 
 namespace {
 
@@ -94,7 +93,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     case 7:
       Check<msg::EstimatePubSubType>(data, size, [](const msg::Estimate& s) {
-        return reloc::relocator::ToIdl(reloc::relocator::FromIdl(s), s.scheme());
+        return reloc::ToIdl(reloc::FromIdl(s), s.scheme());
       });
       break;
     case 9:

@@ -50,9 +50,10 @@
 #include "OdometryPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
 #include "ScanPubSubTypes.h"
+#include "reloc/app/logging.h"
+#include "reloc/common/config_error.h"
 #include "reloc/node/cli.h"
 #include "reloc/node/endpoints.h"
-#include "reloc/node/logging.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
 
@@ -539,26 +540,24 @@ int main(int argc, char** argv) {
                  "Longest wait of one wait command, and of one write while the writer's history is "
                  "full (then the line fails)");
   reloc::AddCommonOptions(app, common);
-  if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
-  reloc::SetupCommon("reloc-inject", common);
-  std::ifstream script(script_path);
-  if (!script) {
-    std::cerr << "reloc-inject: cannot open " << script_path << "\n";
-    return 2;
-  }
-  Injector injector(common, timeout_s);
-  std::string line;
-  int number = 0;
-  int status = 0;
-  while (std::getline(script, line)) {
-    if (!injector.Execute(line, ++number)) {
-      status = 1;
-      break;
+  return reloc::RunMain("reloc-inject", app, argc, argv, [&] {
+    reloc::SetupCommon("reloc-inject", common);
+    std::ifstream script(script_path);
+    if (!script) throw reloc::ConfigError("cannot open " + script_path);
+    Injector injector(common, timeout_s);
+    std::string line;
+    int number = 0;
+    int status = 0;
+    while (std::getline(script, line)) {
+      if (!injector.Execute(line, ++number)) {
+        status = reloc::kRuntimeFailureExit;
+        break;
+      }
     }
-  }
-  if (!summary_path.empty()) {
-    std::ofstream out(summary_path);
-    injector.WriteSummary(out);
-  }
-  return status;
+    if (!summary_path.empty()) {
+      std::ofstream out(summary_path);
+      injector.WriteSummary(out);
+    }
+    return status;
+  });
 }

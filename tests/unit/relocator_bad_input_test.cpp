@@ -39,7 +39,7 @@ TEST(IncrementalRansacBadInput, WaitsForTheMapThenProceeds) {
   EXPECT_FALSE(relocator.has_map());
   std::size_t v = 0;
   for (; v < 5; ++v) {
-    const std::optional<RelocatorEstimate> e = relocator.Process(problem.local_maps[v]);
+    const std::optional<Estimate> e = relocator.Process(problem.local_maps[v]);
     ASSERT_TRUE(e.has_value());
     EXPECT_EQ(e->state, RelocationState::kWaitingForMap);
     EXPECT_FALSE(e->valid);
@@ -50,7 +50,7 @@ TEST(IncrementalRansacBadInput, WaitsForTheMapThenProceeds) {
   std::string why;
   ASSERT_TRUE(relocator.SetGlobalMap(problem.map, &why)) << why;
   EXPECT_TRUE(relocator.has_map());
-  std::optional<RelocatorEstimate> e;
+  std::optional<Estimate> e;
   for (; v < problem.local_maps.size(); ++v) {
     e = relocator.Process(problem.local_maps[v]);
     ASSERT_TRUE(e.has_value());
@@ -86,7 +86,7 @@ TEST(IncrementalRansacBadInput, RefusesAnEmptyOrUnusableMap) {
   EXPECT_FALSE(relocator.SetGlobalMap(flat, &why));
   EXPECT_FALSE(relocator.has_map());
   EXPECT_EQ(relocator.stats().map_updates, 0u);
-  const std::optional<RelocatorEstimate> e = relocator.Process(EasyProblem().local_maps[0]);
+  const std::optional<Estimate> e = relocator.Process(EasyProblem().local_maps[0]);
   ASSERT_TRUE(e.has_value());
   EXPECT_EQ(e->state, RelocationState::kWaitingForMap);
   // A mapped area too large for the inlier grid is refused, not allocated (it once threw).
@@ -118,7 +118,7 @@ TEST(IncrementalRansacBadInput, TheSameMapAgainChangesNothingAndAnotherMapRestar
   EXPECT_TRUE(relocator.SetGlobalMap(other, &why));
   EXPECT_EQ(relocator.stats().map_updates, 2u);
   EXPECT_EQ(relocator.hypothesis_count(), 0u);
-  std::optional<RelocatorEstimate> e;
+  std::optional<Estimate> e;
   for (; v < problem.local_maps.size(); ++v) e = relocator.Process(problem.local_maps[v]);
   ASSERT_TRUE(e.has_value());
   ExpectRecovers(*e, problem);
@@ -140,7 +140,7 @@ TEST(IncrementalRansacBadInput, ANewLocalMapIdStartsTheEstimationOver) {
   ASSERT_GT(relocator.hypothesis_count(), 0u);
   EXPECT_EQ(relocator.stats().local_map_restarts, 0u);
   // The rest of the run under another map id: only what that map holds from now on counts.
-  std::optional<RelocatorEstimate> e;
+  std::optional<Estimate> e;
   for (; v < problem.local_maps.size(); ++v) {
     LocalMap local = problem.local_maps[v];
     local.map_id = 8;
@@ -177,7 +177,7 @@ TEST(IncrementalRansacBadInput, FewerThanThreeFeaturesMakeNoHypothesis) {
       }
       local.observed_ids.clear();
       for (const auto& f : local.features) local.observed_ids.push_back(f.id);
-      const std::optional<RelocatorEstimate> e = relocator.Process(local);
+      const std::optional<Estimate> e = relocator.Process(local);
       ASSERT_TRUE(e.has_value());
       EXPECT_EQ(e->state, RelocationState::kNoHypothesis);
       EXPECT_FALSE(e->valid);
@@ -190,7 +190,7 @@ TEST(IncrementalRansacBadInput, FewerThanThreeFeaturesMakeNoHypothesis) {
   }
 }
 
-bool AllFinite(const RelocatorEstimate& e) {
+bool AllFinite(const Estimate& e) {
   for (const Pose2& p : {e.global_from_local, e.raw_global_from_local, e.robot_in_global}) {
     if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.theta())) return false;
   }
@@ -297,7 +297,7 @@ TEST(IncrementalRansacBadInput, RepeatedOrOlderViewpointsAreRejected) {
   EXPECT_EQ(relocator.stats().viewpoints, 5u);
   EXPECT_EQ(relocator.hypothesis_count(), hypotheses);
   EXPECT_EQ(relocator.stats().pairs_scored, pairs);
-  const std::optional<RelocatorEstimate> next = relocator.Process(problem.local_maps[5]);
+  const std::optional<Estimate> next = relocator.Process(problem.local_maps[5]);
   ASSERT_TRUE(next.has_value());
   EXPECT_EQ(next->stamp.seq, problem.local_maps[5].stamp.seq);
   EXPECT_EQ(relocator.stats().viewpoints, 6u);

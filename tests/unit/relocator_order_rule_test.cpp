@@ -19,7 +19,7 @@ class OldestHypothesisOnly final : public OrderRule {
   std::unique_ptr<OrderRule> Clone() const override {
     return std::make_unique<OldestHypothesisOnly>(*this);
   }
-  void Score(ScoringContext& context, RelocatorEstimate*, std::uint64_t* scored) override {
+  void Score(ScoringContext& context, Estimate*, std::uint64_t* scored) override {
     if (context.hypothesis_count() == 0) return;
     std::uint32_t& walk = context.walk(0);
     std::uint64_t done = 0;

@@ -236,7 +236,7 @@ TEST(IncrementalRansacOrder, HybridDrawsFollowThePlanOfThePapersGroups) {
   std::vector<std::uint32_t> s(relocator.hypothesis_count(), 0), q(s.size(), 0);
   for (std::size_t v = 0; v < run.estimates.size(); ++v) {
     SCOPED_TRACE(::testing::Message() << "viewpoint " << v);
-    const RelocatorEstimate& e = run.estimates[v];
+    const Estimate& e = run.estimates[v];
     ASSERT_EQ(e.group_sizes.size(), static_cast<std::size_t>(k));
     EXPECT_EQ(Sum(e.group_sizes), e.hypotheses);
     // The groups of this viewpoint: floor(k r_h) of the scorings so far; unscored ones in 0.
@@ -267,9 +267,9 @@ TEST(IncrementalRansacOrder, HybridDrawsFollowThePlanOfThePapersGroups) {
   }
   EXPECT_EQ(relocator.stats().unscorable_draws, 0u);
   // The groups did spread: some hypotheses reached the top group at some viewpoint.
-  EXPECT_TRUE(std::any_of(run.estimates.begin(),
-                          run.estimates.end(),
-                          [](const RelocatorEstimate& e) { return e.group_sizes.back() > 0; }));
+  EXPECT_TRUE(std::any_of(run.estimates.begin(), run.estimates.end(), [](const Estimate& e) {
+    return e.group_sizes.back() > 0;
+  }));
 }
 
 TEST(IncrementalRansacOrder, HybridCursorWalksEveryFeatureOnceGivenTheBudget) {

@@ -37,7 +37,7 @@ TEST_P(EveryOrderRule, RecoversPsiOnAnEasyProblem) {
   ASSERT_GT(problem.map.landmarks.size(), 900u);
   IncrementalRansac relocator(Options(scheme), 1);
   const RunResult run = RunProblem(&relocator, problem);
-  const RelocatorEstimate& last = run.estimates.back();
+  const Estimate& last = run.estimates.back();
   ExpectRecovers(last, problem);
   EXPECT_GT(last.best_inliers, 10u);
   EXPECT_EQ(last.features, problem.position.size());
@@ -73,7 +73,7 @@ TEST(IncrementalRansac, PureOutlierFeaturesNeverLookRelocated) {
     SCOPED_TRACE(SchemeName(scheme));
     const RunResult run = RunProblem(Options(scheme), problem);
     EXPECT_GT(run.estimates.back().hypotheses, 100u);
-    for (const RelocatorEstimate& e : run.estimates) {
+    for (const Estimate& e : run.estimates) {
       EXPECT_NE(e.state, RelocationState::kRelocated) << "viewpoint " << e.stamp.seq;
     }
   }
@@ -104,7 +104,7 @@ TEST(IncrementalRansac, HypothesesFollowTheirFeaturesWhenTheLocalMapIsRevised) {
     options.set_follow_tolerance_m(tolerance);
     IncrementalRansac relocator(options, 1);
     const RunResult run = RunProblem(&relocator, problem);
-    const RelocatorEstimate& last = run.estimates.back();
+    const Estimate& last = run.estimates.back();
     ASSERT_TRUE(last.valid);
     const double error = RobotError(last, problem);
     if (tolerance > 0.0) {
@@ -178,7 +178,7 @@ TEST(IncrementalRansac, FeaturesFirstSeenOffGenerateAgainOnceTheySettle) {
     options.set_regenerate_moved_m(regenerate);
     IncrementalRansac relocator(options, 1);
     const RunResult run = RunProblem(&relocator, problem);
-    const RelocatorEstimate& last = run.estimates.back();
+    const Estimate& last = run.estimates.back();
     const double error = RobotError(last, problem);
     if (regenerate > 0.0) {
       EXPECT_GT(relocator.stats().regenerations, problem.position.size() / 2);
@@ -251,15 +251,15 @@ TEST(IncrementalRansac, FinalistsScoredOverEveryFeatureAtATightRadiusPartTrueFro
     spec.moved_ratio = 0.9;
     spec.seed = seed;
     const Problem problem = MakeProblem(spec);
-    const auto right = [&](const RelocatorEstimate& e) { return RobotError(e, problem) < 0.3; };
+    const auto right = [&](const Estimate& e) { return RobotError(e, problem) < 0.3; };
     const config::Relocator plain = Options(config::Relocator::HYBRID);
-    const RelocatorEstimate before = RunProblem(plain, problem).estimates.back();
+    const Estimate before = RunProblem(plain, problem).estimates.back();
     EXPECT_EQ(before.final_inliers, 0u);
     config::Relocator options = plain;
     options.set_final_candidates(16);
     options.set_final_radius_m(0.1);
     IncrementalRansac relocator(options, 1);
-    const RelocatorEstimate after = RunProblem(&relocator, problem).estimates.back();
+    const Estimate after = RunProblem(&relocator, problem).estimates.back();
     plain_right += right(before) ? 1 : 0;
     finalists_right += right(after) ? 1 : 0;
     // final_inliers: the chosen psi, refined, matches that many features of the last map at 0.1 m.
@@ -280,7 +280,7 @@ TEST(IncrementalRansac, FinalistsScoredOverEveryFeatureAtATightRadiusPartTrueFro
 // ---------------------------------------------------------------------------------------------
 // Determinism
 
-void ExpectSameEstimate(const RelocatorEstimate& a, const RelocatorEstimate& b) {
+void ExpectSameEstimate(const Estimate& a, const Estimate& b) {
   EXPECT_EQ(a.state, b.state);
   EXPECT_EQ(a.valid, b.valid);
   EXPECT_EQ(a.global_from_local.x(), b.global_from_local.x());
@@ -385,7 +385,7 @@ TEST(IncrementalRansacPipeline, HybridRelocatesOnTheSmallScenarioAtChangeRatio03
   pipeline::ViewpointResult last;
   while (!pipeline.done()) last = pipeline.Next();
   ASSERT_EQ(last.estimates.size(), 1u);
-  const RelocatorEstimate& e = last.estimates[0];
+  const Estimate& e = last.estimates[0];
   ASSERT_TRUE(e.valid);
   EXPECT_LT((e.robot_in_global.translation() - last.true_robot_in_world.translation()).norm(), 2.0)
       << ToString(e.state) << " best " << e.best_inliers << "/" << e.best_scorings;

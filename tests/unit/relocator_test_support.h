@@ -128,7 +128,7 @@ inline const Problem& EasyProblem() {
 
 // One run of a relocator over a problem: the estimate and the trace of every viewpoint.
 struct RunResult {
-  std::vector<RelocatorEstimate> estimates;
+  std::vector<Estimate> estimates;
   std::vector<std::vector<ScoredPair>> traces;
   std::vector<RelocatorStats> stats;
 };
@@ -142,10 +142,10 @@ inline RunResult RunProblem(IncrementalRansac* relocator, const Problem& problem
   for (const LocalMap& local : problem.local_maps) {
     run.traces.emplace_back();
     relocator->set_trace(&run.traces.back());
-    const std::optional<RelocatorEstimate> estimate = relocator->Process(local);
+    const std::optional<Estimate> estimate = relocator->Process(local);
     relocator->set_trace(nullptr);
     EXPECT_TRUE(estimate.has_value()) << "viewpoint " << local.stamp.seq;
-    run.estimates.push_back(estimate.value_or(RelocatorEstimate{}));
+    run.estimates.push_back(estimate.value_or(Estimate{}));
     run.stats.push_back(relocator->stats());
   }
   return run;
@@ -238,13 +238,13 @@ inline std::vector<TracedPair> Flatten(const RunResult& run) {
 
 // The estimate's distance from the robot's true position at the problem's last viewpoint
 // (infinite without an estimate).
-inline double RobotError(const RelocatorEstimate& estimate, const Problem& problem) {
+inline double RobotError(const Estimate& estimate, const Problem& problem) {
   if (!estimate.valid) return std::numeric_limits<double>::infinity();
   return (estimate.robot_in_global.translation() - problem.robot_in_global.back().translation())
       .norm();
 }
 
-inline void ExpectRecovers(const RelocatorEstimate& estimate, const Problem& problem) {
+inline void ExpectRecovers(const Estimate& estimate, const Problem& problem) {
   ASSERT_TRUE(estimate.valid);
   const Pose2& truth = problem.robot_in_global.back();
   EXPECT_LT((estimate.robot_in_global.translation() - truth.translation()).norm(), 0.3);

@@ -5,13 +5,13 @@
 namespace reloc::evaluation {
 namespace {
 
-relocator::RelocatorEstimate Estimate(std::uint64_t seq, double error_x) {
-  relocator::RelocatorEstimate e;
+Estimate MakeEstimate(std::uint64_t seq, double error_x) {
+  Estimate e;
   e.stamp.seq = seq;
   e.stamp.stamp_ns = static_cast<std::int64_t>(seq) * 250'000'000;  // 4 viewpoints a second
   e.valid = error_x >= 0.0;
   e.robot_in_global = Pose2(error_x, 0.0, 0.0);
-  e.state = relocator::RelocationState::kCandidate;
+  e.state = RelocationState::kCandidate;
   return e;
 }
 
@@ -20,7 +20,7 @@ TEST(RunRecord, RelocationIsWhenTheErrorStaysUnderTwoMetresAndItsErrorIsSummedUp
   const double errors[] = {-1.0, 3.0, 1.0, 0.5, 0.2};  // -1: no hypothesis yet
   for (std::uint64_t seq = 1; seq <= 5; ++seq) {
     record.AddTruth(seq, Pose2());
-    record.AddEstimate("hybrid", Estimate(seq, errors[seq - 1]));
+    record.AddEstimate("hybrid", MakeEstimate(seq, errors[seq - 1]));
   }
   const auto summaries = record.Summaries(5);
   ASSERT_EQ(summaries.size(), 1u);
@@ -37,7 +37,7 @@ TEST(RunRecord, NeverRelocatedHasNoErrorAfterIt) {
   RunRecord record;
   for (std::uint64_t seq = 1; seq <= 3; ++seq) {
     record.AddTruth(seq, Pose2());
-    record.AddEstimate("hybrid", Estimate(seq, 5.0));
+    record.AddEstimate("hybrid", MakeEstimate(seq, 5.0));
   }
   const SchemeSummary s = record.Summaries(3).at(0);
   EXPECT_EQ(s.relocated_at, -1);

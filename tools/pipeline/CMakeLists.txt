@@ -6,3 +6,4 @@ reloc_target_defaults(reloc_pipeline)
 target_include_directories(reloc_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(reloc_pipeline PUBLIC reloc::relocator reloc::simulator reloc::detector
   reloc::seif reloc::dataset)
+reloc_no_dds(reloc_pipeline)

@@ -6,6 +6,7 @@ add_library(reloc::batch_reference ALIAS reloc_batch_reference)
 reloc_target_defaults(reloc_batch_reference)
 target_include_directories(reloc_batch_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(reloc_batch_reference PUBLIC reloc::common)
+reloc_no_dds(reloc_batch_reference seif_eval)
 
 reloc_executable(seif_eval OUTPUT_NAME seif-eval SOURCES src/main.cpp src/seif_accuracy.cpp
-                 LIBS reloc::batch_reference reloc::pipeline reloc::detector reloc::seif reloc::node)
+                 LIBS reloc::batch_reference reloc::pipeline reloc::detector reloc::seif reloc::app)

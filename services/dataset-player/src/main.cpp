@@ -3,10 +3,10 @@
 #include <iostream>
 #include <optional>
 
+#include "reloc/app/logging.h"
 #include "reloc/common/config_error.h"
 #include "reloc/common/scenario.h"
 #include "reloc/dataset/dataset_source.h"
-#include "reloc/node/logging.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/source_node.h"
 
@@ -26,8 +26,7 @@ int main(int argc, char** argv) {
   app.add_option(
       "--dataset-dir", dataset_dir, "The dataset's folder (overrides dataset.directory)");
   app.add_option("--robot", robot, "Override dataset.robot (MR.CLAM: 1 to 5)");
-  if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
-  try {
+  return reloc::RunMain("dataset-player", app, argc, argv, [&] {
     reloc::SetupCommon("dataset-player", cli.node.common);
     reloc::ApplySourceOptions(cli, !describe);
     if (!cli.node.scenario.has_dataset()) {
@@ -52,11 +51,5 @@ int main(int argc, char** argv) {
       source->set_run_id(run_id);
       return source;
     });
-  } catch (const reloc::ConfigError& e) {
-    std::cerr << "dataset-player: " << e.what() << "\n";
-    return reloc::kConfigErrorExit;
-  } catch (const std::exception& e) {
-    std::cerr << "dataset-player: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -24,7 +24,6 @@
 #include "reloc/node/run_follower.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
-#include "reloc/relocator/estimate_convert.h"
 
 namespace reloc::evaluation {
 namespace {
@@ -183,7 +182,7 @@ class Evaluator {
     // stays) and is not counted again.
     const bool fresh =
         verdict == SequenceTracker::Verdict::kNext || verdict == SequenceTracker::Verdict::kGap;
-    record_.AddEstimate(e.scheme(), relocator::FromIdl(e));
+    record_.AddEstimate(e.scheme(), FromIdl(e));
     if (!fresh) return;
     ++have_[e.header().seq()];
     if (journal_) journal_->Add(e);
@@ -221,10 +220,9 @@ class Evaluator {
       if (!row) {
         line << "-";
       } else if (std::isfinite(row->error_m)) {
-        line << relocator::ToString(row->estimate.state) << " "
-             << fmt::format("{:.2f}", row->error_m) << " m";
+        line << ToString(row->estimate.state) << " " << fmt::format("{:.2f}", row->error_m) << " m";
       } else {
-        line << relocator::ToString(row->estimate.state);
+        line << ToString(row->estimate.state);
       }
     }
     spdlog::info("{}", line.str());
@@ -274,7 +272,7 @@ class Evaluator {
                    s.goal_error_m >= 0 ? fmt::format("{:.3f} m", s.goal_error_m) : "none",
                    s.relocated_at > 0 ? std::to_string(s.relocated_at) : "never",
                    s.state_relocated_at > 0 ? std::to_string(s.state_relocated_at) : "never",
-                   relocator::ToString(s.final_state),
+                   ToString(s.final_state),
                    s.mean_ms,
                    s.p99_ms,
                    s.hypotheses_final,
@@ -306,7 +304,7 @@ class Evaluator {
            << ", \"goal_heading_error_rad\": " << s.goal_heading_error_rad
            << ", \"relocated_at_viewpoint\": " << s.relocated_at
            << ", \"state_relocated_at_viewpoint\": " << s.state_relocated_at
-           << ", \"final_state\": \"" << relocator::ToString(s.final_state)
+           << ", \"final_state\": \"" << ToString(s.final_state)
            << "\", \"mean_ransac_ms\": " << s.mean_ms << ", \"p99_ransac_ms\": " << s.p99_ms
            << ", \"hypotheses_final\": " << s.hypotheses_final
            << ", \"viewpoints\": " << s.viewpoints

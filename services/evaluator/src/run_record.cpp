@@ -13,14 +13,14 @@ void RunRecord::AddTruth(std::uint64_t seq, const Pose2& robot_in_world) {
   truth_[seq] = robot_in_world;
 }
 
-void RunRecord::AddEstimate(const std::string& scheme, const relocator::RelocatorEstimate& e) {
+void RunRecord::AddEstimate(const std::string& scheme, const Estimate& e) {
   if (estimates_.find(scheme) == estimates_.end()) schemes_.push_back(scheme);
   estimates_[scheme].emplace(e.stamp.seq, e);  // the first stays: a replay rewrites no history
 }
 
 ViewpointRow RunRecord::Pair(const std::string& scheme,
                              std::uint64_t seq,
-                             const relocator::RelocatorEstimate& e,
+                             const Estimate& e,
                              const Pose2& truth) const {
   ViewpointRow row;
   row.seq = seq;
@@ -77,7 +77,7 @@ std::vector<SchemeSummary> RunRecord::Summaries(std::uint64_t last_seq) const {
       const ViewpointRow row = Pair(scheme, seq, e->second, t->second);
       ++s.viewpoints;
       errors[seq] = row.error_m;
-      relocated[seq] = e->second.state == relocator::RelocationState::kRelocated;
+      relocated[seq] = e->second.state == RelocationState::kRelocated;
       ms.push_back(e->second.compute_ms);
       generation.push_back(e->second.generation_ms);
       s.pairs_total += e->second.pairs_scored;
@@ -126,12 +126,11 @@ std::string RunRecord::CsvHeader(const std::string& prefix_header) {
 std::string RunRecord::CsvLine(const std::string& prefix, const ViewpointRow& r) {
   const auto& e = r.estimate;
   std::ostringstream out;
-  out << std::setprecision(10) << prefix << r.scheme << ',' << r.seq << ','
-      << relocator::ToString(e.state) << ',' << (e.valid ? 1 : 0) << ','
-      << (std::isfinite(r.error_m) ? r.error_m : -1.0) << ',' << r.heading_error_rad << ','
-      << e.robot_in_global.x() << ',' << e.robot_in_global.y() << ',' << e.robot_in_global.theta()
-      << ',' << r.truth.x() << ',' << r.truth.y() << ',' << r.truth.theta() << ','
-      << e.global_from_local.x() << ',' << e.global_from_local.y() << ','
+  out << std::setprecision(10) << prefix << r.scheme << ',' << r.seq << ',' << ToString(e.state)
+      << ',' << (e.valid ? 1 : 0) << ',' << (std::isfinite(r.error_m) ? r.error_m : -1.0) << ','
+      << r.heading_error_rad << ',' << e.robot_in_global.x() << ',' << e.robot_in_global.y() << ','
+      << e.robot_in_global.theta() << ',' << r.truth.x() << ',' << r.truth.y() << ','
+      << r.truth.theta() << ',' << e.global_from_local.x() << ',' << e.global_from_local.y() << ','
       << e.global_from_local.theta() << ',' << e.best_inliers << ',' << e.best_scorings << ','
       << e.hypotheses << ',' << e.features << ',' << e.new_hypotheses << ',' << e.pairs_scored
       << ',' << e.generation_ms << ',' << e.compute_ms << ',';

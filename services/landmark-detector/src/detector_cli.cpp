@@ -5,11 +5,7 @@
 namespace reloc::detector {
 
 void AddDetectorOptions(CLI::App& app, DetectorCli& cli) {
-  app.add_option(
-      "--scenario",
-      cli.scenario_path,
-      "Scenario file for the detector and laser sections (default: scenarios/paper.textproto)");
-  AddSetOption(app, cli.settings);
+  AddScenarioOptions(app, cli.scenario, " for the detector and laser sections");
   app.add_option(
       "--speed-threshold", cli.speed_threshold_mps, "Override detector.speed_threshold_mps (m/s)");
   app.add_option(
@@ -24,15 +20,13 @@ void AddDetectorOptions(CLI::App& app, DetectorCli& cli) {
 }
 
 void ApplyDetectorOptions(DetectorCli& cli) {
-  const std::string path = cli.scenario_path.empty() ? DefaultScenarioPath() : cli.scenario_path;
-  config::Scenario scenario = ReadScenarioFile(path);
-  ApplySettings(&scenario, cli.settings);
+  config::Scenario scenario = cli.scenario.Read();
   auto* detector = scenario.mutable_detector();
   if (cli.speed_threshold_mps) detector->set_speed_threshold_mps(*cli.speed_threshold_mps);
   if (cli.gating_distance_m) detector->set_gating_distance_m(*cli.gating_distance_m);
   if (cli.track_lifetime) detector->set_track_lifetime_viewpoints(*cli.track_lifetime);
   if (cli.min_sightings) detector->set_min_sightings(*cli.min_sightings);
-  CheckScenario(scenario, path + " (with command-line overrides)");
+  CheckScenario(scenario, cli.scenario.CheckedName());
   cli.node.scenario = std::move(scenario);
 }
 

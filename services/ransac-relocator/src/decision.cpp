@@ -11,7 +11,7 @@
 namespace reloc::relocator {
 using internal::kRefineRounds;
 
-void IncrementalRansac::Conclude(const LocalMap& local, RelocatorEstimate* out) {
+void IncrementalRansac::Conclude(const LocalMap& local, Estimate* out) {
   out->hypotheses = hyps_.size();
   if (!has_map()) {
     out->state = RelocationState::kWaitingForMap;

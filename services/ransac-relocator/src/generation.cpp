@@ -12,7 +12,7 @@ namespace reloc::relocator {
 using internal::kMinTriangleHeightM;
 using internal::kTripleAttempts;
 
-void IncrementalRansac::Generate(RelocatorEstimate* out) {
+void IncrementalRansac::Generate(Estimate* out) {
   const std::size_t before = hyps_.size();
   std::uint32_t budget = options_.max_new_features_per_viewpoint();
   while (budget > 0 && queue_head_ < queue_.size()) {

@@ -15,20 +15,6 @@ using internal::ElapsedMs;
 using internal::Finite;
 using internal::kMaxGridCells;
 
-const char* ToString(RelocationState state) {
-  switch (state) {
-    case RelocationState::kWaitingForMap:
-      return "waiting-for-map";
-    case RelocationState::kNoHypothesis:
-      return "no-hypothesis";
-    case RelocationState::kCandidate:
-      return "candidate";
-    case RelocationState::kRelocated:
-      return "relocated";
-  }
-  return "unknown";
-}
-
 const char* SchemeName(config::Relocator::Scheme scheme) {
   switch (scheme) {
     case config::Relocator::HYBRID:
@@ -242,7 +228,7 @@ bool IncrementalRansac::SetGlobalMap(const GlobalMap& map, std::string* why) {
   return true;
 }
 
-std::optional<RelocatorEstimate> IncrementalRansac::Process(const LocalMap& local) {
+std::optional<Estimate> IncrementalRansac::Process(const LocalMap& local) {
   const Clock::time_point start = Clock::now();
   if (any_viewpoint_ && local.stamp.seq <= last_seq_) {
     ++stats_.rejected_viewpoints;
@@ -264,7 +250,7 @@ std::optional<RelocatorEstimate> IncrementalRansac::Process(const LocalMap& loca
                             std::chrono::duration<double, std::milli>(options_.time_budget_ms()));
   }
 
-  RelocatorEstimate out;
+  Estimate out;
   out.stamp = local.stamp;
   TakeLocalMap(local, &out);
   if (has_map()) {
@@ -280,7 +266,7 @@ std::optional<RelocatorEstimate> IncrementalRansac::Process(const LocalMap& loca
   return out;
 }
 
-void IncrementalRansac::TakeLocalMap(const LocalMap& local, RelocatorEstimate* out) {
+void IncrementalRansac::TakeLocalMap(const LocalMap& local, Estimate* out) {
   const std::uint64_t seq = local.stamp.seq;
   std::unordered_set<std::uint32_t> observed(local.observed_ids.begin(), local.observed_ids.end());
   std::vector<std::uint32_t> arrived;

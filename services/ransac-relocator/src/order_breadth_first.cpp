@@ -14,7 +14,7 @@ class BreadthFirstRule final : public OrderRule {
     return std::make_unique<BreadthFirstRule>(*this);
   }
 
-  void Score(ScoringContext& context, RelocatorEstimate* /*out*/, std::uint64_t* scored) override {
+  void Score(ScoringContext& context, Estimate* /*out*/, std::uint64_t* scored) override {
     const std::uint32_t hypotheses = context.hypothesis_count();
     const auto in_map = [&](std::uint32_t slot) { return context.active(slot); };
     const auto has_hypotheses = [&](std::uint32_t slot) {

@@ -14,7 +14,7 @@ class DepthFirstRule final : public OrderRule {
     return std::make_unique<DepthFirstRule>(*this);
   }
 
-  void Score(ScoringContext& context, RelocatorEstimate* /*out*/, std::uint64_t* scored) override {
+  void Score(ScoringContext& context, Estimate* /*out*/, std::uint64_t* scored) override {
     const auto has_features = [&](std::uint32_t h) {
       return context.walk(h) < context.arrived_count();
     };

@@ -12,7 +12,7 @@ class ExhaustiveRule final : public OrderRule {
   std::unique_ptr<OrderRule> Clone() const override {
     return std::make_unique<ExhaustiveRule>(*this);
   }
-  void Score(ScoringContext& context, RelocatorEstimate* /*out*/, std::uint64_t* scored) override {
+  void Score(ScoringContext& context, Estimate* /*out*/, std::uint64_t* scored) override {
     for (std::uint32_t h = 0; h < context.hypothesis_count(); ++h) {
       std::uint32_t& walk = context.walk(h);
       while (walk < context.arrived_count()) {

@@ -17,7 +17,7 @@ class HybridRule final : public OrderRule {
  public:
   std::unique_ptr<OrderRule> Clone() const override { return std::make_unique<HybridRule>(*this); }
 
-  void Score(ScoringContext& context, RelocatorEstimate* out, std::uint64_t* scored) override {
+  void Score(ScoringContext& context, Estimate* out, std::uint64_t* scored) override {
     const auto& groups = context.groups();
     const std::size_t g = groups.size();
     std::vector<std::uint32_t> sizes(g);

@@ -21,7 +21,6 @@
 #include "reloc/node/sample_limits.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
-#include "reloc/relocator/estimate_convert.h"
 #include "reloc/relocator/incremental_ransac.h"
 
 namespace reloc::relocator {
@@ -186,7 +185,7 @@ class RelocatorNode {
         break;
     }
     const auto restarts = relocator_->stats().local_map_restarts;
-    const std::optional<RelocatorEstimate> estimate = relocator_->Process(reloc::FromIdl(m));
+    const std::optional<Estimate> estimate = relocator_->Process(reloc::FromIdl(m));
     if (relocator_->stats().local_map_restarts != restarts) {
       spdlog::warn(
           "viewpoint {}: a new local map {:016x} (the mapper started over): relocation "
@@ -276,10 +275,7 @@ int RunRelocatorNode(const RelocatorNodeOptions& options) {
 }
 
 void AddRelocatorOptions(CLI::App& app, RelocatorCli& cli) {
-  app.add_option("--scenario",
-                 cli.scenario_path,
-                 "Scenario file for the relocator section (default: scenarios/paper.textproto)");
-  AddSetOption(app, cli.settings);
+  AddScenarioOptions(app, cli.scenario, " for the relocator section");
   app.add_option("--scheme",
                  cli.scheme,
                  "Order rule: hybrid, depth-first, breadth-first, exhaustive (default: the "
@@ -309,8 +305,7 @@ void AddRelocatorOptions(CLI::App& app, RelocatorCli& cli) {
 }
 
 void ApplyRelocatorOptions(RelocatorCli& cli) {
-  const std::string path = cli.scenario_path.empty() ? DefaultScenarioPath() : cli.scenario_path;
-  config::Scenario scenario = LoadScenario(path, cli.settings);
+  config::Scenario scenario = cli.scenario.Read();
   config::Relocator* r = scenario.mutable_relocator();
   if (!cli.scheme.empty()) {
     config::Relocator::Scheme scheme;
@@ -338,7 +333,7 @@ void ApplyRelocatorOptions(RelocatorCli& cli) {
     }
     r->set_feature_choice(choice);
   }
-  CheckScenario(scenario, path + " (with the command-line overrides)");
+  CheckScenario(scenario, cli.scenario.CheckedName());
   cli.node.scenario = scenario;
   if (cli.node.name.empty()) cli.node.name = SchemeName(r->scheme());
 }

@@ -93,7 +93,7 @@ class IncrementalRansac::Context final : public ScoringContext {
   IncrementalRansac& r_;
 };
 
-void IncrementalRansac::Score(RelocatorEstimate* out) {
+void IncrementalRansac::Score(Estimate* out) {
   scored_now_.clear();  // the paper's memory of scored pairs lasts one viewpoint
   std::uint64_t scored = 0;
   Context context(*this);

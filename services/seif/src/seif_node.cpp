@@ -196,18 +196,11 @@ int RunSeifNode(const SeifNodeOptions& options) {
 }
 
 void AddSeifOptions(CLI::App& app, SeifCli& cli) {
-  app.add_option(
-      "--scenario",
-      cli.scenario_path,
-      "Scenario file for the seif and laser sections (default: scenarios/paper.textproto)");
-  AddSetOption(app, cli.settings);
+  AddScenarioOptions(app, cli.scenario, " for the seif and laser sections");
   AddStageOptions(app, cli.node.stage);
   AddCommonOptions(app, cli.node.common);
 }
 
-void ApplySeifOptions(SeifCli& cli) {
-  const std::string path = cli.scenario_path.empty() ? DefaultScenarioPath() : cli.scenario_path;
-  cli.node.scenario = LoadScenario(path, cli.settings);
-}
+void ApplySeifOptions(SeifCli& cli) { cli.node.scenario = cli.scenario.Load(); }
 
 }  // namespace reloc::seif

@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "ScanPubSubTypes.h"
+#include "reloc/app/logging.h"
 #include "reloc/common/config_error.h"
 #include "reloc/node/cli.h"
 #include "reloc/node/endpoints.h"
-#include "reloc/node/logging.h"
 #include "reloc/node/participant.h"
 #include "reloc/node/shutdown.h"
 
@@ -163,15 +163,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--json", options.json, "Also write the figures here");
   reloc::AddCommonOptions(app, options.common);
-  if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
-  try {
+  return reloc::RunMain("dds-ping", app, argc, argv, [&] {
     reloc::SetupCommon("dds-ping", options.common);
     return options.role == "ping" ? reloc::Ping(options) : reloc::Pong(options);
-  } catch (const reloc::ConfigError& e) {
-    std::cerr << "dds-ping: " << e.what() << "\n";
-    return reloc::kConfigErrorExit;
-  } catch (const std::exception& e) {
-    std::cerr << "dds-ping: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -7,13 +7,12 @@
 #include <optional>
 
 #include "detector_eval.h"
+#include "reloc/app/cli.h"
 #include "reloc/common/scenario.h"
-#include "reloc/node/cli.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"detector-eval: landmark-detector precision and recall against ground truth"};
-  std::string scenario_path;
-  std::vector<std::string> settings;
+  reloc::ScenarioOptions scenario;
   std::vector<std::uint64_t> seeds{1, 2, 3};
   std::vector<std::uint32_t> object_counts;
   std::vector<std::string> speeds;
@@ -22,8 +21,7 @@ int main(int argc, char** argv) {
   std::optional<double> gating;
   std::optional<std::uint32_t> lifetime;
   bool json = false;
-  app.add_option("--scenario", scenario_path, "Scenario file (default scenarios/paper.textproto)");
-  reloc::AddSetOption(app, settings);
+  reloc::AddScenarioOptions(app, scenario);
   app.add_option("--seeds", seeds, "Seeds to aggregate over")->delimiter(',');
   app.add_option("--objects", object_counts, "Moving-object counts (default: the scenario's)")
       ->delimiter(',');
@@ -34,11 +32,8 @@ int main(int argc, char** argv) {
   app.add_option("--gating", gating, "detector.gating_distance_m");
   app.add_option("--lifetime", lifetime, "detector.track_lifetime_viewpoints");
   app.add_flag("--json", json, "One JSON object per row instead of a table");
-  if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
-
-  try {
-    const std::string path = scenario_path.empty() ? reloc::DefaultScenarioPath() : scenario_path;
-    reloc::config::Scenario base = reloc::LoadScenario(path, settings);
+  return reloc::RunMain("detector-eval", app, argc, argv, [&] {
+    reloc::config::Scenario base = scenario.Load();
     if (gating) base.mutable_detector()->set_gating_distance_m(*gating);
     if (lifetime) base.mutable_detector()->set_track_lifetime_viewpoints(*lifetime);
     if (object_counts.empty()) object_counts.push_back(base.moving_objects().count());
@@ -77,7 +72,7 @@ int main(int argc, char** argv) {
               s.mutable_moving_objects()->set_max_speed_mps(std::stod(speed.substr(colon + 1)));
               s.mutable_detector()->set_min_sightings(sightings);
               s.mutable_detector()->set_speed_threshold_mps(threshold);
-              reloc::CheckScenario(s, path + " (with detector-eval overrides)");
+              reloc::CheckScenario(s, scenario.File() + " (with detector-eval overrides)");
               const auto run = reloc::eval::RunDetector(s);
               total.Merge(run.quality);
               costs.insert(costs.end(), run.cost_us.begin(), run.cost_us.end());
@@ -116,12 +111,6 @@ int main(int argc, char** argv) {
         }
       }
     }
-  } catch (const reloc::ConfigError& e) {
-    std::cerr << "detector-eval: " << e.what() << "\n";
-    return reloc::kConfigErrorExit;
-  } catch (const std::exception& e) {
-    std::cerr << "detector-eval: " << e.what() << "\n";
-    return reloc::kConfigErrorExit;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -18,6 +18,7 @@
 #include "GroundTruthPubSubTypes.h"
 #include "LocalMapPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
+#include "reloc/app/logging.h"
 #include "reloc/common/config_error.h"
 #include "reloc/common/rng.h"
 #include "reloc/common/scenario.h"
@@ -26,7 +27,6 @@
 #include "reloc/node/endpoints.h"
 #include "reloc/node/health.h"
 #include "reloc/node/lockstep_gate.h"
-#include "reloc/node/logging.h"
 #include "reloc/node/recording.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/source_node.h"
@@ -165,8 +165,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lockstep", "realtime", "free"}));
   app.add_flag("--print-scenario", print_scenario, "Print the embedded scenario and exit");
   reloc::AddCommonOptions(app, options.common);
-  if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
-  try {
+  return reloc::RunMain("player", app, argc, argv, [&] {
     reloc::SetupCommon("player", options.common);
     const reloc::dds::Recording recording = reloc::dds::ReadRecording(path);
     if (print_scenario) {
@@ -213,11 +212,5 @@ int main(int argc, char** argv) {
     return reloc::RunSourceNode(options, [&](std::uint64_t run_id) {
       return std::make_unique<reloc::RecordingSource>(recording, count, run_id);
     });
-  } catch (const reloc::ConfigError& e) {
-    std::cerr << "player: " << e.what() << "\n";
-    return reloc::kConfigErrorExit;
-  } catch (const std::exception& e) {
-    std::cerr << "player: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -1,5 +1,5 @@
-// recorder: writes every sample of a run of the pipeline to one file (common/include/reloc/node/
-// recording.h; docs/recording.md), with the scenario the stages ran with embedded. A lockstep
+// recorder: writes every sample of a run of the pipeline to one file (reloc/node/recording.h;
+// docs/recording.md), with the scenario the stages ran with embedded. A lockstep
 // consumer (--name, default "recorder"): it acknowledges a viewpoint once that viewpoint's
 // odometry, scan and ground truth are on disk, so that the source waits for it; the other
 // streams are reliable and follow. It closes the file once the run's last viewpoint is recorded
@@ -16,13 +16,13 @@
 #include <set>
 #include <sstream>
 
+#include "reloc/app/logging.h"
 #include "reloc/common/config_error.h"
 #include "reloc/common/scenario.h"
 #include "reloc/node/ack_sender.h"
 #include "reloc/node/cli.h"
 #include "reloc/node/endpoints.h"
 #include "reloc/node/health.h"
-#include "reloc/node/logging.h"
 #include "reloc/node/recording.h"
 #include "reloc/node/run_follower.h"
 #include "reloc/node/sample_file.h"
@@ -37,8 +37,7 @@ using Clock = std::chrono::steady_clock;
 struct RecorderOptions {
   CommonOptions common;
   std::string out_dir;
-  std::string scenario_path;
-  std::vector<std::string> settings;  // --set FIELD=VALUE, as the stages ran with
+  ScenarioOptions scenario;  // --scenario, --set: as the stages ran with
   std::string name = "recorder";
   std::vector<std::string> schemes;
   double timeout_s = 0.0;
@@ -70,15 +69,14 @@ class Recorder {
         estimates_(participant_, topics::kEstimate, dds::QosPreset::kStream, &wakeup_),
         acks_(participant_, o.name),
         on_shutdown_([this] { wakeup_.Notify(); }) {
-    if (o.settings.empty()) {
-      std::ifstream in(o.scenario_path);
+    if (o.scenario.settings.empty()) {
+      std::ifstream in(o.scenario.File());
       std::ostringstream text;
       text << in.rdbuf();
       scenario_text_ = text.str();
     } else {
       // The scenario the stages ran with is the file with the settings applied: embed that one.
-      google::protobuf::TextFormat::PrintToString(reloc::LoadScenario(o.scenario_path, o.settings),
-                                                  &scenario_text_);
+      google::protobuf::TextFormat::PrintToString(o.scenario.Load(), &scenario_text_);
     }
   }
 
@@ -279,11 +277,8 @@ int main(int argc, char** argv) {
   reloc::RecorderOptions options;
   app.add_option("--out", options.out_dir, "Folder for the recording (SCENARIO-RUNID.relocrec)")
       ->required();
-  app.add_option("--scenario",
-                 options.scenario_path,
-                 "The scenario the stages run with, embedded in the recording (default: "
-                 "scenarios/paper.textproto)");
-  reloc::AddSetOption(app, options.settings);
+  reloc::AddScenarioOptions(
+      app, options.scenario, " the stages run with, embedded in the recording");
   app.add_option("--name", options.name, "Lockstep consumer name")->capture_default_str();
   app.add_option("--schemes",
                  options.schemes,
@@ -292,18 +287,10 @@ int main(int argc, char** argv) {
   app.add_option("--timeout-s", options.timeout_s, "Give up after this long (0: never)")
       ->check(CLI::NonNegativeNumber);
   reloc::AddCommonOptions(app, options.common);
-  if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
-  try {
+  return reloc::RunMain("recorder", app, argc, argv, [&] {
     reloc::SetupCommon("recorder", options.common);
-    if (options.scenario_path.empty()) options.scenario_path = reloc::DefaultScenarioPath();
-    reloc::LoadScenario(options.scenario_path, options.settings);  // the one embedded: valid
+    options.scenario.Load();  // the one embedded: valid
     reloc::Recorder recorder(options);
     return recorder.Run();
-  } catch (const reloc::ConfigError& e) {
-    std::cerr << "recorder: " << e.what() << "\n";
-    return reloc::kConfigErrorExit;
-  } catch (const std::exception& e) {
-    std::cerr << "recorder: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

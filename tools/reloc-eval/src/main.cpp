@@ -19,11 +19,11 @@
 #include <sstream>
 #include <thread>
 
+#include "reloc/app/cli.h"
+#include "reloc/app/project_files.h"
 #include "reloc/common/config_error.h"
 #include "reloc/common/scenario.h"
 #include "reloc/evaluation/run_record.h"
-#include "reloc/node/cli.h"
-#include "reloc/node/participant.h"
 #include "reloc/pipeline/oracle_option.h"
 #include "reloc/pipeline/pipeline.h"
 
@@ -244,14 +244,12 @@ std::vector<std::string> SplitList(const std::vector<std::string>& items) {
 
 int main(int argc, char** argv) {
   CLI::App app{"reloc-eval: the in-process pipeline over change ratios x schemes x seeds"};
-  std::string scenario_path;
-  std::vector<std::string> settings;
+  reloc::ScenarioOptions scenario;
   std::vector<std::string> ratio_args, scheme_args, seed_args, np_args;
   std::string out_dir;
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
   bool viewpoints = false;
-  app.add_option("--scenario", scenario_path, "Scenario file (default scenarios/paper.textproto)");
-  reloc::AddSetOption(app, settings);
+  reloc::AddScenarioOptions(app, scenario);
   app.add_option("--ratios",
                  ratio_args,
                  "Change ratios, comma-separated (default: 0.00 to 0.99 in steps of 0.01)");
@@ -278,10 +276,8 @@ int main(int argc, char** argv) {
                bench,
                "Instead: one run of the scenario (its change ratio and seed), every stage's cost "
                "per viewpoint, median and p99, beside the paper's");
-  if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
-  try {
-    const std::string path = scenario_path.empty() ? reloc::DefaultScenarioPath() : scenario_path;
-    const reloc::config::Scenario base = reloc::LoadScenario(path, settings);
+  return reloc::RunMain("reloc-eval", app, argc, argv, [&] {
+    const reloc::config::Scenario base = scenario.Load();
     std::vector<double> ratios;
     for (const auto& r : SplitList(ratio_args)) ratios.push_back(std::stod(r));
     if (ratios.empty()) {
@@ -403,7 +399,7 @@ int main(int argc, char** argv) {
     for (const auto& run : results) {
       for (const auto& scheme : run.schemes) {
         const auto& r = scheme.summary;
-        const char* state = reloc::relocator::ToString(r.final_state);
+        const char* state = reloc::ToString(r.final_state);
         csv << run.spec.change_ratio << ',' << run.spec.seed << ',' << r.scheme << ','
             << run.spec.np << ',' << r.goal_error_m << ',' << scheme.goal_error_raw_m << ','
             << r.goal_heading_error_rad << ',' << r.relocated_at << ',' << r.state_relocated_at
@@ -431,7 +427,7 @@ int main(int argc, char** argv) {
       WriteSummary(out_dir + "/summary.md", results, argc, argv);
       // The performance figure: Debian's matplotlib, under Debian's interpreter.
       const std::string plot =
-          reloc::dds::FindProjectFile("tools/plots/plot_sweep.py", "tools/plots/plot_sweep.py");
+          reloc::FindProjectFile("tools/plots/plot_sweep.py", "tools/plots/plot_sweep.py");
       const std::string command = "/usr/bin/python3 '" + plot + "' '" + out_dir + "'";
       if (std::system(command.c_str()) != 0) {
         std::cerr << "reloc-eval: no performance.png (" << command << " failed)\n";
@@ -443,12 +439,6 @@ int main(int argc, char** argv) {
         for (const auto& run : results) v << run.viewpoint_rows;
       }
     }
-  } catch (const reloc::ConfigError& e) {
-    std::cerr << "reloc-eval: " << e.what() << "\n";
-    return reloc::kConfigErrorExit;
-  } catch (const std::exception& e) {
-    std::cerr << "reloc-eval: " << e.what() << "\n";
-    return 2;
-  }
-  return 0;
+    return 0;
+  });
 }

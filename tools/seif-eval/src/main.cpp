@@ -6,19 +6,17 @@
 #include <string>
 #include <vector>
 
+#include "reloc/app/cli.h"
 #include "reloc/common/scenario.h"
-#include "reloc/node/cli.h"
 #include "reloc/pipeline/oracle_option.h"
 #include "seif_accuracy.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"seif-eval: SEIF local-map accuracy against ground truth, in-process"};
-  std::string scenario_path;
-  std::vector<std::string> settings;
+  reloc::ScenarioOptions scenario;
   std::vector<std::uint64_t> seeds{1, 2, 3};
   bool json = false;
-  app.add_option("--scenario", scenario_path, "Scenario file (default scenarios/paper.textproto)");
-  reloc::AddSetOption(app, settings);
+  reloc::AddScenarioOptions(app, scenario);
   app.add_option("--seeds", seeds, "Seeds")->delimiter(',');
   app.add_flag("--json", json, "One JSON object per seed");
   bool batch = false;
@@ -40,10 +38,8 @@ int main(int argc, char** argv) {
                  "Write FILE.csv: every return that reached SEIF, its landmark and the true "
                  "landmark that created it, SEIF's robot pose and the true one (in the start's "
                  "frame); with several seeds, one file per seed (FILE-SEED.csv)");
-  if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
-  try {
-    const std::string path = scenario_path.empty() ? reloc::DefaultScenarioPath() : scenario_path;
-    const reloc::config::Scenario base = reloc::LoadScenario(path, settings);
+  return reloc::RunMain("seif-eval", app, argc, argv, [&] {
+    const reloc::config::Scenario base = scenario.Load();
     if (!json) {
       std::printf("%5s %9s %10s %9s %10s %9s %9s %10s %9s %10s %9s %10s %9s %8s %8s %9s\n",
                   "seed",
@@ -79,7 +75,7 @@ int main(int argc, char** argv) {
         trace = std::fopen(file.c_str(), "w");
         if (trace == nullptr) {
           std::cerr << "seif-eval: cannot write " << file << "\n";
-          return 2;
+          return reloc::kConfigErrorExit;
         }
         std::fprintf(trace,
                      "seq,t_s,return,range_m,bearing_rad,true_landmark,true_object,landmark,"
@@ -167,9 +163,6 @@ int main(int argc, char** argv) {
         }
       }
     }
-  } catch (const reloc::ConfigError& e) {
-    std::cerr << "seif-eval: " << e.what() << "\n";
-    return reloc::kConfigErrorExit;
-  }
-  return 0;
+    return 0;
+  });
 }

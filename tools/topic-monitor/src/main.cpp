@@ -2,8 +2,8 @@
 #include <iostream>
 
 #include "monitor.h"
+#include "reloc/app/logging.h"
 #include "reloc/common/config_error.h"
-#include "reloc/node/logging.h"
 #include "reloc/node/shutdown.h"
 
 int main(int argc, char** argv) {
@@ -11,15 +11,8 @@ int main(int argc, char** argv) {
   CLI::App app{"topic-monitor: live progress of a sensor source's run, with lockstep acks"};
   reloc::monitor::MonitorOptions options;
   reloc::monitor::AddMonitorOptions(app, options);
-  if (const int status = reloc::ParseCommandLine(app, argc, argv); status >= 0) return status;
-  try {
+  return reloc::RunMain("topic-monitor", app, argc, argv, [&] {
     reloc::SetupCommon("topic-monitor", options.common);
     return reloc::monitor::RunMonitor(options);
-  } catch (const reloc::ConfigError& e) {
-    std::cerr << "topic-monitor: " << e.what() << "\n";
-    return reloc::kConfigErrorExit;
-  } catch (const std::exception& e) {
-    std::cerr << "topic-monitor: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -16,15 +16,15 @@
 #include <string>
 #include <vector>
 
+#include "reloc/common/estimate.h"
 #include "reloc/common/se2.h"
-#include "reloc/relocator/incremental_ransac.h"
 
 namespace reloc::evaluation {
 
 struct ViewpointRow {
   std::uint64_t seq = 0;
   std::string scheme;
-  relocator::RelocatorEstimate estimate;
+  Estimate estimate;
   Pose2 truth;
   double error_m = 0.0;  // infinity while the estimate is not valid
   double heading_error_rad = 0.0;
@@ -41,7 +41,7 @@ struct SchemeSummary {
   // The position error over the viewpoints from relocated_at to the end (-1: never relocated).
   double error_after_median_m = -1.0, error_after_p90_m = -1.0;
   std::int64_t state_relocated_at = -1;
-  relocator::RelocationState final_state = relocator::RelocationState::kWaitingForMap;
+  RelocationState final_state = RelocationState::kWaitingForMap;
   double mean_ms = 0.0, p99_ms = 0.0, mean_generation_ms = 0.0;
   std::uint64_t hypotheses_final = 0, features_final = 0, pairs_total = 0;
 };
@@ -53,7 +53,7 @@ class RunRecord {
   void AddTruth(std::uint64_t seq, const Pose2& robot_in_world);
   // Pairs with the truth of its viewpoint, now or when that arrives. A second estimate of the
   // same scheme and viewpoint (a restarted relocator repeats a few) is ignored: the first stays.
-  void AddEstimate(const std::string& scheme, const relocator::RelocatorEstimate& estimate);
+  void AddEstimate(const std::string& scheme, const Estimate& estimate);
 
   // Rows paired so far, by scheme (in first-seen order) then viewpoint.
   std::vector<ViewpointRow> Rows() const;
@@ -72,10 +72,10 @@ class RunRecord {
   double success_m_;
   std::map<std::uint64_t, Pose2> truth_;
   std::vector<std::string> schemes_;
-  std::map<std::string, std::map<std::uint64_t, relocator::RelocatorEstimate>> estimates_;
+  std::map<std::string, std::map<std::uint64_t, Estimate>> estimates_;
   ViewpointRow Pair(const std::string& scheme,
                     std::uint64_t seq,
-                    const relocator::RelocatorEstimate& e,
+                    const Estimate& e,
                     const Pose2& truth) const;
 };
 

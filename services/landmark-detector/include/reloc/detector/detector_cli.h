@@ -11,8 +11,7 @@ namespace reloc::detector {
 
 struct DetectorCli {
   DetectorNodeOptions node;
-  std::string scenario_path;  // empty: scenarios/paper.textproto
-  std::vector<std::string> settings;  // --set FIELD=VALUE
+  ScenarioOptions scenario;  // --scenario, --set
   std::optional<double> speed_threshold_mps;
   std::optional<double> gating_distance_m;
   std::optional<std::uint32_t> track_lifetime;

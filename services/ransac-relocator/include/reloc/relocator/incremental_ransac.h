@@ -59,6 +59,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "reloc/common/estimate.h"
 #include "reloc/common/point_index.h"
 #include "reloc/common/rng.h"
 #include "reloc/common/se2.h"
@@ -71,13 +72,6 @@
 
 namespace reloc::relocator {
 
-enum class RelocationState : std::uint8_t {
-  kWaitingForMap = 0,  // no usable global map yet
-  kNoHypothesis = 1,   // no hypothesis has been scored
-  kCandidate = 2,      // a best hypothesis exists, not yet trustworthy
-  kRelocated = 3,      // the confidence rule holds for the best hypothesis
-};
-const char* ToString(RelocationState state);
 const char* SchemeName(config::Relocator::Scheme scheme);  // "hybrid", "depth-first", ...
 // Parses "hybrid", "depth-first", "breadth-first", "exhaustive"; false if unknown.
 bool ParseScheme(const std::string& name, config::Relocator::Scheme* scheme);
@@ -86,41 +80,6 @@ const char* PreferenceName(config::Relocator::Preference preference);
 bool ParsePreference(const std::string& name, config::Relocator::Preference* preference);
 const char* FeatureChoiceName(config::Relocator::FeatureChoice choice);
 bool ParseFeatureChoice(const std::string& name, config::Relocator::FeatureChoice* choice);
-
-struct RelocatorEstimate {
-  StampedSeq stamp;
-  RelocationState state = RelocationState::kWaitingForMap;
-  bool valid = false;                 // a best hypothesis exists
-  Pose2 global_from_local;            // psi (refined when options.refine)
-  Pose2 raw_global_from_local;        // the best hypothesis' own psi
-  Pose2 robot_in_global;              // psi * robot_in_local
-  double best_ratio = 0.0;            // r_h = s_h / q_h
-  double best_preference = 0.0;       // the preference rule's value
-  double false_alarms = 0.0;          // |S_h| exp(-q_h KL(r_h || p0)): the confidence rule's value
-  std::uint32_t best_inliers = 0;     // s_h
-  std::uint32_t best_scorings = 0;    // q_h
-  std::uint32_t refined_inliers = 0;  // features matched by the refinement
-  // final_candidates: the chosen finalist's features within final_radius_m after refinement
-  // (0 without finalists).
-  std::uint32_t final_inliers = 0;
-  std::uint64_t best_id = 0;          // the best hypothesis' index (creation order)
-  std::uint64_t hypotheses = 0;       // |S_h| after this viewpoint
-  std::uint64_t features = 0;         // features in the local map that can be scored
-  std::uint64_t new_features = 0;     // features first seen in this local map
-  std::uint64_t generated_from = 0;   // queued features that made hypotheses at this viewpoint
-  std::uint64_t queued_features = 0;  // new features still waiting for generation
-  std::uint64_t new_hypotheses = 0;
-  std::uint64_t pairs_scored = 0;
-  double generation_ms = 0.0;
-  double scoring_ms = 0.0;
-  double compute_ms = 0.0;  // the whole viewpoint
-  // Hybrid: n(i) and n'(i) of this viewpoint (the paper's Fig. 6); empty for other schemes.
-  std::vector<std::uint32_t> group_sizes;
-  std::vector<std::uint32_t> group_draws;
-  // Hybrid: draws served by another group because theirs had no informative pair left (each
-  // hypothesis scores a feature once, so a small top group runs dry).
-  std::uint64_t moved_draws = 0;
-};
 
 struct RelocatorStats {
   std::uint64_t viewpoints = 0;
@@ -203,7 +162,7 @@ class IncrementalRansac {
   // One viewpoint. std::nullopt for a viewpoint already processed or older (counted). A local
   // map with another map_id than the last one (the mapper started over) restarts the estimation
   // first (counted in local_map_restarts).
-  std::optional<RelocatorEstimate> Process(const LocalMap& local);
+  std::optional<Estimate> Process(const LocalMap& local);
 
   const RelocatorStats& stats() const { return stats_; }
   const config::Relocator& options() const { return options_; }
@@ -259,10 +218,10 @@ class IncrementalRansac {
   };
 
   void Reset();
-  void TakeLocalMap(const LocalMap& local, RelocatorEstimate* out);
+  void TakeLocalMap(const LocalMap& local, Estimate* out);
   void Activate(std::uint32_t slot);
   void Deactivate(std::uint32_t slot);
-  void Generate(RelocatorEstimate* out);
+  void Generate(Estimate* out);
   void GenerateFrom(std::uint32_t slot);
   void AddHypothesis(const Pose2& psi,
                      const std::array<std::uint32_t, 3>& generators,
@@ -275,7 +234,7 @@ class IncrementalRansac {
   // Step 3: the order rule spends the budget, through a Context (scoring.cpp: the
   // ScoringContext over this relocator's state).
   class Context;
-  void Score(RelocatorEstimate* out);
+  void Score(Estimate* out);
   // Scores (h, feature slot) if informative; returns whether it was scored.
   bool TryPair(std::uint32_t h, std::uint32_t slot, std::int32_t group);
   bool Informative(const Hypothesis& h, std::uint32_t slot, double* gx, double* gy) const;
@@ -286,7 +245,7 @@ class IncrementalRansac {
   void Regroup();
   int GroupOf(double ratio) const;
   double Preference(std::uint32_t s, std::uint32_t q) const;
-  void Conclude(const LocalMap& local, RelocatorEstimate* out);
+  void Conclude(const LocalMap& local, Estimate* out);
   // psi refined by least squares over the active features it puts within the inlier radius of a
   // landmark (kRefineRounds rounds); *matched: the features of the last fit (0: psi unchanged,
   // fewer than 3 matched).

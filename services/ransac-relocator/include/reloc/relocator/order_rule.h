@@ -13,9 +13,11 @@
 #include "reloc/common/rng.h"
 #include "scenario.pb.h"
 
-namespace reloc::relocator {
+namespace reloc {
+struct Estimate;
+}  // namespace reloc
 
-struct RelocatorEstimate;
+namespace reloc::relocator {
 
 // The relocator's state as the order rules see it: hypotheses 0 .. hypothesis_count() - 1 in
 // creation order, features by slot, arrivals (feature slots in arrival order).
@@ -52,7 +54,7 @@ class OrderRule {
   virtual std::unique_ptr<OrderRule> Clone() const = 0;
   // Spends this viewpoint's budget; adds the pairs scored to *scored (the hybrid also fills the
   // estimate's group sizes, draws and moved draws).
-  virtual void Score(ScoringContext& context, RelocatorEstimate* out, std::uint64_t* scored) = 0;
+  virtual void Score(ScoringContext& context, Estimate* out, std::uint64_t* scored) = 0;
   // Hypothesis h was created; feature `slot` arrived (or was queued again for a new map).
   virtual void HypothesisAdded(std::uint32_t /*h*/) {}
   virtual void FeatureArrived(std::uint32_t /*slot*/) {}

@@ -31,8 +31,7 @@ int RunRelocatorNode(const RelocatorNodeOptions& options);
 // --name, --map-wait-s, --exit-when-done and the common ones.
 struct RelocatorCli {
   RelocatorNodeOptions node;
-  std::string scenario_path;
-  std::vector<std::string> settings;  // --set FIELD=VALUE
+  ScenarioOptions scenario;  // --scenario, --set
   std::string scheme;
   std::string preference;
   std::string feature_choice;

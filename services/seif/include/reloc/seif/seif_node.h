@@ -24,8 +24,7 @@ int RunSeifNode(const SeifNodeOptions& options);
 // The command line: --scenario, --name, --pair-timeout-s, --exit-when-done and the common ones.
 struct SeifCli {
   SeifNodeOptions node;
-  std::string scenario_path;
-  std::vector<std::string> settings;  // --set FIELD=VALUE
+  ScenarioOptions scenario;  // --scenario, --set
 };
 void AddSeifOptions(CLI::App& app, SeifCli& cli);
 void ApplySeifOptions(SeifCli& cli);  // loads and validates; throws ConfigError

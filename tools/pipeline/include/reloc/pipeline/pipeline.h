@@ -1,8 +1,8 @@
 #pragma once
 // The in-process pipeline: the same cores as the DDS nodes (simulator or dataset player, landmark
 // detector, SEIF local mapper, one incremental RANSAC per scheme), wired by function calls, one
-// viewpoint at a time. The evaluation sweep and the tests run it; given one scenario and seed it gives the
-// estimates the multi-process pipeline gives in lockstep.
+// viewpoint at a time. The evaluation sweep and the tests run it; given one scenario and seed it
+// gives the estimates the multi-process pipeline gives in lockstep.
 
 #include <memory>
 #include <string>
@@ -23,7 +23,7 @@ struct ViewpointResult {
   double simulator_ms = 0.0;  // this viewpoint's motion, objects and scan
   double detector_ms = 0.0;
   double seif_ms = 0.0;
-  std::vector<relocator::RelocatorEstimate> estimates;  // one per scheme, in the given order
+  std::vector<Estimate> estimates;  // one per scheme, in the given order
 };
 
 // Ablations: stages replaced by ground truth, to attribute a failure to a stage. Evaluation

@@ -1,4 +1,4 @@
-#include "reloc/node/logging.h"
+#include "reloc/app/logging.h"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>

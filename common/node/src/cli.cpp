@@ -1,8 +1,7 @@
 #include "reloc/node/cli.h"
 
+#include "reloc/app/logging.h"
 #include "reloc/node/health.h"
-#include "reloc/node/logging.h"
-#include "reloc/node/participant.h"
 
 namespace reloc {
 
@@ -76,33 +75,6 @@ void AddStageOptions(CLI::App& app, StageOptions& options) {
   app.add_flag("--exit-when-done",
                options.exit_when_done,
                "Exit once the run's last viewpoint is processed");
-}
-
-void AddSetOption(CLI::App& app, std::vector<std::string>& settings) {
-  app.add_option("--set",
-                 settings,
-                 "Override a scenario field, FIELD=VALUE with FIELD a dotted path (e.g. "
-                 "relocator.index=TRIANGLE_HASH); repeatable")
-      ->take_all()
-      ->allow_extra_args(false);
-}
-
-std::string DefaultScenarioPath() {
-  return dds::FindProjectFile("scenarios/paper.textproto", "scenarios/paper.textproto");
-}
-
-int ParseCommandLine(CLI::App& app, int argc, char** argv) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return kConfigErrorExit;
-  }
-  return -1;
 }
 
 }  // namespace reloc

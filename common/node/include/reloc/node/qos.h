@@ -6,9 +6,8 @@
 //   between matched endpoints, and a reader that matches a moment after a write (lockstep
 //   start-up) still receives it. A writer whose history is full blocks until the oldest sample is
 //   acknowledged; a reader holds a bounded number of samples too (kStreamReaderLimit).
-// kLatched: reliable, transient-local, keep-last of a few per instance: the last value of state
-//   (the global map's parts, run info) for late joiners. Depth > 1: with depth 1 a first sample
-//   was seen lost.
+// kLatched: reliable, transient-local, keep-last of a few per instance (kLatchedHistoryDepth): the
+//   last value of state (the global map's parts, run info) for late joiners.
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
@@ -26,31 +25,27 @@ eprosima::fastdds::dds::DataReaderQos MakeReaderQos(
 inline constexpr int kStreamHistoryDepth = 64;
 // Samples an unkeyed stream's writer keeps (the default of Writer's stream_history): what a
 // reader that matches late still receives (transient-local), and what a restarted one replays.
-// 64 lost the first features of a free-mode run to a monitor whose reader matched the detector
-// after 64 viewpoints; the bound that matters for memory is per topic (SEIF's local map keeps 8).
+// It covers a monitor that matches a free-mode source some hundred viewpoints late.
 inline constexpr int kStreamWriterHistory = 256;
-// Local maps a writer keeps (SEIF, the player). Each is the whole map, and Fast DDS keeps, per
-// history slot, a buffer as large as the largest sample it held: with 64 slots SEIF's memory was
-// 64 maps deep. A relocator needs the maps since its last acknowledged viewpoint (one or two in
-// lockstep), and a restarted one re-converges from the newest; in free mode a full history makes
-// the writer wait for the slowest relocator (nothing is dropped). What it also bounds: a
-// relocator whose reader matched SEIF (and so sent its ready ack) before SEIF's writer matched it
-// receives only the maps since then from that history: with 8, a free-mode run at 160 viewpoints
-// a second lost its first 8 local maps when that lag passed 50 ms on a loaded machine
-// (test_throughput.py); 32 covers 200 ms.
+// Local maps a writer keeps (SEIF, the player). Each is the whole map, and Fast DDS keeps a buffer
+// per history slot as large as the largest sample it held, so this bounds the writer's memory. A
+// relocator needs the maps since its last acknowledged viewpoint (one or two in lockstep), and a
+// restarted one re-converges from the newest. In free mode a full history makes the writer wait
+// for the slowest relocator (nothing is dropped), and a relocator whose reader matched before
+// SEIF's writer did receives only the maps this history still holds: 32 covers a 200 ms lag at
+// 160 viewpoints a second (tests/integration/test_throughput.py).
 inline constexpr int kLocalMapWriterHistory = 32;
 // Samples a stream reader holds until the node takes them: what a peer can make a stage hold, so
 // that a flood cannot exhaust its memory (tests/integration/test_flood.py). An unkeyed stream's
 // reader holds kStreamReaderLimit; a keyed one (ack, estimate) kStreamReaderPerInstance for each
-// of at most kStreamReaderInstances keys (consumers, schemes). A full keep-all reader
-// refuses further samples, and reliable writers wait (backpressure, nothing is lost). Legitimate
-// traffic stays below in lockstep, and nodes take what arrived at every wake-up. (The bound was
-// 10^6 samples before: a full bounded reader had once been seen to stall a stream on Fast DDS
-// 2.9. test_flood.py fills a reader before its stage knows the run, then plays a run through the
-// same writer: it recovers.)
+// of at most kStreamReaderInstances keys (consumers, schemes). A full keep-all reader refuses
+// further samples and reliable writers wait (backpressure, nothing is lost); legitimate traffic
+// stays below in lockstep, and nodes take what arrived at every wake-up.
 inline constexpr int kStreamReaderLimit = 4096;
 inline constexpr int kStreamReaderPerInstance = 1024;
 inline constexpr int kStreamReaderInstances = 16;
+// Samples a latched topic keeps per instance. More than one: the newest value must not be lost
+// while an older one is being acknowledged.
 inline constexpr int kLatchedHistoryDepth = 4;
 // Instances a latched topic holds: the parts of one global map (sample_limits.h kMaxMapParts;
 // Fast DDS's default, 10, would hold a map of 10 parts).

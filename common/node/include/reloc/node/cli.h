@@ -1,10 +1,12 @@
 #pragma once
-// Options every service shares, and the CLI11 wiring for them.
+// Options every DDS executable shares (domain, profile, security, health), and the CLI11 wiring
+// for them. What every executable shares, DDS or not, is in reloc/app/cli.h.
 
 #include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
+#include "reloc/app/cli.h"
 #include "reloc/node/dds_settings.h"
 
 namespace reloc {
@@ -38,19 +40,5 @@ struct StageOptions {
 };
 
 void AddStageOptions(CLI::App& app, StageOptions& options);
-
-// The default scenario of every service and tool: scenarios/paper.textproto (FindProjectFile).
-std::string DefaultScenarioPath();
-
-// --set FIELD=VALUE, repeatable: overrides of the scenario's fields after the file is read, in
-// order (ApplySetting, reloc/common/scenario.h); a stage's own flags apply after them.
-void AddSetOption(CLI::App& app, std::vector<std::string>& settings);
-
-// Parses the command line. Returns -1 to go on; otherwise the exit status to return at once:
-// 0 after --help, 2 after a usage error (message on stderr), like every configuration error.
-int ParseCommandLine(CLI::App& app, int argc, char** argv);
-
-// Exit status of every configuration error (bad flag, bad scenario, missing profile).
-inline constexpr int kConfigErrorExit = 2;
 
 }  // namespace reloc

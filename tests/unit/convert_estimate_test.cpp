@@ -1,10 +1,10 @@
-// The estimate topic's conversion (services/ransac-relocator/src/estimate_convert.cpp): every field
-// of reloc::msg::Estimate round-trips with a value of its own, none a default.
-#include "reloc/relocator/estimate_convert.h"
-
+// The estimate topic's conversion (common/node/src/convert.cpp): every field of
+// reloc::msg::Estimate round-trips with a value of its own, none a default.
 #include <gtest/gtest.h>
 
-namespace reloc::relocator {
+#include "reloc/node/convert.h"
+
+namespace reloc {
 namespace {
 
 void ExpectSamePose(const Pose2& a, const Pose2& b) {
@@ -14,7 +14,7 @@ void ExpectSamePose(const Pose2& a, const Pose2& b) {
 }
 
 TEST(EstimateConvert, EveryFieldRoundTrips) {
-  RelocatorEstimate in;
+  Estimate in;
   in.stamp = StampedSeq{0x0123456789abcdefull, 321, 160500000000ll};
   in.state = RelocationState::kCandidate;
   in.valid = true;
@@ -40,7 +40,7 @@ TEST(EstimateConvert, EveryFieldRoundTrips) {
   in.group_draws = {2, 4, 6};
   const msg::Estimate wire = ToIdl(in, "hybrid");
   EXPECT_EQ(wire.scheme(), "hybrid");
-  const RelocatorEstimate out = FromIdl(wire);
+  const Estimate out = FromIdl(wire);
   EXPECT_EQ(out.stamp.run_id, in.stamp.run_id);
   EXPECT_EQ(out.stamp.seq, in.stamp.seq);
   EXPECT_EQ(out.stamp.stamp_ns, in.stamp.stamp_ns);
@@ -73,11 +73,11 @@ TEST(EstimateConvert, EveryStateRoundTrips) {
                                       RelocationState::kNoHypothesis,
                                       RelocationState::kCandidate,
                                       RelocationState::kRelocated}) {
-    RelocatorEstimate in;
+    Estimate in;
     in.state = state;
     EXPECT_EQ(FromIdl(ToIdl(in, "x")).state, state);
   }
 }
 
 }  // namespace
-}  // namespace reloc::relocator
+}  // namespace reloc

@@ -10,11 +10,8 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <filesystem>
 
+#include "reloc/app/project_files.h"
 #include "reloc/common/config_error.h"
-
-#ifndef RELOC_SOURCE_DIR
-#error "RELOC_SOURCE_DIR must name the source tree"
-#endif
 
 namespace reloc::dds {
 namespace {
@@ -27,20 +24,7 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 constexpr const char* kParticipantProfile = "reloc_participant";
 
-std::filesystem::path ExecutableDir() {
-  std::error_code error;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", error);
-  return error ? std::filesystem::path() : exe.parent_path();
-}
-
 }  // namespace
-
-std::string FindProjectFile(const std::string& share_relative, const std::string& source_relative) {
-  const std::filesystem::path in_source = std::filesystem::path(RELOC_SOURCE_DIR) / source_relative;
-  if (std::filesystem::exists(in_source)) return in_source.string();
-  const auto beside = ExecutableDir() / ".." / "share" / "reloc" / share_relative;
-  return std::filesystem::weakly_canonical(beside).string();
-}
 
 const std::vector<std::string>& ProfileNames() {
   static const std::vector<std::string> names = {

@@ -5,9 +5,7 @@
 namespace reloc {
 
 void AddSourceOptions(CLI::App& app, SourceCli& cli) {
-  app.add_option(
-      "--scenario", cli.scenario_path, "Scenario file (default: scenarios/paper.textproto)");
-  AddSetOption(app, cli.settings);
+  AddScenarioOptions(app, cli.scenario);
   app.add_option("--change-ratio", cli.change_ratio, "Override change.ratio, in [0, 1)");
   app.add_option("--seed", cli.seed, "Override the scenario seed");
   app.add_option("--mode", cli.mode, "Override timing.mode")
@@ -45,9 +43,7 @@ void AddSourceOptions(CLI::App& app, SourceCli& cli) {
 }
 
 void ApplySourceOptions(SourceCli& cli, bool needs_consumers) {
-  const std::string path = cli.scenario_path.empty() ? DefaultScenarioPath() : cli.scenario_path;
-  config::Scenario scenario = ReadScenarioFile(path);
-  ApplySettings(&scenario, cli.settings);
+  config::Scenario scenario = cli.scenario.Read();
   if (cli.change_ratio) scenario.mutable_change()->set_ratio(*cli.change_ratio);
   if (cli.seed) scenario.set_seed(*cli.seed);
   if (cli.rate_hz) scenario.mutable_timing()->set_rate_hz(*cli.rate_hz);
@@ -61,13 +57,13 @@ void ApplySourceOptions(SourceCli& cli, bool needs_consumers) {
     scenario.mutable_timing()->clear_lockstep_consumers();
     for (const auto& name : cli.expect) scenario.mutable_timing()->add_lockstep_consumers(name);
   }
-  CheckScenario(scenario, path + " (with command-line overrides)");
+  CheckScenario(scenario, cli.scenario.CheckedName());
   if (needs_consumers && scenario.timing().mode() == config::Timing::LOCKSTEP &&
       scenario.timing().lockstep_consumers_size() == 0) {
     throw ConfigError(
         "lockstep mode needs the consumers to wait for: pass --expect NAME (repeatable) or set "
         "timing.lockstep_consumers in " +
-        path);
+        cli.scenario.File());
   }
   cli.node.scenario = std::move(scenario);
   cli.node.lockstep_consumers.assign(cli.node.scenario.timing().lockstep_consumers().begin(),

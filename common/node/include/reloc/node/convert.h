@@ -1,7 +1,11 @@
 #pragma once
-// Conversions between core types (reloc/common/types.h) and IDL topic types (idl/*.idl).
+// Conversions between core types (reloc/common/types.h, estimate.h) and IDL topic types
+// (idl/*.idl).
 // Each pair round-trips exactly; tests/unit/convert_test.cpp holds them to it.
 
+#include <string>
+
+#include "Estimate.h"
 #include "Features.h"
 #include "GlobalMap.h"
 #include "GroundTruth.h"
@@ -9,6 +13,7 @@
 #include "Odometry.h"
 #include "RunInfo.h"
 #include "Scan.h"
+#include "reloc/common/estimate.h"
 #include "reloc/common/types.h"
 
 namespace reloc {
@@ -39,5 +44,10 @@ GlobalMap FromIdl(const msg::GlobalMap& map);
 
 msg::RunInfo ToIdl(const RunInfo& info);
 RunInfo FromIdl(const msg::RunInfo& info);
+
+// The estimate topic is keyed by the relocator's name (`scheme`); the core's diagnostics that it
+// does not carry (estimate.h) come back as their defaults.
+msg::Estimate ToIdl(const Estimate& estimate, const std::string& scheme);
+Estimate FromIdl(const msg::Estimate& estimate);
 
 }  // namespace reloc

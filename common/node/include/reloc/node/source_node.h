@@ -53,8 +53,7 @@ int RunSourceNode(const SourceNodeOptions& options, SourceFactory factory);
 // The command line of a source: a scenario file plus overrides of its run parameters.
 struct SourceCli {
   SourceNodeOptions node;
-  std::string scenario_path;  // empty: scenarios/paper.textproto
-  std::vector<std::string> settings;  // --set FIELD=VALUE
+  ScenarioOptions scenario;  // --scenario, --set
   std::optional<double> change_ratio;
   std::optional<std::uint64_t> seed;
   std::optional<std::string> mode;

@@ -27,11 +27,6 @@ class DdsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// A file the project ships: <source tree>/<source_relative> while the source tree exists (so an
-// edit takes effect without a rebuild), else share/reloc/<share_relative> beside the executable's
-// bin/ folder (the build tree's copy, or an installed layout such as a container image).
-std::string FindProjectFile(const std::string& share_relative, const std::string& source_relative);
-
 class Participant {
  public:
   // Throws ConfigError when the profile cannot be loaded or asks for a setting that is missing
