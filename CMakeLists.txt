@@ -40,6 +40,7 @@ add_subdirectory(tools/detector-eval)
 add_subdirectory(tools/seif-eval)
 add_subdirectory(tools/pipeline)
 add_subdirectory(tools/reloc-eval)
+add_subdirectory(tools/plan)
 add_subdirectory(examples/plain-ransac-relocator)
 
 if(RELOC_BUILD_TESTS)

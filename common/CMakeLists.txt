@@ -5,6 +5,8 @@ add_library(reloc_common
     src/estimate.cpp
     src/scenario.cpp
     src/scenario_settings.cpp
+    src/text_proto.cpp
+    src/pipeline_plan.cpp
     src/sequence.cpp
     src/lockstep.cpp
     src/point_index.cpp)
@@ -49,7 +51,7 @@ reloc_target_defaults(reloc_node)
 target_include_directories(reloc_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node/include)
 target_link_libraries(reloc_node PUBLIC reloc::app reloc::msgs Threads::Threads)
 
-# Profiles and scenarios travel with the executables: build/share/reloc/
+# Profiles, scenarios and pipelines travel with the executables: build/share/reloc/
 # (FindProjectFile, reloc/app/project_files.h).
 file(GLOB profile_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/profiles/*.xml)
 foreach(file ${profile_files})
@@ -60,6 +62,11 @@ file(GLOB scenario_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.tex
 foreach(file ${scenario_files})
   get_filename_component(name ${file} NAME)
   configure_file(${file} ${CMAKE_BINARY_DIR}/share/reloc/scenarios/${name} COPYONLY)
+endforeach()
+file(GLOB pipeline_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/pipelines/*.textproto)
+foreach(file ${pipeline_files})
+  get_filename_component(name ${file} NAME)
+  configure_file(${file} ${CMAKE_BINARY_DIR}/share/reloc/pipelines/${name} COPYONLY)
 endforeach()
 
 # reloc::eval: measurements against ground truth, for evaluation tools and tests only. No

@@ -24,7 +24,7 @@ target_link_libraries(reloc_msgs PUBLIC fastrtps fastcdr)
 
 set(proto_out ${CMAKE_BINARY_DIR}/generated/proto)
 file(MAKE_DIRECTORY ${proto_out})
-add_library(reloc_config_proto STATIC scenario.proto)
+add_library(reloc_config_proto STATIC scenario.proto pipeline.proto)
 add_library(reloc::config_proto ALIAS reloc_config_proto)
 protobuf_generate(TARGET reloc_config_proto LANGUAGE cpp PROTOC_OUT_DIR ${proto_out}
                   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR})

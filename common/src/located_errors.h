@@ -1,6 +1,6 @@
 #pragma once
 // Protobuf text-format parser messages as "source:line:column: kind: message" (1-based, like
-// compilers). Private to the scenario sources (scenario.cpp, scenario_settings.cpp).
+// compilers). Private to common/src (text_proto.cpp, scenario_settings.cpp).
 
 #include <google/protobuf/io/tokenizer.h>
 

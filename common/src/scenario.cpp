@@ -1,12 +1,9 @@
 #include "reloc/common/scenario.h"
 
-#include <google/protobuf/text_format.h>
-
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
-#include "located_errors.h"
+#include "reloc/common/text_proto.h"
 
 namespace reloc {
 namespace {
@@ -71,29 +68,12 @@ bool BoxContains(const config::Box& box, const config::Vec2& p) {
 
 config::Scenario ParseScenarioText(const std::string& text, const std::string& source_name) {
   config::Scenario scenario;
-  internal::LocatedErrors errors(source_name);
-  google::protobuf::TextFormat::Parser parser;
-  parser.RecordErrorsTo(&errors);
-  if (!parser.ParseFromString(text, &scenario)) {
-    throw ConfigError("cannot parse scenario:\n" + errors.str());
-  }
+  ParseTextProto(text, source_name, "scenario", &scenario);
   return scenario;
 }
 
 config::Scenario ReadScenarioFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open scenario file");
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::size_t>(in.tellg());
-  if (size > kMaxScenarioBytes) {
-    throw ConfigError(path + ": scenario file is " + std::to_string(size) +
-                      " bytes, more than the 16 MiB allowed");
-  }
-  in.seekg(0);
-  std::string text(size, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(size));
-  if (!in) throw ConfigError(path + ": cannot read scenario file");
-  return ParseScenarioText(text, path);
+  return ParseScenarioText(ReadTextFile(path, "scenario", kMaxScenarioBytes), path);
 }
 
 std::vector<std::string> ValidateScenario(const config::Scenario& s) {

@@ -193,34 +193,44 @@ class PipelineTestCase(unittest.TestCase):
         self.assertEqual(code, 0, out)
         return json.loads(out)
 
+    def plan(self, out, schemes=SCHEMES, scenario=None, settings=()):
+        """The processes of the default pipeline (pipelines/default.textproto) as reloc-plan
+        makes them, one relocator per scheme, the evaluator writing to `out`: a list of
+        {name, stage, executable, args, lockstep_consumer} in start order."""
+        args = ["--format", "json", "--out", out,
+                "--instances", "ransac-relocator=" + ",".join(schemes)]
+        if scenario:
+            args += ["--scenario", scenario]
+        for setting in settings:
+            args += ["--set", setting]
+        code, text = self.run_tool("reloc-plan", *args)
+        self.assertEqual(code, 0, text)
+        return json.loads(text)["process"]
+
+    def start_planned(self, process, *extra, name=None, dds=(), prefix=(), domain=True):
+        """Starts one process of a plan (with `extra` arguments after the plan's)."""
+        return self.start(process["executable"], *process["args"], *extra, *dds,
+                          name=name or process["name"], prefix=prefix, domain=domain)
+
     def start_pipeline(self, ratio, out, schemes=SCHEMES, dds=(), dds_per_stage=None,
-                       prefixes=None, scenario=None, source="sensor-simulator", source_args=()):
-        """The whole pipeline in lockstep, one process per stage, the evaluator writing to `out`.
-        `dds`: DDS options for every process, or `dds_per_stage[stage]` per stage;
-        `prefixes[stage]`: a command prefix per stage (stages: simulator, detector, seif,
+                       prefixes=None, scenario=None, source_args=()):
+        """The whole pipeline in lockstep as pipelines/default.textproto describes it, one process
+        per stage (the source decided by the scenario), the evaluator writing to `out`.
+        `dds`: DDS options for every process, or `dds_per_stage[name]` per process;
+        `prefixes[name]`: a command prefix per process (names: source, landmark-detector, seif,
         evaluator, and each scheme); `scenario`: a scenario file for every stage (default: the
-        default scenario), played by `source` (sensor-simulator or dataset-player) with
-        `source_args`. Returns the evaluator."""
+        default scenario) at change ratio `ratio`; `source_args`: more for the source. Returns
+        the evaluator."""
         prefixes = prefixes or {}
         dds_per_stage = dds_per_stage or {}
-        scenario_args = ("--scenario", scenario) if scenario else ()
-
-        def start(stage, executable, *args, **kwargs):
-            if stage != "evaluator":
-                args = (*args, *scenario_args)
-            return self.start(executable, *args, *dds_per_stage.get(stage, dds),
-                              prefix=prefixes.get(stage, ()), **kwargs)
-
-        expect = []
-        for name in ("landmark-detector", "seif", "evaluator", *schemes):
-            expect += ["--expect", name]
-        start("simulator", source, "--change-ratio", ratio, *expect, *source_args)
-        start("detector", "landmark-detector", "--exit-when-done")
-        start("seif", "seif", "--exit-when-done")
-        for s in schemes:
-            start(s, "ransac-relocator", "--scheme", s, "--exit-when-done", name=s)
-        return start("evaluator", "evaluator", "--schemes", *schemes, "--out", out,
-                     "--timeout-s", "150")
+        extra = {"source": source_args, "evaluator": ("--timeout-s", "150")}
+        started = {}
+        for p in self.plan(out, schemes, scenario, [f"change.ratio={ratio}"]):
+            name = p["name"]
+            started[name] = self.start_planned(p, *extra.get(name, ()),
+                                               dds=dds_per_stage.get(name, dds),
+                                               prefix=prefixes.get(name, ()))
+        return started["evaluator"]
 
     def in_process_estimates(self, ratio, schemes=SCHEMES, scenario=None):
         """reloc-eval's estimates of a scenario (default: the default one) at `ratio`:

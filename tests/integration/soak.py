@@ -19,7 +19,7 @@ import netns
 from harness import BIN_DIR, SOURCE_DIR
 
 SCHEMES = ("hybrid", "depth-first")
-STAGES = ("simulator", "detector", "seif", *SCHEMES, "evaluator")
+STAGES = ("source", "landmark-detector", "seif", *SCHEMES, "evaluator")  # the plan's names
 HOSTS = ("discovery", *STAGES)
 
 
@@ -84,25 +84,13 @@ class Soak:
                 f"{self.net.address('discovery')}:11811", "--dds-interface",
                 self.net.address(host)]
 
-    def argv(self, stage):
-        scenario = ["--scenario", self.scenario_path]
-        if stage == "simulator":
-            expect = ",".join(("landmark-detector", "seif", "evaluator", *SCHEMES))
-            return ["sensor-simulator", *scenario, "--expect", expect, "--resume",
-                    "--resume-wait-s", "3"]
-        if stage == "detector":
-            return ["landmark-detector", *scenario, "--exit-when-done"]
-        if stage == "seif":
-            return ["seif", *scenario, "--exit-when-done"]
-        if stage == "evaluator":
-            return ["evaluator", "--schemes", ",".join(SCHEMES), "--out", self.out,
-                    "--timeout-s", "1800", "--progress-every", "100"]
-        return ["ransac-relocator", *scenario, "--scheme", stage, "--exit-when-done"]
+    # Beyond the plan: a source that resumes its consumers' run, an evaluator that waits long.
+    EXTRA = {"source": ("--resume", "--resume-wait-s", "3"),
+             "evaluator": ("--timeout-s", "1800", "--progress-every", "100")}
 
     def launch(self, stage):
-        executable, *args = self.argv(stage)
-        p = self.t.start(executable, *args, *self.dds(stage), name=stage, domain=False,
-                         prefix=self.net.exec_prefix(stage))
+        p = self.t.start_planned(self.plan[stage], *self.EXTRA.get(stage, ()), *self.dds(stage),
+                                 domain=False, prefix=self.net.exec_prefix(stage))
         with self.lock:
             self.procs[stage] = p
             self.instances.append((stage, p, []))
@@ -113,6 +101,8 @@ class Soak:
         self.out = str(out)
         self.scenario_path = str(pathlib.Path(out).parent / "soak.textproto")
         pathlib.Path(self.scenario_path).write_text(zigzag_scenario(self.legs))
+        self.plan = {p["name"]: p for p in self.t.plan(self.out, SCHEMES, self.scenario_path)}
+        assert sorted(self.plan) == sorted(STAGES), sorted(self.plan)
         pathlib.Path(out).mkdir(parents=True, exist_ok=True)
         shm_before = shm_entries()
         self.net.create()
@@ -153,7 +143,7 @@ class Soak:
                       + self.t.outputs(15), flush=True)
                 last_change = time.monotonic()
             with self.lock:
-                sims = [p for s, p, _ in self.instances if s == "simulator"]
+                sims = [p for s, p, _ in self.instances if s == "source"]
             for p in sims:
                 lines = p.lines
                 for line in lines[seen.get(id(p), 0):]:

@@ -35,6 +35,23 @@ WHY_NOT_STATIC = ("docker-compose is not installed (scripts/setup installs it)"
 WHY_NOT_RUN = WHY_NOT_STATIC or netns.available()
 
 
+# Flags a compose service may add to the pipeline description's command: the deployment's.
+DEPLOYMENT_FLAGS = {"--change-ratio", "--seed", "--resume", "--timeout-s"}
+
+
+def flags(args):
+    """A command's arguments as {flag: value}; a comma-separated list (--expect, --schemes) as a
+    set, so that its order does not matter."""
+    out, flag = {}, None
+    for a in args:
+        if a.startswith("--"):
+            flag = a
+            out[flag] = None
+        elif flag is not None:
+            out[flag] = frozenset(a.split(",")) if "," in a else a
+    return out
+
+
 def compose_config(*overrides, **env):
     """The compose file (and override files) as `docker-compose config` resolves it, with these
     variables set."""
@@ -108,6 +125,26 @@ class ComposeFileTest(PipelineTestCase):
                               env=env)
         self.assertNotEqual(done.returncode, 0)
         self.assertIn("RELOC_DDS_INTERFACE", done.stderr)
+
+    def test_the_services_start_the_pipeline_descriptions_processes(self):
+        """The compose file is held equal to pipelines/default.textproto (reloc-plan): one service
+        a process, each running the plan's command; beyond it only the deployment's own flags
+        (the variables' change ratio and seed, the source's --resume, the evaluator's timeout)."""
+        # The image's files as the build tree holds them (reloc-plan reads the scenario).
+        plan = self.plan("/results", scenario=in_build(f"{IMAGE_PREFIX}/share/reloc/scenarios/"
+                                                        "paper.textproto"))
+        services = {n: [in_build(a) if a.startswith(IMAGE_PREFIX) else a for a in s["command"]]
+                    for n, s in self.config["services"].items() if n != "discovery"}
+        self.assertEqual(len(services), len(plan), sorted(services))
+        for p in plan:
+            want = flags(p["args"])
+            found = [n for n, c in services.items()
+                     if c[0] == p["executable"] and all(flags(c[1:]).get(f) == v
+                                                        for f, v in want.items())]
+            self.assertEqual(len(found), 1, f"{p['name']}: {p['executable']} {want} in {services}")
+            extra = set(flags(services[found[0]][1:])) - set(want)
+            self.assertLessEqual(extra, DEPLOYMENT_FLAGS, f"{found[0]}: {extra}")
+            del services[found[0]]
 
     def check_commands(self, config):
         for name, service in config["services"].items():

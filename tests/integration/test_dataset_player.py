@@ -26,8 +26,7 @@ class DatasetPlayerTest(PipelineTestCase):
 
     def test_the_pipeline_on_real_data_gives_the_in_process_estimates(self):
         out = self.tmp / "multi"
-        evaluator = self.start_pipeline("0.2", out, schemes=SCHEMES, scenario=SCENARIO,
-                                        source="dataset-player")
+        evaluator = self.start_pipeline("0.2", out, schemes=SCHEMES, scenario=SCENARIO)
         self.assertEqual(evaluator.wait(200), 0, self.outputs())
         player = self.processes[0]
         self.assertEqual(player.wait(30), 0, player.output())

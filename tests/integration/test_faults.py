@@ -25,26 +25,26 @@ class FaultsTest(PipelineTestCase):
         super().setUp()
         restart_profile(self)
 
+    # Beyond the plan: a source that resumes its consumers' run, an evaluator that gives up.
+    EXTRA = {"source": ("--resume", "--resume-wait-s", "2"), "evaluator": ("--timeout-s", "150")}
+
     def start_all(self, out, schemes=SCHEMES):
-        expect = []
-        for name in ("landmark-detector", "seif", "evaluator", *schemes):
-            expect += ["--expect", name]
-        sim_args = ("--change-ratio", RATIO, *expect, "--resume", "--resume-wait-s", "2")
-        sim = self.start("sensor-simulator", *sim_args, name="simulator-1")
-        stages = {"simulator": sim,
-                  "detector": self.start("landmark-detector", "--exit-when-done"),
-                  "seif": self.start("seif", "--exit-when-done")}
-        for s in schemes:
-            stages[s] = self.start("ransac-relocator", "--scheme", s, "--exit-when-done", name=s)
-        evaluator = self.start("evaluator", "--schemes", *schemes, "--out", out, "--timeout-s",
-                               "150")
-        self.evaluator = evaluator
-        return stages, evaluator, sim_args
+        """The default pipeline (reloc-plan) at RATIO; returns {name: process}, the evaluator and
+        a function that starts a process of the plan again under another name."""
+        plan = {p["name"]: p for p in self.plan(out, schemes, settings=[f"change.ratio={RATIO}"])}
+
+        def restart(name, new_name):
+            return self.start_planned(plan[name], *self.EXTRA.get(name, ()), name=new_name)
+
+        stages = {name: self.start_planned(p, *self.EXTRA.get(name, ()))
+                  for name, p in plan.items()}
+        self.evaluator = stages["evaluator"]
+        return stages, self.evaluator, restart
 
     def kill_at(self, stages, target, seq):
         """SIGKILLs stages[target] while the pipeline waits on a stopped evaluator after
         viewpoint `seq` (so no viewpoint is half published), then lets the evaluator go on."""
-        stages["simulator"].wait_for_line(f"viewpoint {seq}/400 published", 60)
+        stages["source"].wait_for_line(f"viewpoint {seq}/400 published", 60)
         self.evaluator.signal(signal.SIGSTOP)
         time.sleep(0.5)  # everyone else settles on the viewpoint the evaluator holds up
         stages[target].signal(signal.SIGKILL)
@@ -54,9 +54,9 @@ class FaultsTest(PipelineTestCase):
 
     def test_a_killed_simulator_resumes_the_run_and_nothing_differs(self):
         out = self.tmp / "multi"
-        stages, evaluator, sim_args = self.start_all(out)
-        self.kill_at(stages, "simulator", 150)
-        second = self.start("sensor-simulator", *sim_args, name="simulator-2")
+        stages, evaluator, restart = self.start_all(out)
+        self.kill_at(stages, "source", 150)
+        second = restart("source", "source-2")
         self.assertEqual(evaluator.wait(180), 0, self.outputs())
         self.assertEqual(second.wait(30), 0, second.output())
         second.wait_for_line("continues after viewpoint", 1)
@@ -65,18 +65,18 @@ class FaultsTest(PipelineTestCase):
 
     def test_a_killed_detector_restarts_and_the_run_completes(self):
         out = self.tmp / "multi"
-        stages, evaluator, _ = self.start_all(out, ("hybrid",))
-        self.kill_at(stages, "detector", 100)
-        self.start("landmark-detector", "--exit-when-done", name="detector-2")
+        stages, evaluator, restart = self.start_all(out, ("hybrid",))
+        self.kill_at(stages, "landmark-detector", 100)
+        restart("landmark-detector", "landmark-detector-2")
         self.assertEqual(evaluator.wait(180), 0, self.outputs())
         summary = self.read_json(out / "summary.json")
         self.assertLess(summary["schemes"]["hybrid"]["goal_error_m"], 2.0, summary)
 
     def test_a_killed_seif_restarts_a_new_map_and_the_relocator_starts_over(self):
         out = self.tmp / "multi"
-        stages, evaluator, _ = self.start_all(out, ("hybrid",))
+        stages, evaluator, restart = self.start_all(out, ("hybrid",))
         self.kill_at(stages, "seif", 150)
-        self.start("seif", "--exit-when-done", name="seif-2")
+        restart("seif", "seif-2")
         self.assertEqual(evaluator.wait(180), 0, self.outputs())
         stages["hybrid"].wait_for_line("relocation starts over", 1)
         summary = self.read_json(out / "summary.json")
@@ -86,14 +86,13 @@ class FaultsTest(PipelineTestCase):
 
     def test_a_killed_evaluator_continues_its_record_from_its_journal(self):
         out = self.tmp / "multi"
-        stages, evaluator, _ = self.start_all(out)
-        stages["simulator"].wait_for_line("viewpoint 150/400 published", 60)
+        stages, evaluator, restart = self.start_all(out)
+        stages["source"].wait_for_line("viewpoint 150/400 published", 60)
         evaluator.signal(signal.SIGKILL)  # at any moment: it is the last consumer
         evaluator.wait(10)
         self.assertFalse((out / "viewpoints.csv").exists())
         time.sleep(RESTART_DELAY_S)
-        second = self.start("evaluator", "--schemes", *SCHEMES, "--out", out, "--timeout-s",
-                            "150", name="evaluator-2")
+        second = restart("evaluator", "evaluator-2")
         self.assertEqual(second.wait(180), 0, self.outputs())
         second.wait_for_line("from its journal", 1)
         self.assert_same_estimates(read_viewpoints(out / "viewpoints.csv"),

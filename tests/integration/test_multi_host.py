@@ -11,7 +11,7 @@ import netns
 from harness import DOMAIN, SCHEMES, PipelineTestCase, read_viewpoints, skip_unless
 
 RATIO = "0.3"
-HOSTS = ("discovery", "simulator", "detector", "seif", *SCHEMES, "evaluator")
+HOSTS = ("discovery", "source", "landmark-detector", "seif", *SCHEMES, "evaluator")
 WHY_NOT = netns.available() or (
     "fastdds (fastdds-tools) is not installed" if shutil.which("fast-discovery-server") is None else None)
 
@@ -59,7 +59,7 @@ class MultiHostTest(PipelineTestCase):
     def assert_crossed_the_network(self):
         # The global map alone (about 3500 landmarks) and 400 scans are megabytes: they left the
         # simulator's host through its link, not through shared memory.
-        sent = self.net.sent_bytes("simulator")
+        sent = self.net.sent_bytes("source")
         self.assertGreater(sent, 1_000_000, f"the simulator's host sent only {sent} bytes")
 
     def test_the_network_is_removed(self):

@@ -40,7 +40,7 @@ class SoakTest(PipelineTestCase):
         self.assertEqual(hybrid["final_state"], "relocated", text)
         # Stages whose state is bounded stay flat; SEIF and the relocators keep their whole
         # map by design.
-        for stage in ("simulator", "detector"):
+        for stage in ("source", "landmark-detector"):
             self.assertLess(abs(r["memory"][stage]["growth_mb"]), 5.0, f"{stage}\n{text}")
         self.assertLess(r["memory"]["evaluator"]["growth_mb"], 20.0, text)
         # SEIF's map grows, but its writer no longer keeps thousands of local maps (it grew by
