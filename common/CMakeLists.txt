@@ -45,6 +45,7 @@ add_library(reloc_node
     node/src/lockstep_gate.cpp
     node/src/source_node.cpp
     node/src/source_cli.cpp
+    node/src/relocator_stage.cpp
     node/src/cli.cpp)
 add_library(reloc::node ALIAS reloc_node)
 reloc_target_defaults(reloc_node)

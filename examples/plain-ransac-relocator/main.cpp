@@ -5,13 +5,10 @@
 // candidate on the whole local map and keeps the best one seen so far. No preemption, no memory
 // of scores: a baseline, and a template for your own (docs/swapping.md).
 //
-// What a relocator must do on the topics (the same as ransac-relocator):
-//   run_info (latched)   follow the newest run (RunFollower); reset per-run state on a new one
-//   global_map (latched, in parts) assemble it (dds::MapAssembler) and index it (here with the
-//                    project's GlobalMapIndex)
-//   local_map (stream)   one per viewpoint, the whole local map; drop repeats (SequenceTracker)
-//   estimate (stream)    one per local map, keyed by this relocator's --name
-//   ack                  in lockstep: ready (seq 0) once the map is in, then each viewpoint done
+// The topics' protocol (follow the newest run, assemble the latched global map from its parts,
+// one estimate per local map keyed by --name, lockstep acknowledgements, repeats dropped, bad
+// input counted) is the relocator-stage skeleton's (reloc/node/relocator_stage.h): a relocator
+// is a RelocatorCore, what a new run, a whole global map and one local map do.
 
 #include <spdlog/spdlog.h>
 
@@ -20,22 +17,11 @@
 #include <optional>
 #include <random>
 
-#include "EstimatePubSubTypes.h"
-#include "GlobalMapPubSubTypes.h"
-#include "LocalMapPubSubTypes.h"
-#include "RunInfoPubSubTypes.h"
 #include "reloc/common/config_error.h"
 #include "reloc/common/scenario.h"
-#include "reloc/common/sequence.h"
-#include "reloc/node/ack_sender.h"
 #include "reloc/node/cli.h"
-#include "reloc/node/convert.h"
-#include "reloc/node/endpoints.h"
-#include "reloc/node/health.h"
-#include "reloc/node/map_parts.h"
-#include "reloc/node/run_follower.h"
+#include "reloc/node/relocator_stage.h"
 #include "reloc/node/shutdown.h"
-#include "reloc/node/topics.h"
 #include "reloc/relocator/incremental_ransac.h"
 #include "reloc/relocator/rigid_fit.h"
 
@@ -48,6 +34,7 @@ struct Options {
   ScenarioOptions scenario;  // --scenario, --set
   int hypotheses = 200;      // triangles drawn per viewpoint
   bool exit_when_done = false;
+  double map_wait_s = 5.0;      // send ready without a global map after this long
   config::Relocator relocator;  // the scenario's: inlier radius, triangle sides and tolerance
 };
 
@@ -139,116 +126,44 @@ class PlainRansac {
   std::uint64_t map_id_ = 0;
 };
 
-// The node: the topics' protocol around the algorithm.
-class Node {
+// The algorithm on the relocator-stage skeleton, which speaks the topics' protocol.
+class PlainRansacCore : public dds::RelocatorCore {
  public:
-  explicit Node(const Options& o)
-      : o_(o),
-        participant_(o.name, o.common.domain, DdsSettingsOf(o.common)),
-        run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched, &wakeup_),
-        global_map_(participant_, topics::kGlobalMap, dds::QosPreset::kLatched, &wakeup_),
-        local_map_(participant_, topics::kLocalMap, dds::QosPreset::kStream, &wakeup_),
-        estimate_(participant_, topics::kEstimate, dds::QosPreset::kStream),
-        acks_(participant_, o.name),
-        on_shutdown_([this] { wakeup_.Notify(); }) {}
+  explicit PlainRansacCore(const Options& o) : o_(o) {}
 
-  int Run() {
-    spdlog::info("plain-ransac-relocator '{}': {} triangles per viewpoint", o_.name, o_.hypotheses);
-    while (!ShutdownRequested()) {
-      Poll();
-      if (o_.exit_when_done && run_.run_id() && last_seq_ >= run_.viewpoint_count() &&
-          run_.viewpoint_count() > 0) {
-        estimate_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
-        acks_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
-        return 0;
-      }
-      Heartbeat();
-      wakeup_.WaitFor(std::chrono::milliseconds(100));
-    }
-    return 0;
+  void Reset(std::uint64_t seed) override {
+    algorithm_.emplace(o_.relocator, o_.hypotheses, seed);
+    has_map_ = false;
   }
+
+  bool SetGlobalMap(const GlobalMap& map, std::string* why) override {
+    if (map.landmarks.size() < 3) {
+      *why = "fewer than 3 landmarks";
+      return false;
+    }
+    algorithm_->SetMap(map);
+    has_map_ = true;
+    return true;
+  }
+
+  bool has_map() const override { return has_map_; }
+
+  std::optional<Estimate> Process(const LocalMap& local) override {
+    return algorithm_->Process(local);
+  }
+
+  std::string Stats() const override { return "plain RANSAC"; }
 
  private:
-  void Poll() {
-    std::vector<msg::RunInfo> infos;
-    run_info_.Take(&infos);
-    for (const auto& info : infos) {
-      if (!run_.OnRunInfo(info)) continue;
-      algorithm_.emplace(o_.relocator, o_.hypotheses, info.seed());
-      tracker_ = SequenceTracker(1);
-      ready_ = false;
-      has_map_for_run_ = false;
-      last_seq_ = 0;
-    }
-    // The map comes in parts (any order, before or after run_info); the assembler keeps them by
-    // run until one is whole.
-    std::vector<msg::GlobalMapPart> parts;
-    global_map_.Take(&parts);
-    for (const auto& part : parts) {
-      if (const auto why = maps_.Add(part); !why.empty() && maps_.refused() == 1) {
-        spdlog::warn("global map part refused: {} (further ones not logged)", why);
-      }
-    }
-    if (!run_.run_id()) return;
-    if (!has_map_for_run_) {
-      if (auto map = maps_.TakeWhole(*run_.run_id())) {
-        algorithm_->SetMap(*map);
-        has_map_for_run_ = true;
-        spdlog::info("global map: {} landmarks", map->landmarks.size());
-      }
-    }
-    if (!ready_ && has_map_for_run_) {
-      acks_.Send(*run_.run_id(), 0);
-      ready_ = true;
-    }
-    if (!ready_) return;
-    std::vector<msg::LocalMap> local;
-    local_map_.Take(&local);
-    for (const auto& m : local) {
-      if (m.header().run_id() != *run_.run_id()) continue;
-      const auto verdict = tracker_.Observe(m.header().seq());
-      if (verdict == SequenceTracker::Verdict::kDuplicate ||
-          verdict == SequenceTracker::Verdict::kStale) {
-        continue;
-      }
-      const Estimate e = algorithm_->Process(FromIdl(m));
-      estimate_.Write(ToIdl(e, o_.name), [] { return !ShutdownRequested(); });
-      acks_.Send(*run_.run_id(), m.header().seq());
-      last_seq_ = m.header().seq();
-      if (last_seq_ % 50 == 0) {
-        spdlog::info("viewpoint {}: {}, best {} inliers, robot at ({:.2f}, {:.2f})",
-                     last_seq_,
-                     ToString(e.state),
-                     e.best_inliers,
-                     e.robot_in_global.x(),
-                     e.robot_in_global.y());
-      }
-    }
-  }
-
   const Options& o_;
-  dds::Wakeup wakeup_;
-  dds::Participant participant_;
-  dds::Reader<msg::RunInfoPubSubType> run_info_;
-  dds::Reader<msg::GlobalMapPartPubSubType> global_map_;
-  dds::Reader<msg::LocalMapPubSubType> local_map_;
-  dds::Writer<msg::EstimatePubSubType> estimate_;
-  dds::AckSender acks_;
-  dds::RunFollower run_;
-  SequenceTracker tracker_{1};
   std::optional<PlainRansac> algorithm_;
-  dds::MapAssembler maps_;
-  bool has_map_for_run_ = false;
-  bool ready_ = false;
-  std::uint64_t last_seq_ = 0;
-  ShutdownCallback on_shutdown_;
+  bool has_map_ = false;
 };
 
 }  // namespace reloc::example
 
 int main(int argc, char** argv) {
   using namespace reloc;  // NOLINT: main only
-  using example::Node;
   using example::Options;
   CLI::App app{"plain-ransac-relocator: an example relocator (classic RANSAC per viewpoint)"};
   Options o;
@@ -259,12 +174,22 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   app.add_flag("--exit-when-done", o.exit_when_done, "Exit after the run's last viewpoint");
+  app.add_option(
+         "--map-wait-s", o.map_wait_s, "Send the ready ack without a global map after this long")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   AddCommonOptions(app, o.common);
   InstallShutdownHandler();
   return RunMain("plain-ransac-relocator", app, argc, argv, [&] {
     SetupCommon("plain-ransac-relocator/" + o.name, o.common);
     o.relocator = o.scenario.Load().relocator();
-    Node node(o);
-    return node.Run();
+    spdlog::info("plain-ransac-relocator '{}': {} triangles per viewpoint", o.name, o.hypotheses);
+    example::PlainRansacCore core(o);
+    dds::RelocatorStageOptions stage;
+    stage.common = o.common;
+    stage.name = o.name;
+    stage.exit_when_done = o.exit_when_done;
+    stage.map_wait_s = o.map_wait_s;
+    return dds::RunRelocatorStage(stage, &core);
   });
 }

@@ -1,0 +1,49 @@
+#pragma once
+// The skeleton of a relocator stage (ransac-relocator, the example plain-ransac-relocator, yours):
+// run_info, the latched global map in parts and the local map in; one estimate per local map out,
+// keyed by the relocator's name; lockstep acknowledgements. It follows the newest run, puts the
+// global map back together (MapAssembler: parts in any order, before or after their run_info;
+// refused parts counted), sends ready (ack 0) once the local-map stream is matched and the map is
+// in (or map_wait_s has passed: then the estimates say waiting-for-map until it comes), replays
+// the run's local maps that came before its run_info, drops repeated and older local maps and
+// counts gaps, acknowledges every viewpoint, refreshes the health file, logs progress and its
+// statistics and, with exit_when_done, returns once the run's last viewpoint is done.
+//
+// A relocator supplies a RelocatorCore: what a new run, a whole global map and one local map do.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "reloc/common/estimate.h"
+#include "reloc/common/types.h"
+#include "reloc/node/cli.h"
+
+namespace reloc::dds {
+
+class RelocatorCore {
+ public:
+  virtual ~RelocatorCore() = default;
+  // A new run starts (its seed): forget the last one, map included.
+  virtual void Reset(std::uint64_t seed) = 0;
+  // The run's global map is whole. False, with the reason, when it cannot be used: the stage
+  // counts it and waits for another.
+  virtual bool SetGlobalMap(const GlobalMap& map, std::string* why) = 0;
+  virtual bool has_map() const = 0;
+  // One local map, newer than every one before: its estimate, or none to publish nothing.
+  virtual std::optional<Estimate> Process(const LocalMap& local) = 0;
+  // The core's part of the statistics line, e.g. "3 hypotheses from 4 triples".
+  virtual std::string Stats() const = 0;
+};
+
+struct RelocatorStageOptions {
+  CommonOptions common;
+  std::string name;  // estimate key, participant and lockstep consumer name
+  bool exit_when_done = false;
+  double map_wait_s = 5.0;  // send ready without a global map after this long
+};
+
+// Runs the stage until shutdown (or the run's end with exit_when_done); the exit status.
+int RunRelocatorStage(const RelocatorStageOptions& options, RelocatorCore* core);
+
+}  // namespace reloc::dds
