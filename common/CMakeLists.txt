@@ -46,6 +46,7 @@ add_library(reloc_node
     node/src/source_node.cpp
     node/src/source_cli.cpp
     node/src/relocator_stage.cpp
+    node/src/stage_loop.cpp
     node/src/cli.cpp)
 add_library(reloc::node ALIAS reloc_node)
 reloc_target_defaults(reloc_node)

@@ -29,13 +29,10 @@ namespace reloc::example {
 using relocator::GlobalMapIndex;
 
 struct Options {
-  CommonOptions common;
-  std::string name = "plain-ransac";
-  ScenarioOptions scenario;  // --scenario, --set
-  int hypotheses = 200;      // triangles drawn per viewpoint
-  bool exit_when_done = false;
-  double map_wait_s = 5.0;      // send ready without a global map after this long
-  config::Relocator relocator;  // the scenario's: inlier radius, triangle sides and tolerance
+  dds::RelocatorStageOptions stage;  // name, map wait, exit when done, DDS
+  ScenarioOptions scenario;          // --scenario, --set
+  int hypotheses = 200;              // triangles drawn per viewpoint
+  config::Relocator relocator;       // the scenario's: inlier radius, triangle sides and tolerance
 };
 
 // The algorithm: no DDS in here.
@@ -167,29 +164,21 @@ int main(int argc, char** argv) {
   using example::Options;
   CLI::App app{"plain-ransac-relocator: an example relocator (classic RANSAC per viewpoint)"};
   Options o;
-  app.add_option("--name", o.name, "Estimate key and lockstep consumer name")
+  o.stage.name = "plain-ransac";
+  app.add_option("--name", o.stage.name, "Estimate key and lockstep consumer name")
       ->capture_default_str();
   AddScenarioOptions(app, o.scenario, " for the relocator section");
   app.add_option("--hypotheses", o.hypotheses, "Triangles drawn per viewpoint")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  app.add_flag("--exit-when-done", o.exit_when_done, "Exit after the run's last viewpoint");
-  app.add_option(
-         "--map-wait-s", o.map_wait_s, "Send the ready ack without a global map after this long")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  AddCommonOptions(app, o.common);
+  dds::AddRelocatorStageOptions(app, o.stage);
   InstallShutdownHandler();
   return RunMain("plain-ransac-relocator", app, argc, argv, [&] {
-    SetupCommon("plain-ransac-relocator/" + o.name, o.common);
+    SetupCommon("plain-ransac-relocator/" + o.stage.name, o.stage.common);
     o.relocator = o.scenario.Load().relocator();
-    spdlog::info("plain-ransac-relocator '{}': {} triangles per viewpoint", o.name, o.hypotheses);
+    spdlog::info(
+        "plain-ransac-relocator '{}': {} triangles per viewpoint", o.stage.name, o.hypotheses);
     example::PlainRansacCore core(o);
-    dds::RelocatorStageOptions stage;
-    stage.common = o.common;
-    stage.name = o.name;
-    stage.exit_when_done = o.exit_when_done;
-    stage.map_wait_s = o.map_wait_s;
-    return dds::RunRelocatorStage(stage, &core);
+    return dds::RunRelocatorStage(o.stage, &core);
   });
 }

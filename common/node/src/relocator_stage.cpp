@@ -17,6 +17,7 @@
 #include "reloc/node/map_parts.h"
 #include "reloc/node/run_follower.h"
 #include "reloc/node/shutdown.h"
+#include "reloc/node/stage_loop.h"
 #include "reloc/node/topics.h"
 
 namespace reloc::dds {
@@ -42,19 +43,15 @@ class RelocatorStage {
         on_shutdown_([this] { wakeup_.Notify(); }) {}
 
   int Run() {
-    while (!ShutdownRequested()) {
-      Poll();
-      if (options_.exit_when_done && Done()) {
-        LogStats("done");
-        acks_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
-        estimate_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
-        return 0;
-      }
-      Heartbeat();
-      wakeup_.WaitFor(std::chrono::milliseconds(100));
-    }
-    LogStats("stopped");
-    return 0;
+    return RunStageLoop(wakeup_,
+                        options_.exit_when_done,
+                        {[this] { Poll(); },
+                         [this] { return Done(); },
+                         [this](const char* when) { LogStats(when); },
+                         [this] {
+                           acks_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
+                           estimate_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
+                         }});
   }
 
  private:
@@ -228,6 +225,18 @@ class RelocatorStage {
 };
 
 }  // namespace
+
+void AddRelocatorStageOptions(CLI::App& app, RelocatorStageOptions& options) {
+  app.add_option("--map-wait-s",
+                 options.map_wait_s,
+                 "Send the ready ack without a global map after this long")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_flag("--exit-when-done",
+               options.exit_when_done,
+               "Exit once the run's last viewpoint is processed");
+  AddCommonOptions(app, options.common);
+}
 
 int RunRelocatorStage(const RelocatorStageOptions& options, RelocatorCore* core) {
   RelocatorStage stage(options, core);

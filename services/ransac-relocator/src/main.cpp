@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   reloc::relocator::AddRelocatorOptions(app, cli);
   return reloc::RunMain("ransac-relocator", app, argc, argv, [&] {
     reloc::relocator::ApplyRelocatorOptions(cli);
-    reloc::SetupCommon("ransac-relocator/" + cli.node.name, cli.node.common);
+    reloc::SetupCommon("ransac-relocator/" + cli.node.stage.name, cli.node.stage.common);
     return reloc::relocator::RunRelocatorNode(cli.node);
   });
 }

@@ -74,7 +74,7 @@ int RunRelocatorNode(const RelocatorNodeOptions& options) {
   spdlog::info(
       "ransac-relocator '{}': scheme {}, N_p {}{}, preference {}, inlier radius {} m, {} "
       "triples per new feature, tolerance {} m",
-      options.name,
+      options.stage.name,
       SchemeName(r.scheme()),
       r.pairs_per_viewpoint(),
       r.time_budget_ms() > 0 ? fmt::format(" (time budget {} ms)", r.time_budget_ms()) : "",
@@ -83,12 +83,7 @@ int RunRelocatorNode(const RelocatorNodeOptions& options) {
       r.triples_per_feature(),
       r.triangle_tolerance_m());
   IncrementalRansacCore core(options.scenario.relocator());
-  dds::RelocatorStageOptions stage;
-  stage.common = options.common;
-  stage.name = options.name;
-  stage.exit_when_done = options.exit_when_done;
-  stage.map_wait_s = options.map_wait_s;
-  return dds::RunRelocatorStage(stage, &core);
+  return dds::RunRelocatorStage(options.stage, &core);
 }
 
 void AddRelocatorOptions(CLI::App& app, RelocatorCli& cli) {
@@ -108,17 +103,9 @@ void AddRelocatorOptions(CLI::App& app, RelocatorCli& cli) {
                  cli.feature_choice,
                  "Hybrid feature choice: cursor or nearest (the paper's)");
   app.add_option("--name",
-                 cli.node.name,
+                 cli.node.stage.name,
                  "Estimate key and lockstep consumer name (default: the scheme, e.g. hybrid)");
-  app.add_option("--map-wait-s",
-                 cli.node.map_wait_s,
-                 "Send the ready ack without a global map after this long")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  app.add_flag("--exit-when-done",
-               cli.node.exit_when_done,
-               "Exit once the run's last viewpoint is processed");
-  AddCommonOptions(app, cli.node.common);
+  dds::AddRelocatorStageOptions(app, cli.node.stage);
 }
 
 void ApplyRelocatorOptions(RelocatorCli& cli) {
@@ -152,7 +139,7 @@ void ApplyRelocatorOptions(RelocatorCli& cli) {
   }
   CheckScenario(scenario, cli.scenario.CheckedName());
   cli.node.scenario = scenario;
-  if (cli.node.name.empty()) cli.node.name = SchemeName(r->scheme());
+  if (cli.node.stage.name.empty()) cli.node.stage.name = SchemeName(r->scheme());
 }
 
 }  // namespace reloc::relocator

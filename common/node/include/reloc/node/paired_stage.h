@@ -29,6 +29,7 @@
 #include "reloc/node/pairing_counters.h"
 #include "reloc/node/run_follower.h"
 #include "reloc/node/shutdown.h"
+#include "reloc/node/stage_loop.h"
 #include "reloc/node/topics.h"
 
 namespace reloc::dds {
@@ -80,19 +81,15 @@ class PairedStage {
         on_shutdown_([this] { wakeup_.Notify(); }) {}
 
   int Run() {
-    while (!ShutdownRequested()) {
-      Poll();
-      if (stage_.exit_when_done && Done()) {
-        LogStats("done");
-        acks_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
-        output_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
-        return 0;
-      }
-      Heartbeat();
-      wakeup_.WaitFor(std::chrono::milliseconds(100));
-    }
-    LogStats("stopped");
-    return 0;
+    return RunStageLoop(wakeup_,
+                        stage_.exit_when_done,
+                        {[this] { Poll(); },
+                         [this] { return Done(); },
+                         [this](const char* when) { LogStats(when); },
+                         [this] {
+                           acks_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
+                           output_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
+                         }});
   }
 
  private:

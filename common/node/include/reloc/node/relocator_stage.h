@@ -43,6 +43,9 @@ struct RelocatorStageOptions {
   double map_wait_s = 5.0;  // send ready without a global map after this long
 };
 
+// --map-wait-s, --exit-when-done and the common options (each relocator adds its own --name).
+void AddRelocatorStageOptions(CLI::App& app, RelocatorStageOptions& options);
+
 // Runs the stage until shutdown (or the run's end with exit_when_done); the exit status.
 int RunRelocatorStage(const RelocatorStageOptions& options, RelocatorCore* core);
 

@@ -13,16 +13,14 @@
 #include <string>
 
 #include "reloc/node/cli.h"
+#include "reloc/node/relocator_stage.h"
 #include "scenario.pb.h"
 
 namespace reloc::relocator {
 
 struct RelocatorNodeOptions {
-  CommonOptions common;
-  config::Scenario scenario;  // the relocator section is used (with the overrides applied)
-  std::string name;           // estimate key and ack consumer; default: the scheme's name
-  bool exit_when_done = false;
-  double map_wait_s = 5.0;
+  dds::RelocatorStageOptions stage;  // its name: the estimate key; default: the scheme's name
+  config::Scenario scenario;         // the relocator section is used (with the overrides applied)
 };
 
 int RunRelocatorNode(const RelocatorNodeOptions& options);
