@@ -20,15 +20,14 @@
 #include "reloc/node/ack_sender.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
-#include "reloc/node/health.h"
 #include "reloc/node/run_follower.h"
 #include "reloc/node/shutdown.h"
+#include "reloc/node/stage_loop.h"
 #include "reloc/node/topics.h"
 
 namespace reloc::evaluation {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 
 class Evaluator {
  public:
@@ -50,19 +49,12 @@ class Evaluator {
     spdlog::info("evaluator '{}': waiting for the estimates of {}",
                  options_.name,
                  fmt::join(options_.schemes, ", "));
-    const auto start = Clock::now();
-    while (!ShutdownRequested()) {
-      Poll();
-      if (Done()) break;
-      if (options_.timeout_s > 0 &&
-          std::chrono::duration<double>(Clock::now() - start).count() > options_.timeout_s) {
-        spdlog::error("timed out after {:.0f} s at viewpoint {}", options_.timeout_s, acked_);
-        break;
-      }
-      Heartbeat();
-      wakeup_.WaitFor(std::chrono::milliseconds(100));
-    }
-    const bool complete = Done();
+    const bool complete = dds::RunUntilDone(
+        wakeup_,
+        options_.timeout_s,
+        [this] { Poll(); },
+        [this] { return Done(); },
+        [this] { return fmt::format(" at viewpoint {}", acked_); });
     Finish(complete);
     acks_.WaitForAcknowledgments(std::chrono::milliseconds(2000));
     return complete && Clean() ? 0 : 1;

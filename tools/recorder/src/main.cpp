@@ -22,17 +22,16 @@
 #include "reloc/node/ack_sender.h"
 #include "reloc/node/cli.h"
 #include "reloc/node/endpoints.h"
-#include "reloc/node/health.h"
 #include "reloc/node/recording.h"
 #include "reloc/node/run_follower.h"
 #include "reloc/node/sample_file.h"
 #include "reloc/node/shutdown.h"
+#include "reloc/node/stage_loop.h"
 #include "reloc/node/topics.h"
 
 namespace reloc {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 
 struct RecorderOptions {
   CommonOptions common;
@@ -81,19 +80,12 @@ class Recorder {
   }
 
   int Run() {
-    const auto start = Clock::now();
-    while (!ShutdownRequested()) {
-      Poll();
-      if (Done()) break;
-      if (options_.timeout_s > 0 &&
-          std::chrono::duration<double>(Clock::now() - start).count() > options_.timeout_s) {
-        spdlog::error("timed out after {:.0f} s", options_.timeout_s);
-        break;
-      }
-      Heartbeat();
-      wakeup_.WaitFor(std::chrono::milliseconds(100));
-    }
-    const bool done = Done();
+    const bool done = dds::RunUntilDone(
+        wakeup_,
+        options_.timeout_s,
+        [this] { Poll(); },
+        [this] { return Done(); },
+        [] { return std::string(); });
     if (file_) {
       file_->Flush();
       spdlog::info("{}: {} records{}", path_, records_, done ? "" : " (the run is not complete)");
