@@ -20,7 +20,6 @@
 #include <thread>
 
 #include "reloc/app/cli.h"
-#include "reloc/app/project_files.h"
 #include "reloc/common/config_error.h"
 #include "reloc/common/scenario.h"
 #include "reloc/evaluation/run_record.h"
@@ -425,19 +424,15 @@ int main(int argc, char** argv) {
       std::filesystem::create_directories(out_dir);
       std::ofstream(out_dir + "/results.csv") << csv.str();
       WriteSummary(out_dir + "/summary.md", results, argc, argv);
-      // The performance figure: Debian's matplotlib, under Debian's interpreter.
-      const std::string plot =
-          reloc::FindProjectFile("tools/plots/plot_sweep.py", "tools/plots/plot_sweep.py");
-      const std::string command = "/usr/bin/python3 '" + plot + "' '" + out_dir + "'";
-      if (std::system(command.c_str()) != 0) {
-        std::cerr << "reloc-eval: no performance.png (" << command << " failed)\n";
-      }
-      std::cerr << "reloc-eval: " << out_dir << "/results.csv, summary.md, performance.png\n";
       if (viewpoints) {
         std::ofstream v(out_dir + "/viewpoints.csv");
         v << reloc::evaluation::RunRecord::CsvHeader("change_ratio,seed,np,") << '\n';
         for (const auto& run : results) v << run.viewpoint_rows;
       }
+      // The figure is the plotting script's (scripts/sweep runs both).
+      std::cerr << "reloc-eval: " << out_dir << "/results.csv, summary.md"
+                << (viewpoints ? ", viewpoints.csv" : "") << " (the figure: tools/plots/plot_sweep.py "
+                << out_dir << ")\n";
     }
     return 0;
   });
