@@ -73,10 +73,14 @@ class DetectorPipelineTest(PipelineTestCase):
         profile = SOURCE_DIR / "common" / "profiles" / "localhost-udp.xml"
         det = self.start("landmark-detector", "--exit-when-done", "--dds-profile", profile)
         summary = self.tmp / "free.json"
-        mon = self.start("topic-monitor", "--name", "free", "--features", "--timeout-s", "150",
-                         "--summary", summary, "--dds-profile", profile)
-        sim = self.start("sensor-simulator", "--mode", "free", "--wait-readers", "2",
-                         "--wait-truth-readers", "1", "--dds-profile", profile)
+        # The monitor's ready (--ack) waits for its features reader to match the detector: in
+        # free mode the source waits for the consumers' ready, and a features reader that matched
+        # later would find the first features gone from the detector's history.
+        mon = self.start("topic-monitor", "--name", "free", "--ack", "--features", "--timeout-s",
+                         "150", "--summary", summary, "--dds-profile", profile)
+        sim = self.start("sensor-simulator", "--mode", "free", "--expect", "landmark-detector",
+                         "--expect", "free", "--wait-readers", "2", "--wait-truth-readers", "1",
+                         "--dds-profile", profile)
         self.assertEqual(mon.wait(180), 0, mon.output())
         self.assertEqual(sim.wait(60), 0, sim.output())
         self.assertEqual(det.wait(30), 0, det.output())

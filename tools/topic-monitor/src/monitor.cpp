@@ -182,6 +182,11 @@ class Monitor {
     return complete && clean ? 0 : 1;
   }
 
+  bool StageStreamsMatched() const {
+    return (!features_ || features_->matched() > 0) && (!local_map_ || local_map_->matched() > 0) &&
+           (!estimate_ || estimate_->matched() >= static_cast<int>(options_.estimates.size()));
+  }
+
  private:
   void Poll() {
     std::vector<msg::RunInfo> infos;
@@ -215,7 +220,9 @@ class Monitor {
       }
     }
     if (options_.map_only) return;
-    if (acks_ && !ready_sent_ && map_size_) {
+    // Ready once the map is in and every stage stream it watches has a writer: a source that
+    // waits for this ready cannot outrun a reader still being matched.
+    if (acks_ && !ready_sent_ && map_size_ && StageStreamsMatched()) {
       SendAck(0);
       ready_sent_ = true;
     }
