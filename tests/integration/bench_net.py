@@ -11,7 +11,7 @@ import unittest
 import netns
 from harness import PipelineTestCase
 
-STAGES = ("simulator", "detector", "seif", "hybrid", "monitor")
+STAGES = ("source", "landmark-detector", "seif", "hybrid", "monitor")  # the plan's names
 HOSTS = ("discovery", *STAGES)
 
 
@@ -37,23 +37,26 @@ class NetBench(PipelineTestCase):
         self.start_discovery_server(net.address("discovery"), prefix=net.exec_prefix("discovery"))
         os.environ["RELOC_DDS_HEARTBEAT_MS"] = str(heartbeat_ms)
         try:
-            def start(host, executable, *args):
-                return self.start(executable, *args, "--dds-profile", "discovery-server",
-                                  "--dds-discovery-server", f"{net.address('discovery')}:11811",
-                                  "--dds-interface", net.address(host), domain=False,
-                                  prefix=net.exec_prefix(host), name=host)
+            def dds(host):
+                return ("--dds-profile", "discovery-server",
+                        "--dds-discovery-server", f"{net.address('discovery')}:11811",
+                        "--dds-interface", net.address(host))
             summary = self.tmp / f"hb{heartbeat_ms}-drop{drop}.json"
-            start("detector", "landmark-detector", "--exit-when-done", "--log-level", "warn")
-            start("seif", "seif", "--exit-when-done", "--log-level", "warn")
-            start("hybrid", "ransac-relocator", "--scheme", "hybrid", "--exit-when-done",
-                  "--log-level", "warn")
-            mon = start("monitor", "topic-monitor", "--name", "monitor", "--features",
-                        "--local-map", "--estimates", "hybrid", "--ack", "--timeout-s", "600",
-                        "--summary", summary)
+            # The pipeline description without the evaluator, one relocator (reloc-plan).
+            plan = self.plan(self.tmp, ("hybrid",), without=("evaluator",))
+            source = next(p for p in plan if p["name"] == "source")
+            for p in plan:
+                if p is not source:
+                    self.start_planned(p, "--log-level", "warn", dds=dds(p["name"]),
+                                       prefix=net.exec_prefix(p["name"]), domain=False)
+            mon = self.start("topic-monitor", "--name", "monitor", "--features", "--local-map",
+                             "--estimates", "hybrid", "--ack", "--timeout-s", "600", "--summary",
+                             summary, *dds("monitor"), domain=False,
+                             prefix=net.exec_prefix("monitor"), name="monitor")
             if drop > 0:
-                net.drop("simulator", drop)
-            start("simulator", "sensor-simulator", "--expect",
-                  "landmark-detector,seif,hybrid,monitor")
+                net.drop("source", drop)
+            self.start_planned(source, "--expect", "monitor", dds=dds("source"),
+                               prefix=net.exec_prefix("source"), domain=False)
             mon.wait(660)  # a run that does not finish in the monitor's 600 s is a figure too
             s = json.loads(summary.read_text())
         finally:

@@ -193,12 +193,15 @@ class PipelineTestCase(unittest.TestCase):
         self.assertEqual(code, 0, out)
         return json.loads(out)
 
-    def plan(self, out, schemes=SCHEMES, scenario=None, settings=()):
+    def plan(self, out, schemes=SCHEMES, scenario=None, settings=(), without=()):
         """The processes of the default pipeline (pipelines/default.textproto) as reloc-plan
-        makes them, one relocator per scheme, the evaluator writing to `out`: a list of
-        {name, stage, executable, args, lockstep_consumer} in start order."""
+        makes them, one relocator per scheme, the evaluator writing to `out`, the stages in
+        `without` left out: a list of {name, stage, executable, args, lockstep_consumer} in start
+        order."""
         args = ["--format", "json", "--out", out,
                 "--instances", "ransac-relocator=" + ",".join(schemes)]
+        for stage in without:
+            args += ["--without", stage]
         if scenario:
             args += ["--scenario", scenario]
         for setting in settings:
