@@ -42,6 +42,7 @@ class PlainRansac {
       : options_(options), hypotheses_(hypotheses), rng_(seed) {}
 
   void SetMap(const GlobalMap& map) { index_ = std::make_shared<GlobalMapIndex>(map, options_); }
+  bool has_map() const { return index_ != nullptr; }
 
   Estimate Process(const LocalMap& local) {
     const auto start = std::chrono::steady_clock::now();
@@ -128,10 +129,7 @@ class PlainRansacCore : public dds::RelocatorCore {
  public:
   explicit PlainRansacCore(const Options& o) : o_(o) {}
 
-  void Reset(std::uint64_t seed) override {
-    algorithm_.emplace(o_.relocator, o_.hypotheses, seed);
-    has_map_ = false;
-  }
+  void Reset(std::uint64_t seed) override { algorithm_.emplace(o_.relocator, o_.hypotheses, seed); }
 
   bool SetGlobalMap(const GlobalMap& map, std::string* why) override {
     if (map.landmarks.size() < 3) {
@@ -139,11 +137,10 @@ class PlainRansacCore : public dds::RelocatorCore {
       return false;
     }
     algorithm_->SetMap(map);
-    has_map_ = true;
     return true;
   }
 
-  bool has_map() const override { return has_map_; }
+  bool has_map() const override { return algorithm_ && algorithm_->has_map(); }
 
   std::optional<Estimate> Process(const LocalMap& local) override {
     return algorithm_->Process(local);
@@ -154,7 +151,6 @@ class PlainRansacCore : public dds::RelocatorCore {
  private:
   const Options& o_;
   std::optional<PlainRansac> algorithm_;
-  bool has_map_ = false;
 };
 
 }  // namespace reloc::example
