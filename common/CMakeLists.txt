@@ -47,6 +47,7 @@ add_library(reloc_node
     node/src/source_cli.cpp
     node/src/relocator_stage.cpp
     node/src/stage_loop.cpp
+    node/src/collector.cpp
     node/src/cli.cpp)
 add_library(reloc::node ALIAS reloc_node)
 reloc_target_defaults(reloc_node)
