@@ -27,7 +27,7 @@ reloc_unit_test(common_test
           unit/pipeline_plan_test.cpp)
 reloc_unit_test(app_test SOURCES unit/app_test.cpp LIBS reloc::app)
 reloc_unit_test(node_test SOURCES unit/convert_test.cpp unit/convert_estimate_test.cpp
-          unit/dds_settings_test.cpp
+          unit/dds_settings_test.cpp unit/qos_test.cpp
           unit/latency_log_test.cpp unit/map_parts_test.cpp unit/sample_file_test.cpp
           LIBS reloc::node)
 reloc_unit_test(detector_test SOURCES unit/detector_test.cpp
@@ -107,6 +107,7 @@ reloc_integration_test(integration.recording test_recording 32)
 reloc_integration_test(integration.security test_security 33)
 reloc_integration_test(integration.malformed_samples test_malformed_samples 34)
 reloc_integration_test(integration.flood test_flood 35)
+reloc_integration_test(integration.dds_floor test_dds_floor 37)
 # The shutdown test counts shared-memory files; nothing else may create them meanwhile.
 set_tests_properties(integration.shutdown PROPERTIES RUN_SERIAL TRUE)
 # The soak run checks that no shared-memory segment is left: nothing else may make any meanwhile.

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <string>
 
 namespace reloc::dds {
 namespace {
@@ -46,6 +47,17 @@ eprosima::fastrtps::Duration_t HeartbeatPeriod() {
                                         static_cast<std::uint32_t>(ns % 1000000000));
 }
 
+// Every sample is written in the calling thread (synchronous), fragmented there when large (a
+// global map's part): no hand-over to the middleware's sending thread, which cost a thread
+// wake-up per sample (docs/operations.md, "The hop and its floor"), and one order for all the
+// topics a process writes (a local map cannot overtake the global map written before it).
+// RELOC_DDS_PUBLISH_MODE=async restores the sending thread, for side-by-side measurements.
+fdds::PublishModeQosPolicyKind PublishMode() {
+  const char* env = std::getenv("RELOC_DDS_PUBLISH_MODE");
+  if (env != nullptr && std::string(env) == "async") return fdds::ASYNCHRONOUS_PUBLISH_MODE;
+  return fdds::SYNCHRONOUS_PUBLISH_MODE;
+}
+
 }  // namespace
 
 fdds::DataWriterQos MakeWriterQos(QosPreset preset, const fdds::DataWriterQos& base) {
@@ -55,8 +67,7 @@ fdds::DataWriterQos MakeWriterQos(QosPreset preset, const fdds::DataWriterQos& b
   // a few heartbeats (docs/operations.md, "Timing"). RELOC_DDS_HEARTBEAT_MS overrides it, for
   // tuning experiments (scripts/bench-pipeline --net).
   qos.reliable_writer_qos().times.heartbeatPeriod = HeartbeatPeriod();
-  // Large samples (a global map) are sent by the middleware's own thread, fragmented as needed.
-  qos.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;
+  qos.publish_mode().kind = PublishMode();
   // How long one write may block on a full history before WriteBlocking checks for shutdown.
   qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 200000000);
   return qos;

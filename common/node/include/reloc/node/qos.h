@@ -8,6 +8,8 @@
 //   acknowledged; a reader holds a bounded number of samples too (kStreamReaderLimit).
 // kLatched: reliable, transient-local, keep-last of a few per instance (kLatchedHistoryDepth): the
 //   last value of state (the global map's parts, run info) for late joiners.
+// Both are written in the calling thread (synchronous publish mode; RELOC_DDS_PUBLISH_MODE=async
+// for the middleware's sending thread instead).
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
