@@ -90,6 +90,7 @@ RunResult Run(const reloc::config::Scenario& base,
   result.spec = spec;
   result.schemes.resize(n);
   std::uint64_t last_seq = 0;
+  const auto start = std::chrono::steady_clock::now();
   while (!pipeline.done()) {
     const auto v = pipeline.Next();
     last_seq = v.seq;
@@ -189,6 +190,7 @@ int Bench(const reloc::config::Scenario& scenario, const std::vector<Variant>& s
   std::map<std::string, std::vector<double>> ms;
   std::vector<std::string> order = {"sensor-simulator", "landmark-detector", "seif"};
   for (const auto& s : schemes) order.push_back("ransac-relocator " + s.label);
+  const auto start = std::chrono::steady_clock::now();
   while (!pipeline.done()) {
     const auto v = pipeline.Next();
     ms["sensor-simulator"].push_back(v.simulator_ms);
@@ -198,6 +200,8 @@ int Bench(const reloc::config::Scenario& scenario, const std::vector<Variant>& s
       ms["ransac-relocator " + schemes[k].label].push_back(v.estimates[k].compute_ms);
     }
   }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf(
       "cost per viewpoint, scenario '%s', change ratio %.2f, seed %llu, %u viewpoints, "
       "N_p %u (one core)\n",
@@ -224,6 +228,10 @@ int Bench(const reloc::config::Scenario& scenario, const std::vector<Variant>& s
     std::printf(
         "%-32s %10.3f %10.3f %10.3f   %s\n", stage.c_str(), at(0.5), at(0.99), v.back(), paper);
   }
+  std::printf("in-process pipeline: %.1f viewpoints/s (%u in %.2f s, one thread)\n",
+              pipeline.viewpoint_count() / wall_s,
+              pipeline.viewpoint_count(),
+              wall_s);
   return 0;
 }
 
