@@ -40,6 +40,7 @@ struct RecorderOptions {
 
 // What the recorder knows of one stream of the run.
 struct StreamProgress {
+  explicit StreamProgress(dds::RecordingTag t) : tag(t) {}
   dds::RecordingTag tag;
   std::uint64_t last_seq = 0;
   bool seen = false;

@@ -90,7 +90,6 @@ RunResult Run(const reloc::config::Scenario& base,
   result.spec = spec;
   result.schemes.resize(n);
   std::uint64_t last_seq = 0;
-  const auto start = std::chrono::steady_clock::now();
   while (!pipeline.done()) {
     const auto v = pipeline.Next();
     last_seq = v.seq;
