@@ -36,6 +36,7 @@
 #include "reloc/app/cli.h"
 #include "reloc/common/config_error.h"
 #include "reloc/node/dds_settings.h"
+#include "round_trips.h"
 
 namespace reloc {
 namespace {
@@ -43,9 +44,6 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
 using eprosima::fastrtps::types::ReturnCode_t;
-
-constexpr std::size_t kScanOverhead = 44;  // as in dds-ping
-constexpr std::size_t kReturnBytes = 16;
 
 struct BareOptions {
   std::string role;
@@ -219,11 +217,6 @@ int Pong(const BareOptions& o) {
   return 0;
 }
 
-double Percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()))];
-}
-
 // Listener mode: each pong is taken on the receive thread, which sends the next ping at once.
 struct ListenerRound {
   std::mutex mutex;
@@ -311,13 +304,11 @@ int Ping(const BareOptions& o) {
   json << "{\"synchronous\": " << (o.synchronous ? "true" : "false")
        << ", \"listener\": " << (o.listener ? "true" : "false")
        << ", \"best_effort\": " << (o.best_effort ? "true" : "false") << ", \"sizes\": [";
-  std::cout
-      << "   bytes   samples   p50 us   p90 us   p99 us   max us   (one way: round trip / 2)\n";
+  std::cout << kRoundTripTableHeader;
   std::uint64_t seq = 0;
   for (std::size_t k = 0; k < o.sizes.size(); ++k) {
     msg::Scan sample, back;
-    sample.returns().resize(o.sizes[k] > kScanOverhead ? (o.sizes[k] - kScanOverhead) / kReturnBytes
-                                                       : 0);
+    sample.returns().resize(ReturnsFor(o.sizes[k]));
     std::vector<double> one_way_us;
     if (o.listener) {
       if (!PingInListener(o, e, in_flight, sample, &seq, &one_way_us)) return 1;
@@ -342,18 +333,7 @@ int Ping(const BareOptions& o) {
       const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
       if (i >= o.warmup) one_way_us.push_back(us / 2);
     }
-    const double p50 = Percentile(one_way_us, 0.5), p90 = Percentile(one_way_us, 0.9),
-                 p99 = Percentile(one_way_us, 0.99), max = Percentile(one_way_us, 1.0);
-    std::cout << fmt::format("{:>8} {:>9} {:>8.1f} {:>8.1f} {:>8.1f} {:>8.1f}\n",
-                             o.sizes[k],
-                             one_way_us.size(),
-                             p50,
-                             p90,
-                             p99,
-                             max);
-    json << (k ? ", " : "") << "{\"bytes\": " << o.sizes[k]
-         << ", \"samples\": " << one_way_us.size() << ", \"p50_us\": " << p50
-         << ", \"p90_us\": " << p90 << ", \"p99_us\": " << p99 << ", \"max_us\": " << max << "}";
+    ReportSize(o.sizes[k], one_way_us, k == 0, std::cout, json);
   }
   json << "]}\n";
   if (!o.json.empty()) std::ofstream(o.json) << json.str();

@@ -18,6 +18,7 @@
 #include "reloc/node/endpoints.h"
 #include "reloc/node/participant.h"
 #include "reloc/node/shutdown.h"
+#include "round_trips.h"
 
 namespace reloc {
 namespace {
@@ -25,9 +26,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr const char* kPingTopic = "reloc/bench/ping";
 constexpr const char* kPongTopic = "reloc/bench/pong";
-// A Scan of n returns serializes to about 4 (encapsulation) + 28 (header) + 8 + 4 + 16 n bytes.
-constexpr std::size_t kScanOverhead = 44;
-constexpr std::size_t kReturnBytes = 16;
 
 struct PingOptions {
   CommonOptions common;
@@ -74,11 +72,6 @@ int Pong(const PingOptions& options) {
   return 0;
 }
 
-double Percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()))];
-}
-
 int Ping(const PingOptions& options) {
   dds::Wakeup wakeup;
   dds::Participant participant(
@@ -95,12 +88,11 @@ int Ping(const PingOptions& options) {
   json << "{\"profile\": \"" << DdsSettingsOf(options.common).profile_path << "\", \"sizes\": [";
   std::uint64_t seq = 0;
   std::vector<msg::Scan> got;
-  std::cout
-      << "   bytes   samples   p50 us   p90 us   p99 us   max us   (one way: round trip / 2)\n";
+  std::cout << kRoundTripTableHeader;
   for (std::size_t k = 0; k < options.sizes.size(); ++k) {
     const std::size_t bytes = options.sizes[k];
     msg::Scan sample;
-    sample.returns().resize(bytes > kScanOverhead ? (bytes - kScanOverhead) / kReturnBytes : 0);
+    sample.returns().resize(ReturnsFor(bytes));
     std::vector<double> one_way_us;
     for (int i = 0; i < options.warmup + options.count; ++i) {
       sample.header().seq(++seq);
@@ -122,18 +114,7 @@ int Ping(const PingOptions& options) {
       const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
       if (i >= options.warmup) one_way_us.push_back(us / 2);
     }
-    const double p50 = Percentile(one_way_us, 0.5), p90 = Percentile(one_way_us, 0.9),
-                 p99 = Percentile(one_way_us, 0.99), max = Percentile(one_way_us, 1.0);
-    std::cout << fmt::format("{:>8} {:>9} {:>8.1f} {:>8.1f} {:>8.1f} {:>8.1f}\n",
-                             bytes,
-                             one_way_us.size(),
-                             p50,
-                             p90,
-                             p99,
-                             max);
-    json << (k ? ", " : "") << "{\"bytes\": " << bytes << ", \"samples\": " << one_way_us.size()
-         << ", \"p50_us\": " << p50 << ", \"p90_us\": " << p90 << ", \"p99_us\": " << p99
-         << ", \"max_us\": " << max << "}";
+    ReportSize(bytes, one_way_us, k == 0, std::cout, json);
   }
   json << "]}\n";
   if (!options.json.empty()) std::ofstream(options.json) << json.str();
