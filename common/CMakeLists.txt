@@ -9,7 +9,8 @@ add_library(reloc_common
     src/pipeline_plan.cpp
     src/sequence.cpp
     src/lockstep.cpp
-    src/point_index.cpp)
+    src/point_index.cpp
+    src/local_map_delta.cpp)
 add_library(reloc::common ALIAS reloc_common)
 reloc_target_defaults(reloc_common)
 target_include_directories(reloc_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -136,6 +136,13 @@ int main(int argc, char** argv) {
   WriteTopicSeed<msg::GlobalMapPubSubType>(topics, "global_map", 4, s.global_map);
   WriteTopicSeed<msg::FeaturesPubSubType>(topics, "features", 5, s.features);
   WriteTopicSeed<msg::LocalMapPubSubType>(topics, "local_map", 6, s.local_map);
+  msg::LocalMap delta = s.local_map;  // what changed since viewpoint 1
+  delta.header(Header(2));
+  delta.delta(true);
+  delta.base_seq(1);
+  delta.removed_ids({0, 2});
+  delta.feature_count(static_cast<std::uint32_t>(s.local_map.features().size()) - 2);
+  WriteTopicSeed<msg::LocalMapPubSubType>(topics, "local_map_delta", 6, delta);
   WriteTopicSeed<msg::EstimatePubSubType>(topics, "estimate", 7, s.estimate);
   WriteTopicSeed<msg::AckPubSubType>(topics, "ack", 8, s.ack);
   const auto parts = reloc::dds::SplitMap(reloc::FromIdl(s.global_map));

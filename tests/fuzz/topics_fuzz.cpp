@@ -88,8 +88,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           data, size, [](const msg::Features& s) { return reloc::ToIdl(reloc::FromIdl(s)); });
       break;
     case 6:
-      Check<msg::LocalMapPubSubType>(
-          data, size, [](const msg::LocalMap& s) { return reloc::ToIdl(reloc::FromIdl(s)); });
+      Check<msg::LocalMapPubSubType>(data, size, [](const msg::LocalMap& s) {
+        return reloc::ToIdl(reloc::FromIdl(s), reloc::DeltaOf(s));
+      });
       break;
     case 7:
       Check<msg::EstimatePubSubType>(data, size, [](const msg::Estimate& s) {

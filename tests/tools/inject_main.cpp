@@ -52,7 +52,9 @@
 #include "ScanPubSubTypes.h"
 #include "reloc/app/logging.h"
 #include "reloc/common/config_error.h"
+#include "reloc/common/local_map_delta.h"
 #include "reloc/node/cli.h"
+#include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
@@ -98,6 +100,7 @@ class Injector {
       acked_.clear();  // waits and the summary are about the newest run
       features_seen_.clear();
       local_maps_seen_.clear();
+      local_maps_.Reset();
       estimates_seen_.clear();
       msg::RunInfo info;
       info.header().run_id(run_id_);
@@ -478,7 +481,14 @@ class Injector {
     std::vector<msg::LocalMap> maps;
     local_map_.Take(&maps);
     for (const auto& m : maps) {
-      if (m.header().run_id() == run_id_) local_maps_seen_[m.header().seq()] = m.features().size();
+      if (m.header().run_id() != run_id_) continue;
+      // The whole map's features (SEIF may send what changed): -1 for a delta on a map not held.
+      reloc::LocalMap whole;
+      const auto result = local_maps_.Apply(reloc::FromIdl(m), reloc::DeltaOf(m), &whole);
+      const bool held = result == reloc::LocalMapDecoder::Result::kWhole ||
+                        result == reloc::LocalMapDecoder::Result::kApplied;
+      local_maps_seen_[m.header().seq()] =
+          held ? static_cast<long long>(whole.features.size()) : -1;
     }
     std::vector<msg::Estimate> estimates;
     estimates_.Take(&estimates);
@@ -522,7 +532,8 @@ class Injector {
   std::uint32_t viewpoints_ = 0;
   std::map<std::string, std::uint64_t> acked_;
   std::map<std::uint64_t, std::size_t> features_seen_;
-  std::map<std::uint64_t, std::size_t> local_maps_seen_;
+  std::map<std::uint64_t, long long> local_maps_seen_;
+  reloc::LocalMapDecoder local_maps_;
 };
 
 }  // namespace

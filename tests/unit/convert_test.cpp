@@ -112,6 +112,20 @@ TEST(Convert, LocalMapRoundTrips) {
     EXPECT_EQ(out.features[i].first_seq, in.features[i].first_seq);
   }
   EXPECT_EQ(out.observed_ids, in.observed_ids);
+  const LocalMapDelta whole = DeltaOf(ToIdl(in));
+  EXPECT_FALSE(whole.delta);
+
+  LocalMapDelta delta;
+  delta.delta = true;
+  delta.base_seq = 41;
+  delta.removed_ids = {9, 11};
+  delta.feature_count = 17;
+  const LocalMapDelta back = DeltaOf(ToIdl(in, delta));
+  EXPECT_TRUE(back.delta);
+  EXPECT_EQ(back.base_seq, 41u);
+  EXPECT_EQ(back.removed_ids, delta.removed_ids);
+  EXPECT_EQ(back.feature_count, 17u);
+  EXPECT_EQ(FromIdl(ToIdl(in, delta)).features.size(), 2u);
 }
 
 TEST(Convert, RunInfoRoundTrips) {

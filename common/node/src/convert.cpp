@@ -112,6 +112,24 @@ msg::LocalMap ToIdl(const LocalMap& map) {
   return out;
 }
 
+msg::LocalMap ToIdl(const LocalMap& map, const LocalMapDelta& delta) {
+  msg::LocalMap out = ToIdl(map);
+  out.delta(delta.delta);
+  out.base_seq(delta.base_seq);
+  out.removed_ids(delta.removed_ids);
+  out.feature_count(delta.feature_count);
+  return out;
+}
+
+LocalMapDelta DeltaOf(const msg::LocalMap& map) {
+  LocalMapDelta out;
+  out.delta = map.delta();
+  out.base_seq = map.base_seq();
+  out.removed_ids = map.removed_ids();
+  out.feature_count = map.feature_count();
+  return out;
+}
+
 LocalMap FromIdl(const msg::LocalMap& map) {
   LocalMap out;
   out.stamp = FromIdl(map.header());

@@ -28,6 +28,11 @@ Recording ReadRecording(const std::string& path) {
     ++out.records;
     const std::string text(record.bytes.begin(), record.bytes.end());
     if (!format_seen) {
+      if (record.tag == kTagFormat && text.rfind("reloc-recording ", 0) == 0 &&
+          text != kRecordingFormat) {
+        throw ConfigError(path + ": a recording in format \"" + text + "\"; this player reads \"" +
+                          kRecordingFormat + "\" (the topics' types have changed since)");
+      }
       if (record.tag != kTagFormat || text != kRecordingFormat) {
         throw ConfigError(path + ": not a recording (its first record is not \"" +
                           kRecordingFormat + "\")");

@@ -9,6 +9,7 @@
 #include "GlobalMapPubSubTypes.h"
 #include "LocalMapPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
+#include "reloc/common/local_map_delta.h"
 #include "reloc/common/sequence.h"
 #include "reloc/node/ack_sender.h"
 #include "reloc/node/convert.h"
@@ -101,6 +102,7 @@ class RelocatorStage {
     if (replaces) LogStats("run replaced");  // what the run it replaces got and rejected
     core_->Reset(info.seed());
     tracker_ = SequenceTracker(1);
+    decoder_.Reset();
     ready_sent_ = false;
     replay_early_ = true;
     last_seq_ = 0;
@@ -147,6 +149,10 @@ class RelocatorStage {
 
   void Handle(const msg::LocalMap& m) {
     const std::uint64_t seq = m.header().seq();
+    // Every map goes through the decoder, also one dropped below as repeated or older: a
+    // restarted SEIF replays its new map's first viewpoints, and the deltas after them need them.
+    LocalMap whole;
+    const auto decoded = decoder_.Apply(FromIdl(m), DeltaOf(m), &whole);
     switch (tracker_.Observe(seq)) {
       case SequenceTracker::Verdict::kDuplicate:
       case SequenceTracker::Verdict::kStale:
@@ -158,12 +164,27 @@ class RelocatorStage {
       case SequenceTracker::Verdict::kNext:
         break;
     }
-    const std::optional<Estimate> estimate = core_->Process(FromIdl(m));
+    if (decoded == LocalMapDecoder::Result::kNoBase ||
+        decoded == LocalMapDecoder::Result::kInconsistent) {
+      // A delta on a map not held (joined late, a map lost): this viewpoint's estimate says
+      // no-hypothesis, so that every consumer still gets one, until a whole map comes.
+      if (undecoded_++ == 0) {
+        spdlog::warn(
+            "local map {}: {}; estimates say no-hypothesis until a whole map comes (further ones "
+            "counted)",
+            seq,
+            decoded == LocalMapDecoder::Result::kNoBase ? "a delta on a map not held"
+                                                        : "a delta that does not fit the map held");
+      }
+      Estimate none;
+      none.stamp = FromIdl(m.header());
+      none.state = RelocationState::kNoHypothesis;
+      Publish(none, seq);
+      return;
+    }
+    const std::optional<Estimate> estimate = core_->Process(whole);
     if (!estimate) return;
-    estimate_.Write(ToIdl(*estimate, options_.name), [] { return !ShutdownRequested(); });
-    ++published_;
-    last_seq_ = seq;
-    acks_.Send(*run_.run_id(), seq);
+    Publish(*estimate, seq);
     if (seq % 50 == 0 || estimate->state != last_state_) {
       spdlog::info(
           "viewpoint {}: {}, {} hypotheses, {} features, best {}/{}, robot at ({:.2f}, {:.2f}), "
@@ -181,6 +202,13 @@ class RelocatorStage {
     }
   }
 
+  void Publish(const Estimate& estimate, std::uint64_t seq) {
+    estimate_.Write(ToIdl(estimate, options_.name), [] { return !ShutdownRequested(); });
+    ++published_;
+    last_seq_ = seq;
+    acks_.Send(*run_.run_id(), seq);
+  }
+
   void LogStats(const char* when) const {
     if (!run_.run_id()) {
       spdlog::info("{}: no run", when);
@@ -188,7 +216,7 @@ class RelocatorStage {
     }
     spdlog::info(
         "{}: {} estimates published, {}; rejected: {}, {} duplicates, {} stale, {} missing local "
-        "maps, {} maps refused, {} map parts refused",
+        "maps, {} local maps without their base, {} maps refused, {} map parts refused",
         when,
         published_,
         core_->Stats(),
@@ -196,6 +224,7 @@ class RelocatorStage {
         tracker_.duplicates(),
         tracker_.stale(),
         tracker_.missing(),
+        undecoded_,
         maps_refused_,
         maps_.refused());
   }
@@ -218,6 +247,8 @@ class RelocatorStage {
   std::uint64_t last_seq_ = 0;
   std::uint64_t published_ = 0;
   std::uint64_t maps_refused_ = 0;
+  LocalMapDecoder decoder_;
+  std::uint64_t undecoded_ = 0;  // local maps that were deltas on a map not held
   RelocationState last_state_ = RelocationState::kWaitingForMap;
   Clock::time_point run_start_ = Clock::now();
   std::optional<Clock::time_point> first_part_at_;  // of the map being put together

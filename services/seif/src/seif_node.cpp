@@ -4,6 +4,7 @@
 
 #include "FeaturesPubSubTypes.h"
 #include "LocalMapPubSubTypes.h"
+#include "reloc/common/local_map_delta.h"
 #include "reloc/common/rng.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/paired_stage.h"
@@ -18,12 +19,13 @@ namespace {
 // the evaluator see no gap, only a viewpoint that observed nothing.
 class SeifCore : public dds::PairedCore<Features, msg::LocalMap> {
  public:
-  explicit SeifCore(const config::Scenario& scenario)
-      : scenario_(scenario), mapper_(scenario.seif(), scenario.laser()) {}
+  SeifCore(const config::Scenario& scenario, std::uint32_t keyframe_every)
+      : scenario_(scenario), mapper_(scenario.seif(), scenario.laser()), encoder_(keyframe_every) {}
 
   void Reset() override {
     mapper_ = LocalMapper(scenario_.seif(), scenario_.laser());
     map_id_ = NewRandomId();  // a new map: consumers start over on it
+    encoder_.Reset();
   }
 
   std::optional<msg::LocalMap> Handle(const Paired& viewpoint) override {
@@ -46,19 +48,25 @@ class SeifCore : public dds::PairedCore<Features, msg::LocalMap> {
     }
     LocalMap map = ToLocalMap(update);
     map.map_id = map_id_;
-    return ToIdl(map);
+    LocalMap sent;
+    LocalMapDelta delta;
+    encoder_.Encode(map, &sent, &delta);
+    ++(delta.delta ? deltas_ : keyframes_);
+    return ToIdl(sent, delta);
   }
 
   std::string Stats() const override {
     const auto& s = mapper_.stats();
     return fmt::format(
         "{} landmarks; {} associations, {} landmarks created, {} provisional dropped, {} lost "
-        "steps; rejected: {} returns, {} odometry",
+        "steps; local maps sent {} whole, {} as deltas; rejected: {} returns, {} odometry",
         mapper_.filter().landmark_count(),
         s.associations,
         s.landmarks_created,
         s.provisional_dropped,
         s.lost_steps,
+        keyframes_,
+        deltas_,
         s.rejected_returns,
         s.rejected_odometry);
   }
@@ -67,6 +75,8 @@ class SeifCore : public dds::PairedCore<Features, msg::LocalMap> {
   const config::Scenario& scenario_;
   LocalMapper mapper_;
   std::uint64_t map_id_ = NewRandomId();  // new whenever this process starts a map
+  LocalMapEncoder encoder_;
+  std::uint64_t keyframes_ = 0, deltas_ = 0;
 };
 
 }  // namespace
@@ -76,7 +86,7 @@ int RunSeifNode(const SeifNodeOptions& options) {
                options.stage.name,
                options.scenario.seif().max_active_landmarks(),
                options.scenario.seif().association_chi2());
-  SeifCore core(options.scenario);
+  SeifCore core(options.scenario, options.keyframe_every);
   dds::PairedStage<msg::FeaturesPubSubType, Features, msg::LocalMapPubSubType> stage(
       options.stage,
       options.common,
@@ -88,6 +98,12 @@ int RunSeifNode(const SeifNodeOptions& options) {
 void AddSeifOptions(CLI::App& app, SeifCli& cli) {
   AddScenarioOptions(app, cli.scenario, " for the seif and laser sections");
   AddStageOptions(app, cli.node.stage);
+  app.add_option("--keyframe-every",
+                 cli.node.keyframe_every,
+                 "Send the local map whole every N viewpoints, what changed in between (1: always "
+                 "whole)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   AddCommonOptions(app, cli.node.common);
 }
 

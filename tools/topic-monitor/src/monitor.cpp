@@ -17,6 +17,7 @@
 #include "OdometryPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
 #include "ScanPubSubTypes.h"
+#include "reloc/common/local_map_delta.h"
 #include "reloc/common/sequence.h"
 #include "reloc/eval/detection_quality.h"
 #include "reloc/node/ack_sender.h"
@@ -253,7 +254,9 @@ class Monitor {
       std::vector<msg::LocalMap> local_maps;
       local_map_->Take(&local_maps);
       for (auto& m : local_maps) {
-        if (local_map_book_.Accept(*run_id_, m.header())) last_local_map_ = std::move(m);
+        if (!local_map_book_.Accept(*run_id_, m.header())) continue;
+        AddLocalMap(m);
+        last_local_map_ = std::move(m);
       }
       now_done = std::min(now_done, local_map_book_.last());
     }
@@ -282,6 +285,30 @@ class Monitor {
                      last_truth_.returns().size(),
                      pose.x_m(),
                      pose.y_m());
+      }
+    }
+  }
+
+  // The whole map (deltas applied) and the sample's size on the wire, at a few viewpoints.
+  void AddLocalMap(const msg::LocalMap& m) {
+    LocalMap whole;
+    const auto result = local_map_decoder_.Apply(FromIdl(m), DeltaOf(m), &whole);
+    if (result == LocalMapDecoder::Result::kWhole || result == LocalMapDecoder::Result::kApplied) {
+      last_local_map_features_ = static_cast<long long>(whole.features.size());
+    } else {
+      last_local_map_features_ = -1;  // a delta on a map not held (joined late)
+    }
+    msg::LocalMapPubSubType type;
+    msg::LocalMap copy = m;
+    const std::uint64_t bytes = type.getSerializedSizeProvider(&copy)();
+    local_map_bytes_total_ += bytes;
+    local_map_bytes_max_ = std::max(local_map_bytes_max_, bytes);
+    // Per viewpoint around 50, 400 and 5000: the mean over the 16 viewpoints up to each (a
+    // keyframe cycle of SEIF's default).
+    for (const std::uint64_t at : {50, 400, 5000}) {
+      if (m.header().seq() + 16 > at && m.header().seq() <= at) {
+        local_map_bytes_at_[at].first += bytes;
+        ++local_map_bytes_at_[at].second;
       }
     }
   }
@@ -348,11 +375,21 @@ class Monitor {
       const auto& robot = last_local_map_.robot_in_local();
       out << ", \"local_map\": " << local_map_book_.Json()
           << ", \"last_local_map\": {\"seq\": " << last_local_map_.header().seq()
-          << ", \"landmarks\": " << last_local_map_.features().size()
+          << ", \"landmarks\": " << last_local_map_features_
+          << ", \"delta\": " << (last_local_map_.delta() ? "true" : "false")
           << ", \"observed\": " << last_local_map_.observed_ids().size()
           << ", \"robot_x_m\": " << std::setprecision(17) << robot.x_m()
           << ", \"robot_y_m\": " << robot.y_m() << ", \"robot_theta_rad\": " << robot.theta_rad()
           << std::setprecision(6) << "}";
+      out << ", \"local_map_bytes\": {\"mean\": "
+          << (local_map_book_.tracker.accepted() > 0
+                  ? local_map_bytes_total_ / local_map_book_.tracker.accepted()
+                  : 0)
+          << ", \"max\": " << local_map_bytes_max_;
+      for (const auto& [at, sum] : local_map_bytes_at_) {
+        out << ", \"at_" << at << "\": " << sum.first / std::max<std::uint64_t>(sum.second, 1);
+      }
+      out << "}";
     }
     if (estimate_) {
       out << ", \"estimates_unexpected\": " << estimates_unexpected_ << ", \"estimates\": {";
@@ -454,6 +491,10 @@ class Monitor {
     features_book_ = StreamBook{"features", SequenceTracker(1)};
     local_map_book_ = StreamBook{"local_map", SequenceTracker(1)};
     last_local_map_ = msg::LocalMap();
+    local_map_decoder_.Reset();
+    last_local_map_features_ = -1;
+    local_map_bytes_total_ = local_map_bytes_max_ = 0;
+    local_map_bytes_at_.clear();
     truths_by_seq_.clear();
     pending_features_.clear();
     quality_ = eval::DetectionQuality();
@@ -481,6 +522,11 @@ class Monitor {
   StreamBook features_book_{"features", SequenceTracker(1)};
   StreamBook local_map_book_{"local_map", SequenceTracker(1)};
   msg::LocalMap last_local_map_;
+  LocalMapDecoder local_map_decoder_;
+  long long last_local_map_features_ = -1;  // of the whole map (-1: not known)
+  std::uint64_t local_map_bytes_total_ = 0, local_map_bytes_max_ = 0;
+  // Viewpoint -> serialized bytes and local maps of the 16 viewpoints up to it.
+  std::map<std::uint64_t, std::pair<std::uint64_t, std::uint64_t>> local_map_bytes_at_;
   std::map<std::uint64_t, GroundTruth> truths_by_seq_;
   std::map<std::uint64_t, msg::Features> pending_features_;
   eval::DetectionQuality quality_;

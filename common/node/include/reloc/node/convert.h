@@ -14,6 +14,7 @@
 #include "RunInfo.h"
 #include "Scan.h"
 #include "reloc/common/estimate.h"
+#include "reloc/common/local_map_delta.h"
 #include "reloc/common/types.h"
 
 namespace reloc {
@@ -33,8 +34,11 @@ Scan FromIdl(const msg::Scan& scan);
 msg::Features ToIdl(const Features& features);
 Features FromIdl(const msg::Features& features);
 
+// A whole map (ToIdl(map)), or what a LocalMapEncoder sends with its delta fields.
 msg::LocalMap ToIdl(const LocalMap& map);
-LocalMap FromIdl(const msg::LocalMap& map);
+msg::LocalMap ToIdl(const LocalMap& map, const LocalMapDelta& delta);
+LocalMap FromIdl(const msg::LocalMap& map);  // the features as sent (whole or changed)
+LocalMapDelta DeltaOf(const msg::LocalMap& map);
 
 msg::GroundTruth ToIdl(const GroundTruth& truth);
 GroundTruth FromIdl(const msg::GroundTruth& truth);

@@ -2,7 +2,7 @@
 // A recording of one run of the pipeline (tools/recorder writes it, tools/player plays it back):
 // a sample file (sample_file.h: "RELOCSF1", then records {u32 tag, u32 size, bytes}) whose
 // records are, in this order:
-//   kTagFormat    "reloc-recording 1" (UTF-8)
+//   kTagFormat    "reloc-recording 2" (UTF-8; 2: local maps may be deltas, LocalMap.idl)
 //   kTagScenario  the scenario's text (the textproto the stages ran with; UTF-8)
 //   then every sample as it arrived, serialized as on the wire (encapsulation + CDR) of its IDL
 //   type (idl/*.idl): kTagRunInfo, kTagGlobalMapPart (the global map's parts; recorders before
@@ -41,7 +41,7 @@ enum RecordingTag : std::uint32_t {
   kTagFormat = 100,
   kTagScenario = 101,
 };
-inline constexpr const char* kRecordingFormat = "reloc-recording 1";
+inline constexpr const char* kRecordingFormat = "reloc-recording 2";
 
 // One viewpoint's samples, by what was recorded of it.
 struct RecordedViewpoint {

@@ -63,6 +63,8 @@ inline std::string Oversized(const msg::GlobalMapPart& s) {
 }
 inline std::string Oversized(const msg::LocalMap& s) {
   auto why = detail::Over("features", s.features().size(), kMaxMapPoints);
+  if (why.empty()) why = detail::Over("removed_ids", s.removed_ids().size(), kMaxMapPoints);
+  if (why.empty()) why = detail::Over("feature_count", s.feature_count(), kMaxMapPoints);
   return why.empty() ? detail::Over("observed_ids", s.observed_ids().size(), kMaxMapPoints) : why;
 }
 inline std::string Oversized(const msg::Estimate& s) {

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "reloc/node/cli.h"
+#include "reloc/node/qos.h"
 #include "scenario.pb.h"
 
 namespace reloc::seif {
@@ -17,11 +18,16 @@ struct SeifNodeOptions {
   CommonOptions common;
   config::Scenario scenario;  // seif and laser sections are used
   StageOptions stage{"seif"};
+  // The local map goes out whole every this many viewpoints (1: always), what changed in between
+  // (reloc/common/local_map_delta.h): half the writer's history, so that a relocator that joins
+  // late finds a whole map in it.
+  std::uint32_t keyframe_every = dds::kLocalMapWriterHistory / 2;
 };
 
 int RunSeifNode(const SeifNodeOptions& options);
 
-// The command line: --scenario, --name, --pair-timeout-s, --exit-when-done and the common ones.
+// The command line: --scenario, --name, --pair-timeout-s, --exit-when-done, --keyframe-every and
+// the common ones.
 struct SeifCli {
   SeifNodeOptions node;
   ScenarioOptions scenario;  // --scenario, --set
