@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <map>
+#include <utility>
 
 namespace reloc {
 namespace {
@@ -33,10 +34,11 @@ LocalMap Frame(const LocalMap& map) {
 
 }  // namespace
 
-void LocalMapEncoder::Encode(const LocalMap& whole, LocalMap* sent, LocalMapDelta* delta) {
+void LocalMapEncoder::Encode(LocalMap whole, LocalMap* sent, LocalMapDelta* delta) {
   *delta = LocalMapDelta();
-  const bool keyframe = !last_ || last_->map_id != whole.map_id ||
-                        since_keyframe_ + 1 >= keyframe_every_ || !OrderedById(whole.features);
+  const bool ordered = OrderedById(whole.features);
+  const bool keyframe =
+      !last_ || last_->map_id != whole.map_id || since_keyframe_ + 1 >= keyframe_every_ || !ordered;
   if (!keyframe) {
     *sent = Frame(whole);
     // Both maps are ordered by id: one merge pass.
@@ -57,7 +59,7 @@ void LocalMapEncoder::Encode(const LocalMap& whole, LocalMap* sent, LocalMapDelt
       delta->base_seq = last_->stamp.seq;
       delta->feature_count = static_cast<std::uint32_t>(whole.features.size());
       ++since_keyframe_;
-      last_ = whole;
+      last_ = std::move(whole);
       return;
     }
     *delta = LocalMapDelta();
@@ -65,8 +67,8 @@ void LocalMapEncoder::Encode(const LocalMap& whole, LocalMap* sent, LocalMapDelt
   *sent = whole;
   since_keyframe_ = 0;
   // A map not ordered by id is never a delta's base.
-  if (OrderedById(whole.features)) {
-    last_ = whole;
+  if (ordered) {
+    last_ = std::move(whole);
   } else {
     last_.reset();
   }

@@ -485,10 +485,9 @@ class Injector {
       // The whole map's features (SEIF may send what changed): -1 for a delta on a map not held.
       reloc::LocalMap whole;
       const auto result = local_maps_.Apply(reloc::FromIdl(m), reloc::DeltaOf(m), &whole);
-      const bool held = result == reloc::LocalMapDecoder::Result::kWhole ||
-                        result == reloc::LocalMapDecoder::Result::kApplied;
-      local_maps_seen_[m.header().seq()] =
-          held ? static_cast<long long>(whole.features.size()) : -1;
+      local_maps_seen_[m.header().seq()] = reloc::LocalMapDecoder::Whole(result)
+                                               ? static_cast<long long>(whole.features.size())
+                                               : -1;
     }
     std::vector<msg::Estimate> estimates;
     estimates_.Take(&estimates);

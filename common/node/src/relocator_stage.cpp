@@ -164,8 +164,7 @@ class RelocatorStage {
       case SequenceTracker::Verdict::kNext:
         break;
     }
-    if (decoded == LocalMapDecoder::Result::kNoBase ||
-        decoded == LocalMapDecoder::Result::kInconsistent) {
+    if (!LocalMapDecoder::Whole(decoded)) {
       // A delta on a map not held (joined late, a map lost): this viewpoint's estimate says
       // no-hypothesis, so that every consumer still gets one, until a whole map comes.
       if (undecoded_++ == 0) {

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <utility>
+
 #include "FeaturesPubSubTypes.h"
 #include "LocalMapPubSubTypes.h"
 #include "reloc/common/local_map_delta.h"
@@ -50,7 +52,7 @@ class SeifCore : public dds::PairedCore<Features, msg::LocalMap> {
     map.map_id = map_id_;
     LocalMap sent;
     LocalMapDelta delta;
-    encoder_.Encode(map, &sent, &delta);
+    encoder_.Encode(std::move(map), &sent, &delta);
     ++(delta.delta ? deltas_ : keyframes_);
     return ToIdl(sent, delta);
   }

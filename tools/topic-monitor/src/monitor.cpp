@@ -290,17 +290,15 @@ class Monitor {
   }
 
   // The whole map (deltas applied) and the sample's size on the wire, at a few viewpoints.
-  void AddLocalMap(const msg::LocalMap& m) {
+  // (`m` is not changed: Fast DDS's size provider takes a pointer to non-const.)
+  void AddLocalMap(msg::LocalMap& m) {
     LocalMap whole;
     const auto result = local_map_decoder_.Apply(FromIdl(m), DeltaOf(m), &whole);
-    if (result == LocalMapDecoder::Result::kWhole || result == LocalMapDecoder::Result::kApplied) {
-      last_local_map_features_ = static_cast<long long>(whole.features.size());
-    } else {
-      last_local_map_features_ = -1;  // a delta on a map not held (joined late)
-    }
+    // -1: a delta on a map not held (joined late).
+    last_local_map_features_ =
+        LocalMapDecoder::Whole(result) ? static_cast<long long>(whole.features.size()) : -1;
     msg::LocalMapPubSubType type;
-    msg::LocalMap copy = m;
-    const std::uint64_t bytes = type.getSerializedSizeProvider(&copy)();
+    const std::uint64_t bytes = type.getSerializedSizeProvider(&m)();
     local_map_bytes_total_ += bytes;
     local_map_bytes_max_ = std::max(local_map_bytes_max_, bytes);
     // Per viewpoint around 50, 400 and 5000: the mean over the 16 viewpoints up to each (a

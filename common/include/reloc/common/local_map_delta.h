@@ -26,9 +26,10 @@ class LocalMapEncoder {
  public:
   explicit LocalMapEncoder(std::uint32_t keyframe_every) : keyframe_every_(keyframe_every) {}
 
-  // What to send for `whole`: *sent holds the stamp, map_id, robot pose and observed ids, and
-  // every feature (keyframe) or the new and moved ones (delta).
-  void Encode(const LocalMap& whole, LocalMap* sent, LocalMapDelta* delta);
+  // What to send for `whole` (kept as the next delta's base: pass it moved when done with it):
+  // *sent holds the stamp, map_id, robot pose and observed ids, and every feature (keyframe) or
+  // the new and moved ones (delta).
+  void Encode(LocalMap whole, LocalMap* sent, LocalMapDelta* delta);
   // Forget the previous map: the next one is a keyframe.
   void Reset() { last_.reset(); }
 
@@ -51,6 +52,8 @@ class LocalMapDecoder {
 
   // `received` and its delta fields as they came; *whole: the whole map (kWhole, kApplied).
   Result Apply(const LocalMap& received, const LocalMapDelta& delta, LocalMap* whole);
+  // Whether Apply gave the whole map.
+  static bool Whole(Result r) { return r == Result::kWhole || r == Result::kApplied; }
   void Reset() { current_.reset(); }
 
  private:
