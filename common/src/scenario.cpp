@@ -1,5 +1,6 @@
 #include "reloc/common/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -88,6 +89,17 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
     p.Require(d.robot() >= 1 && d.robot() <= 5,
               "dataset.robot",
               "is " + std::to_string(d.robot()) + ", MR.CLAM has robots 1 to 5");
+    for (int i = 0; i < d.robots_size(); ++i) {
+      const auto robot = d.robots(i);
+      p.Require(robot >= 1 && robot <= 5,
+                "dataset.robots",
+                "holds " + std::to_string(robot) + ", MR.CLAM has robots 1 to 5");
+      for (int j = 0; j < i; ++j) {
+        p.Require(d.robots(j) != robot,
+                  "dataset.robots",
+                  "holds robot " + std::to_string(robot) + " twice");
+      }
+    }
     p.NonNegative(d.start_s(), "dataset.start_s");
     p.NonNegative(d.duration_s(), "dataset.duration_s");
     p.InRange(d.frame_tolerance_s(), 0.0, 1.0, false, "dataset.frame_tolerance_s", "[0, 1] s");
@@ -327,14 +339,18 @@ std::string TimingModeName(config::Timing::Mode mode) {
 
 RunInfo MakeRunInfo(const config::Scenario& scenario,
                     std::uint64_t run_id,
-                    std::uint32_t viewpoint_count,
+                    std::vector<RobotRun> robots,
                     bool finished) {
   RunInfo info;
-  info.stamp = StampedSeq{run_id, 0, 0};
+  info.stamp = StampedSeq{run_id, 0, 0, 0};
   info.scenario_name = scenario.name();
   info.seed = scenario.seed();
   info.change_ratio = scenario.change().ratio();
-  info.viewpoint_count = viewpoint_count;
+  std::sort(robots.begin(), robots.end(), [](const RobotRun& a, const RobotRun& b) {
+    return a.robot < b.robot;
+  });
+  for (const auto& robot : robots) info.viewpoint_count += robot.viewpoint_count;
+  info.robots = std::move(robots);
   info.mode = TimingModeName(scenario.timing().mode());
   info.finished = finished;
   return info;

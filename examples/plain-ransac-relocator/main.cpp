@@ -174,7 +174,8 @@ int main(int argc, char** argv) {
     o.relocator = o.scenario.Load().relocator();
     spdlog::info(
         "plain-ransac-relocator '{}': {} triangles per viewpoint", o.stage.name, o.hypotheses);
-    example::PlainRansacCore core(o);
-    return dds::RunRelocatorStage(o.stage, &core);
+    // One core per robot of a run.
+    return dds::RunRelocatorStage(
+        o.stage, [&](std::uint32_t) { return std::make_unique<example::PlainRansacCore>(o); });
   });
 }

@@ -23,6 +23,7 @@ namespace fs = std::filesystem;
 msg::Header Header(std::uint64_t seq) {
   msg::Header h;
   h.run_id(0x1234abcd);
+  h.robot(seq == 0 ? 0 : 1);
   h.seq(seq);
   h.stamp_ns(static_cast<std::int64_t>(seq) * 250000000);
   return h;
@@ -61,6 +62,10 @@ Samples MakeSamples() {
   s.run_info.seed(1);
   s.run_info.change_ratio(0.4);
   s.run_info.viewpoint_count(3);
+  msg::RobotRun robot;
+  robot.robot(1);
+  robot.viewpoint_count(3);
+  s.run_info.robots().assign(1, robot);
   s.run_info.mode("lockstep");
   s.odometry.header(Header(1));
   s.odometry.dx_m(0.5);

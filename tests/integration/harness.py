@@ -216,30 +216,32 @@ class PipelineTestCase(unittest.TestCase):
                           name=name or process["name"], prefix=prefix, domain=domain)
 
     def start_pipeline(self, ratio, out, schemes=SCHEMES, dds=(), dds_per_stage=None,
-                       prefixes=None, scenario=None, source_args=()):
+                       prefixes=None, scenario=None, source_args=(), settings=()):
         """The whole pipeline in lockstep as pipelines/default.textproto describes it, one process
         per stage (the source decided by the scenario), the evaluator writing to `out`.
         `dds`: DDS options for every process, or `dds_per_stage[name]` per process;
         `prefixes[name]`: a command prefix per process (names: source, landmark-detector, seif,
         evaluator, and each scheme); `scenario`: a scenario file for every stage (default: the
-        default scenario) at change ratio `ratio`; `source_args`: more for the source. Returns
-        the evaluator."""
+        default scenario) at change ratio `ratio` and the `settings` (FIELD=VALUE);
+        `source_args`: more for the source. Returns the evaluator."""
         prefixes = prefixes or {}
         dds_per_stage = dds_per_stage or {}
         extra = {"source": source_args, "evaluator": ("--timeout-s", "150")}
         started = {}
-        for p in self.plan(out, schemes, scenario, [f"change.ratio={ratio}"]):
+        for p in self.plan(out, schemes, scenario, [f"change.ratio={ratio}", *settings]):
             name = p["name"]
             started[name] = self.start_planned(p, *extra.get(name, ()),
                                                dds=dds_per_stage.get(name, dds),
                                                prefix=prefixes.get(name, ()))
         return started["evaluator"]
 
-    def in_process_estimates(self, ratio, schemes=SCHEMES, scenario=None):
-        """reloc-eval's estimates of a scenario (default: the default one) at `ratio`:
-        {(scheme, seq): row}."""
-        single = self.tmp / f"single-{ratio}"
+    def in_process_estimates(self, ratio, schemes=SCHEMES, scenario=None, settings=()):
+        """reloc-eval's estimates of a scenario (default: the default one) at `ratio` with the
+        `settings` (FIELD=VALUE): {(scheme, seq): row}."""
+        single = self.tmp / ("single-" + "-".join([ratio, *settings]))
         scenario_args = ("--scenario", scenario) if scenario else ()
+        for setting in settings:
+            scenario_args += ("--set", setting)
         code, text = self.run_tool("reloc-eval", "--ratios", ratio, "--schemes", ",".join(schemes),
                                    "--jobs", "1", "--viewpoints", "--out", single, *scenario_args,
                                    timeout_s=120)

@@ -4,6 +4,9 @@ repository; it is read from $RELOC_DATA_DIR or ../shared/data, and these tests a
 it is not there (it is outside the repository, unlike a tool scripts/setup installs).
 - the whole pipeline, one process per stage in lockstep, gives the in-process estimates,
   viewpoint by viewpoint, for every scheme;
+- the five robots of the dataset together in one run, through one pipeline (one process per
+  stage, each keeping every robot's state apart): each robot's estimates are those of its run
+  alone in-process;
 - a malformed data file stops the player before any DDS, with the file and line named;
 - a missing dataset says where it was looked for."""
 
@@ -36,6 +39,27 @@ class DatasetPlayerTest(PipelineTestCase):
         self.assertGreater(viewpoints, 1000)
         self.assert_same_estimates(read_viewpoints(out / "viewpoints.csv"), single, SCHEMES,
                                    viewpoints=viewpoints)
+
+    def test_five_robots_through_one_pipeline_each_give_their_run_alone(self):
+        out = self.tmp / "fleet"
+        robots = (1, 2, 3, 4, 5)
+        part = ("dataset.duration_s=240",)
+        evaluator = self.start_pipeline("0.2", out, schemes=SCHEMES, scenario=SCENARIO,
+                                        settings=part,
+                                        source_args=("--robots", ",".join(map(str, robots))))
+        self.assertEqual(evaluator.wait(200), 0, self.outputs())
+        player = self.processes[0]
+        self.assertEqual(player.wait(30), 0, player.output())
+        self.assertIn("of 5 robot(s)", player.output())
+        for robot in robots:
+            single = self.in_process_estimates("0.2", SCHEMES, scenario=SCENARIO,
+                                               settings=(*part, f"dataset.robot={robot}"))
+            viewpoints = len(single) // len(SCHEMES)
+            self.assertGreater(viewpoints, 100, robot)
+            with self.subTest(robot=robot):
+                self.assert_same_estimates(read_viewpoints(out / f"robot-{robot}" /
+                                                           "viewpoints.csv"),
+                                           single, SCHEMES, viewpoints=viewpoints)
 
     def test_a_malformed_file_is_named_by_file_and_line(self):
         copy = self.tmp / "dataset"

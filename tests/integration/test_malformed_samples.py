@@ -3,8 +3,8 @@
 The stages (landmark-detector, seif, ransac-relocator, evaluator) run as for a real run. A test
 participant (reloc-inject) first plays a run of its own in which every topic carries samples with
 NaN and infinite values, empty and oversized sequences (over reloc/node/sample_limits.h), seq 0,
-huge seqs, repeated and out-of-order seqs, samples of another run, and global maps of no area,
-of zero landmarks, with non-finite landmarks and oversized. Every stage keeps running, logs what
+huge seqs, repeated and out-of-order seqs, samples of another run and of a robot the run does not
+have, and global maps of no area, of zero landmarks, with non-finite landmarks and oversized. Every stage keeps running, logs what
 it rejected and counts it (the counts are logged when the run is replaced and at the end).
 
 Then the simulator plays a real run while a second injector, on that very run, publishes samples
@@ -60,6 +60,8 @@ odometry 4 0.5 0 0
 scan 4 2:0.1 3:0.2
 scan 4 2:0.1 3:0.2
 odometry 6 0.5 0 0 run=444
+odometry 6 0.5 0 0 robot=9
+scan 6 robot=9 2:0.1
 wait-ack landmark-detector 5
 # Features (for seif), on viewpoints the detector does not publish: NaN and infinite returns,
 # an oversized one, seq 0 and a huge seq.
@@ -69,6 +71,7 @@ odometry 7 0.5 0 0
 features 7 fill=65537
 features 0 2:0.1
 features {HUGE} 2:0.1
+features 8 robot=9 2:0.1
 wait-ack seif 6
 # Local maps (for the relocator), after the ones seif publishes: a non-finite feature, an empty
 # map, an oversized one, seq 0, a huge seq, a repeat.
@@ -79,6 +82,7 @@ local-map 0 1:0:0 2:5:0 3:0:5
 local-map {HUGE} 1:0:0 2:5:0 3:0:5
 local-map 23 1:0:0 2:5:0 3:0:5
 local-map 23 1:0:0 2:5:0 3:0:5
+local-map 24 robot=9 1:0:0 2:5:0 3:0:5
 wait-estimate hybrid 23
 # Ground truth and estimates (for the evaluator): non-finite poses, oversized, huge seqs, a
 # scheme it was not asked for.
@@ -90,6 +94,8 @@ estimate hybrid 30 nan 0 0
 estimate hybrid 31 0 0 0 groups=5000
 estimate hybrid {HUGE} 0 0 0
 estimate intruder 32 0 0 0
+truth 4 0 0 0 robot=9
+estimate hybrid 33 0 0 0 robot=9
 sleep 1
 """
 
@@ -160,7 +166,8 @@ class MalformedSamplesTest(PipelineTestCase):
         self.assertIn("invalid return(s) rejected", detector)
         self.assertIn("scan seq 3 rejected: returns holds 65537 (at most 65536)", detector)
         self.assertRegex(detector, r"seq (0|18446744073709551615|9223372036854775808) rejected: "
-                                   r"run 000000000000022b has viewpoints 1 to 40")
+                                   r"robot 1 of run 000000000000022b has viewpoints 1 to 40")
+        self.assertIn("seq 6 rejected: run 000000000000022b has no robot 9", detector)
         self.assertIn("out of order", detector)
         seif = stages["seif"].output()
         self.assertIn("features seq 7 rejected: returns holds 65537", seif)
@@ -203,21 +210,25 @@ class MalformedSamplesTest(PipelineTestCase):
         self.assertGreaterEqual(det_junk["oversized"], 1, det_junk)
         self.assertGreaterEqual(det_junk["with a seq outside the run"], 3, det_junk)
         self.assertGreaterEqual(det_junk["of another run"], 1, det_junk)
+        self.assertGreaterEqual(det_junk["of a robot not in the run"], 2, det_junk)
         self.assertGreaterEqual(det_junk["reordered"], 1, det_junk)
         seif_junk = counts(last_line(stages["seif"], "run replaced:"))
         self.assertGreaterEqual(seif_junk["oversized"], 1, seif_junk)
         self.assertGreaterEqual(seif_junk["with a seq outside the run"], 2, seif_junk)
+        self.assertGreaterEqual(seif_junk["of a robot not in the run"], 1, seif_junk)
         reloc_junk = counts(last_line(stages["hybrid"], "run replaced:"))
         self.assertGreaterEqual(reloc_junk["maps refused"], 3, reloc_junk)
         self.assertGreaterEqual(reloc_junk["map parts refused"], 3, reloc_junk)
         self.assertGreaterEqual(reloc_junk["oversized"], 1, reloc_junk)
         self.assertGreaterEqual(reloc_junk["with a seq outside the run"], 2, reloc_junk)
         self.assertGreaterEqual(reloc_junk["non-finite features"], 1, reloc_junk)
+        self.assertGreaterEqual(reloc_junk["of a robot not in the run"], 1, reloc_junk)
         ev_junk = counts(last_line(evaluator, "run replaced: rejected:"))
         self.assertGreaterEqual(ev_junk["non-finite truths"], 2, ev_junk)
         self.assertGreaterEqual(ev_junk["valid estimates with a non-finite pose"], 1, ev_junk)
         self.assertGreaterEqual(ev_junk["estimates of schemes not asked for"], 1, ev_junk)
         self.assertGreaterEqual(ev_junk["oversized"], 2, ev_junk)
+        self.assertGreaterEqual(ev_junk["of a robot not in the run"], 2, ev_junk)
 
         # The counts go on over runs: the real run's own are the difference.
         outside = "with a seq outside the run"

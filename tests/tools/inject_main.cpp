@@ -5,7 +5,8 @@
 // (a reader that stopped acknowledging) fails its line with a message; it never hangs.
 //
 // Script, one command per line ('#' comments):
-//   run RUN_ID VIEWPOINTS                      publish run_info (latched); later lines use RUN_ID
+//   run RUN_ID VIEWPOINTS                      publish run_info (latched) of robot 1; later lines
+//                                              use RUN_ID
 //   odometry SEQ DX DY DTHETA [run=ID]         stamp = SEQ * 0.5 s
 //   scan SEQ [run=ID] [R:B ...]                R and B may be nan, inf, -inf or negative
 //   features SEQ [run=ID] [R:B ...]            as the detector would publish them (for seif)
@@ -31,6 +32,8 @@
 //                                              "matched TOPIC"
 //   adopt-run                                  until another source's run_info arrives; later
 //                                              lines use its run id (bad input within a real run)
+// Every viewpoint sample (odometry, scan, features, local-map, truth, estimate, ack) is robot 1's
+// unless robot=N says otherwise.
 // scan, features, local-map, global-map and truth take fill=N: N more returns (1 m, 0 rad),
 // features (ids from 100000, at 1,1), landmarks (at 1,1) or true returns, for oversized samples.
 #include <chrono>
@@ -67,6 +70,9 @@ namespace topics = reloc::topics;
 using reloc::CommonOptions;
 using reloc::ShutdownRequested;
 using Clock = std::chrono::steady_clock;
+
+// The robot of the injected run (robot=N in a line: another one, e.g. one the run does not have).
+constexpr std::uint32_t kRobot = 1;
 
 class Injector {
  public:
@@ -106,6 +112,10 @@ class Injector {
       info.header().run_id(run_id_);
       info.scenario_name("injected");
       info.viewpoint_count(viewpoints_);
+      msg::RobotRun robot;
+      robot.robot(kRobot);
+      robot.viewpoint_count(viewpoints_);
+      info.robots().assign(1, robot);
       info.mode("lockstep");
       return Send(run_info_, info, number);
     }
@@ -114,6 +124,7 @@ class Injector {
       in >> seq;
       msg::Header header;
       header.run_id(run_id_);
+      header.robot(kRobot);
       header.seq(seq);
       header.stamp_ns(static_cast<std::int64_t>(seq % (1u << 30)) * 500000000);
       std::vector<double> numbers;
@@ -123,6 +134,8 @@ class Injector {
       while (in >> token) {
         if (token.rfind("run=", 0) == 0) {
           header.run_id(std::stoull(token.substr(4)));
+        } else if (token.rfind("robot=", 0) == 0) {
+          header.robot(static_cast<std::uint32_t>(std::stoul(token.substr(6))));
         } else if (token.rfind("fill=", 0) == 0) {
           fill = std::stoull(token.substr(5));
         } else if (const auto colon = token.find(':'); colon != std::string::npos) {
@@ -166,6 +179,7 @@ class Injector {
       if (command == "local-map") {
         std::uint64_t seq = 0;
         if (!(in >> seq)) return Fail(number, "local-map wants SEQ then ID:X:Y features");
+        header.robot(kRobot);
         header.seq(seq);
         header.stamp_ns(static_cast<std::int64_t>(seq % (1u << 30)) * 500000000);
       }
@@ -177,6 +191,10 @@ class Injector {
       while (in >> token) {
         if (token.rfind("run=", 0) == 0) {
           header.run_id(std::stoull(token.substr(4)));
+          continue;
+        }
+        if (token.rfind("robot=", 0) == 0) {
+          header.robot(static_cast<std::uint32_t>(std::stoul(token.substr(6))));
           continue;
         }
 
@@ -296,6 +314,7 @@ class Injector {
       if (!(in >> count >> size)) return Fail(number, "flood wants N RETURNS");
       msg::Scan s;
       s.header().run_id(run_id_);
+      s.header().robot(kRobot);
       s.max_range_m(10.0);
       msg::RangeBearing r;
       r.range_m(1.0);
@@ -398,6 +417,7 @@ class Injector {
     if (!(in >> seq)) return Fail(number, command + " wants a SEQ");
     msg::Header header;
     header.run_id(run_id_);
+    header.robot(kRobot);
     header.seq(seq);
     header.stamp_ns(static_cast<std::int64_t>(seq % (1u << 30)) * 500000000);
     std::vector<double> numbers;
@@ -406,6 +426,8 @@ class Injector {
     while (in >> token) {
       if (token.rfind("run=", 0) == 0) {
         header.run_id(std::stoull(token.substr(4)));
+      } else if (token.rfind("robot=", 0) == 0) {
+        header.robot(static_cast<std::uint32_t>(std::stoul(token.substr(6))));
       } else if (token.rfind("fill=", 0) == 0) {
         fill = std::stoull(token.substr(5));
       } else if (token.rfind("groups=", 0) == 0) {

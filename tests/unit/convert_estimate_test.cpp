@@ -15,7 +15,7 @@ void ExpectSamePose(const Pose2& a, const Pose2& b) {
 
 TEST(EstimateConvert, EveryFieldRoundTrips) {
   Estimate in;
-  in.stamp = StampedSeq{0x0123456789abcdefull, 321, 160500000000ll};
+  in.stamp = StampedSeq{0x0123456789abcdefull, 321, 160500000000ll, 2};
   in.state = RelocationState::kCandidate;
   in.valid = true;
   in.global_from_local = Pose2(10.5, -3.25, 0.75);

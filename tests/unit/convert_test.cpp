@@ -5,10 +5,11 @@
 namespace reloc {
 namespace {
 
-const StampedSeq kStamp{0x1234567890abcdefull, 42, 21000000000ll};
+const StampedSeq kStamp{0x1234567890abcdefull, 42, 21000000000ll, 3};
 
 void ExpectSameStamp(const StampedSeq& a, const StampedSeq& b) {
   EXPECT_EQ(a.run_id, b.run_id);
+  EXPECT_EQ(a.robot, b.robot);
   EXPECT_EQ(a.seq, b.seq);
   EXPECT_EQ(a.stamp_ns, b.stamp_ns);
 }
@@ -129,8 +130,11 @@ TEST(Convert, LocalMapRoundTrips) {
 }
 
 TEST(Convert, RunInfoRoundTrips) {
-  RunInfo in{kStamp, "paper", 7, 0.5, 400, "lockstep", true};
+  RunInfo in{kStamp, "paper", 7, 0.5, 400, {{1, 150}, {4, 250}}, "lockstep", true};
   const RunInfo out = FromIdl(ToIdl(in));
+  ASSERT_EQ(out.robots.size(), 2u);
+  EXPECT_EQ(out.robots[1].robot, 4u);
+  EXPECT_EQ(out.robots[1].viewpoint_count, 250u);
   ExpectSameStamp(out.stamp, in.stamp);
   EXPECT_EQ(out.scenario_name, "paper");
   EXPECT_EQ(out.seed, 7u);

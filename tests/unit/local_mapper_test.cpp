@@ -212,7 +212,7 @@ config::Laser PreciseLaser() {
   return laser;
 }
 StampedSeq StampAt(int t, double dt_s) {
-  return StampedSeq{1, static_cast<std::uint64_t>(t), std::llround(t * dt_s * 1e9)};
+  return StampedSeq{1, static_cast<std::uint64_t>(t), std::llround(t * dt_s * 1e9), 1};
 }
 OdometryStep PreciseStep(const StampedSeq& stamp, const Pose2& step) {
   OdometryStep odometry;

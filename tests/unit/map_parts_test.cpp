@@ -12,7 +12,7 @@ namespace {
 
 GlobalMap MapOf(std::size_t n, std::uint64_t run_id = 7) {
   GlobalMap map;
-  map.stamp = StampedSeq{run_id, 0, 123};
+  map.stamp = StampedSeq{run_id, 0, 123, 0};
   map.mapped_area = Box2{-10.0, -5.0, 10.0, 5.0};
   for (std::size_t i = 0; i < n; ++i) {
     map.landmarks.emplace_back(0.5 * static_cast<double>(i), -0.25 * static_cast<double>(i));

@@ -198,7 +198,7 @@ TEST(Recording, DamageBeforeTheFormatRecordIsNotARecording) {
 
 TEST(Recording, TheMapIsAssembledFromItsPartsAndAWholeOneOfFormatOneIsRead) {
   GlobalMap map;
-  map.stamp = StampedSeq{5, 0, 0};
+  map.stamp = StampedSeq{5, 0, 0, 0};
   map.mapped_area = Box2{0.0, 0.0, 10.0, 10.0};
   for (int i = 0; i < 9; ++i) map.landmarks.emplace_back(i, 9 - i);
   const std::string path = TempPath("parts.relocrec");

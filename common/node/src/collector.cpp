@@ -39,7 +39,7 @@ void Collector::Poll(const Hooks& hooks) {
       ready = ready && (!stream->needed_for_ready || stream->matched() > 0);
     }
     if (ready) {
-      Acknowledge(0);
+      acks_.SendReady(*run_.run_id());
       ready_sent_ = true;
     }
   }

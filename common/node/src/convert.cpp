@@ -5,13 +5,14 @@ namespace reloc {
 msg::Header ToIdl(const StampedSeq& stamp) {
   msg::Header header;
   header.run_id(stamp.run_id);
+  header.robot(stamp.robot);
   header.seq(stamp.seq);
   header.stamp_ns(stamp.stamp_ns);
   return header;
 }
 
 StampedSeq FromIdl(const msg::Header& header) {
-  return StampedSeq{header.run_id(), header.seq(), header.stamp_ns()};
+  return StampedSeq{header.run_id(), header.seq(), header.stamp_ns(), header.robot()};
 }
 
 msg::Pose2 ToIdl(const Pose2& pose) {
@@ -203,6 +204,13 @@ msg::RunInfo ToIdl(const RunInfo& info) {
   out.seed(info.seed);
   out.change_ratio(info.change_ratio);
   out.viewpoint_count(info.viewpoint_count);
+  out.robots().reserve(info.robots.size());
+  for (const auto& robot : info.robots) {
+    msg::RobotRun r;
+    r.robot(robot.robot);
+    r.viewpoint_count(robot.viewpoint_count);
+    out.robots().push_back(r);
+  }
   out.mode(info.mode);
   out.finished(info.finished);
   return out;
@@ -215,6 +223,10 @@ RunInfo FromIdl(const msg::RunInfo& info) {
   out.seed = info.seed();
   out.change_ratio = info.change_ratio();
   out.viewpoint_count = info.viewpoint_count();
+  out.robots.reserve(info.robots().size());
+  for (const auto& robot : info.robots()) {
+    out.robots.push_back(RobotRun{robot.robot(), robot.viewpoint_count()});
+  }
   out.mode = info.mode();
   out.finished = info.finished();
   return out;

@@ -114,6 +114,12 @@ Recording ReadRecording(const std::string& path) {
     throw ConfigError(path + (reader.error().empty() ? ": an empty recording"
                                                      : ": not a recording: " + reader.error()));
   }
+  // Viewpoints are collated by seq: a fleet's recording (several robots) would mix its robots.
+  if (out.run_info && out.run_info->robots().size() > 1) {
+    throw ConfigError(path + ": a recording of " + std::to_string(out.run_info->robots().size()) +
+                      " robots; reading a fleet's recording is not supported yet (the file "
+                      "holds every sample, each naming its robot)");
+  }
   out.damage = reader.error();
   return out;
 }

@@ -2,7 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
+#include <map>
+#include <memory>
 #include <vector>
 
 #include "EstimatePubSubTypes.h"
@@ -32,9 +35,9 @@ double SecondsSince(Clock::time_point t) {
 
 class RelocatorStage {
  public:
-  RelocatorStage(const RelocatorStageOptions& options, RelocatorCore* core)
+  RelocatorStage(const RelocatorStageOptions& options, RelocatorCoreFactory make_core)
       : options_(options),
-        core_(core),
+        make_core_(std::move(make_core)),
         participant_(options.name, options.common.domain, DdsSettingsOf(options.common)),
         run_info_(participant_, topics::kRunInfo, QosPreset::kLatched, &wakeup_),
         global_map_(participant_, topics::kGlobalMap, QosPreset::kLatched, &wakeup_),
@@ -56,8 +59,30 @@ class RelocatorStage {
   }
 
  private:
+  // One robot's relocation: its core, and the local maps it has had.
+  struct Lane {
+    std::unique_ptr<RelocatorCore> core;
+    std::uint32_t viewpoint_count = 0;
+    SequenceTracker tracker{1};
+    LocalMapDecoder decoder;
+    std::uint64_t last_seq = 0;
+    std::uint64_t published = 0;
+    std::uint64_t undecoded = 0;  // local maps that were deltas on a map not held
+    RelocationState last_state = RelocationState::kWaitingForMap;
+  };
+
   bool Done() const {
-    return run_.run_id() && run_.viewpoint_count() > 0 && last_seq_ >= run_.viewpoint_count();
+    if (!run_.run_id() || lanes_.empty()) return false;
+    for (const auto& [robot, lane] : lanes_) {
+      if (lane.viewpoint_count == 0 || lane.last_seq < lane.viewpoint_count) return false;
+    }
+    return true;
+  }
+
+  bool HasMap() const {
+    return !lanes_.empty() && std::all_of(lanes_.begin(), lanes_.end(), [](const auto& l) {
+      return l.second.core->has_map();
+    });
   }
 
   void Poll() {
@@ -70,14 +95,14 @@ class RelocatorStage {
     if (!run_.run_id()) return;  // local maps wait in the reader until the run is known
     if (!ready_sent_ && local_map_.matched() > 0) {
       const double waited = SecondsSince(run_start_);
-      if (core_->has_map() || waited >= options_.map_wait_s) {
-        if (!core_->has_map()) {
+      if (HasMap() || waited >= options_.map_wait_s) {
+        if (!HasMap()) {
           spdlog::warn(
               "no usable global map after {:.1f} s: estimates say waiting-for-map until one "
               "arrives",
               waited);
         }
-        acks_.Send(*run_.run_id(), 0);
+        acks_.SendReady(*run_.run_id());
         ready_sent_ = true;
       }
     }
@@ -100,13 +125,15 @@ class RelocatorStage {
     const bool replaces = run_.run_id().has_value();
     if (!run_.OnRunInfo(info)) return;
     if (replaces) LogStats("run replaced");  // what the run it replaces got and rejected
-    core_->Reset(info.seed());
-    tracker_ = SequenceTracker(1);
-    decoder_.Reset();
+    lanes_.clear();
+    for (const auto& [robot, count] : run_.robots()) {
+      Lane& lane = lanes_[robot];
+      lane.core = make_core_(robot);
+      lane.core->Reset(info.seed());
+      lane.viewpoint_count = count;
+    }
     ready_sent_ = false;
     replay_early_ = true;
-    last_seq_ = 0;
-    published_ = 0;
     run_start_ = Clock::now();
     if (auto map = maps_.TakeWhole(*run_.run_id())) ApplyMap(*map);
   }
@@ -130,6 +157,7 @@ class RelocatorStage {
     if (auto map = maps_.TakeWhole(*run_.run_id())) ApplyMap(*map);
   }
 
+  // Every robot's relocator gets the run's map (the robots share it).
   void ApplyMap(const GlobalMap& map) {
     spdlog::info(
         "global map whole: {} landmarks, {:.2f} s after its first part came, {:.2f} s after the "
@@ -139,7 +167,11 @@ class RelocatorStage {
         SecondsSince(run_start_));
     first_part_at_.reset();
     std::string why;
-    if (!core_->SetGlobalMap(map, &why)) {
+    bool refused = false;
+    for (auto& [robot, lane] : lanes_) {
+      if (!lane.core->SetGlobalMap(map, &why)) refused = true;
+    }
+    if (refused) {
       ++maps_refused_;
       spdlog::warn("global map refused ({} landmarks): {}; waiting for a usable one",
                    map.landmarks.size(),
@@ -147,19 +179,28 @@ class RelocatorStage {
     }
   }
 
+  // An admitted local map is of a robot of the run: it has a lane.
   void Handle(const msg::LocalMap& m) {
+    const std::uint32_t robot = m.header().robot();
+    Lane& lane = lanes_.at(robot);
     const std::uint64_t seq = m.header().seq();
     // Every map goes through the decoder, also one dropped below as repeated or older: a
     // restarted SEIF replays its new map's first viewpoints, and the deltas after them need them.
     LocalMap whole;
-    const auto decoded = decoder_.Apply(FromIdl(m), DeltaOf(m), &whole);
-    switch (tracker_.Observe(seq)) {
+    const auto decoded = lane.decoder.Apply(FromIdl(m), DeltaOf(m), &whole);
+    switch (lane.tracker.Observe(seq)) {
       case SequenceTracker::Verdict::kDuplicate:
       case SequenceTracker::Verdict::kStale:
-        spdlog::warn("local map {}: repeated or older than {}; dropped", seq, last_seq_);
+        spdlog::warn("{}local map {}: repeated or older than {}; dropped",
+                     RobotPrefix(robot),
+                     seq,
+                     lane.last_seq);
         return;
       case SequenceTracker::Verdict::kGap:
-        spdlog::warn("local map {}: {} missing before it so far", seq, tracker_.missing());
+        spdlog::warn("{}local map {}: {} missing before it so far",
+                     RobotPrefix(robot),
+                     seq,
+                     lane.tracker.missing());
         break;
       case SequenceTracker::Verdict::kNext:
         break;
@@ -167,10 +208,11 @@ class RelocatorStage {
     if (!LocalMapDecoder::Whole(decoded)) {
       // A delta on a map not held (joined late, a map lost): this viewpoint's estimate says
       // no-hypothesis, so that every consumer still gets one, until a whole map comes.
-      if (undecoded_++ == 0) {
+      if (lane.undecoded++ == 0) {
         spdlog::warn(
-            "local map {}: {}; estimates say no-hypothesis until a whole map comes (further ones "
-            "counted)",
+            "{}local map {}: {}; estimates say no-hypothesis until a whole map comes (further "
+            "ones counted)",
+            RobotPrefix(robot),
             seq,
             decoded == LocalMapDecoder::Result::kNoBase ? "a delta on a map not held"
                                                         : "a delta that does not fit the map held");
@@ -178,16 +220,17 @@ class RelocatorStage {
       Estimate none;
       none.stamp = FromIdl(m.header());
       none.state = RelocationState::kNoHypothesis;
-      Publish(none, seq);
+      Publish(lane, none, robot, seq);
       return;
     }
-    const std::optional<Estimate> estimate = core_->Process(whole);
+    const std::optional<Estimate> estimate = lane.core->Process(whole);
     if (!estimate) return;
-    Publish(*estimate, seq);
-    if (seq % 50 == 0 || estimate->state != last_state_) {
+    Publish(lane, *estimate, robot, seq);
+    if (seq % 50 == 0 || estimate->state != lane.last_state) {
       spdlog::info(
-          "viewpoint {}: {}, {} hypotheses, {} features, best {}/{}, robot at ({:.2f}, {:.2f}), "
-          "{:.2f} ms",
+          "{}viewpoint {}: {}, {} hypotheses, {} features, best {}/{}, robot at ({:.2f}, "
+          "{:.2f}), {:.2f} ms",
+          RobotPrefix(robot),
           seq,
           ToString(estimate->state),
           estimate->hypotheses,
@@ -197,39 +240,47 @@ class RelocatorStage {
           estimate->robot_in_global.x(),
           estimate->robot_in_global.y(),
           estimate->compute_ms);
-      last_state_ = estimate->state;
+      lane.last_state = estimate->state;
     }
   }
 
-  void Publish(const Estimate& estimate, std::uint64_t seq) {
+  void Publish(Lane& lane, const Estimate& estimate, std::uint32_t robot, std::uint64_t seq) {
     estimate_.Write(ToIdl(estimate, options_.name), [] { return !ShutdownRequested(); });
-    ++published_;
-    last_seq_ = seq;
-    acks_.Send(*run_.run_id(), seq);
+    ++lane.published;
+    lane.last_seq = seq;
+    acks_.Send(*run_.run_id(), robot, seq);
+  }
+
+  // "robot 3: " when the run has several robots, nothing when it has one.
+  std::string RobotPrefix(std::uint32_t robot) const {
+    return lanes_.size() > 1 ? fmt::format("robot {}: ", robot) : std::string();
   }
 
   void LogStats(const char* when) const {
-    if (!run_.run_id()) {
+    if (!run_.run_id() || lanes_.empty()) {
       spdlog::info("{}: no run", when);
       return;
     }
-    spdlog::info(
-        "{}: {} estimates published, {}; rejected: {}, {} duplicates, {} stale, {} missing local "
-        "maps, {} local maps without their base, {} maps refused, {} map parts refused",
-        when,
-        published_,
-        core_->Stats(),
-        run_.Counts(),
-        tracker_.duplicates(),
-        tracker_.stale(),
-        tracker_.missing(),
-        undecoded_,
-        maps_refused_,
-        maps_.refused());
+    for (const auto& [robot, lane] : lanes_) {
+      spdlog::info(
+          "{}: {}{} estimates published, {}; rejected: {}, {} duplicates, {} stale, {} missing "
+          "local maps, {} local maps without their base, {} maps refused, {} map parts refused",
+          when,
+          RobotPrefix(robot),
+          lane.published,
+          lane.core->Stats(),
+          run_.Counts(),
+          lane.tracker.duplicates(),
+          lane.tracker.stale(),
+          lane.tracker.missing(),
+          lane.undecoded,
+          maps_refused_,
+          maps_.refused());
+    }
   }
 
   const RelocatorStageOptions& options_;
-  RelocatorCore* const core_;
+  const RelocatorCoreFactory make_core_;
   Wakeup wakeup_;
   Participant participant_;
   Reader<msg::RunInfoPubSubType> run_info_;
@@ -239,16 +290,11 @@ class RelocatorStage {
   AckSender acks_;
   RunFollower run_;
   MapAssembler maps_;
+  std::map<std::uint32_t, Lane> lanes_;  // by robot, for the current run
   std::vector<msg::LocalMap> early_local_;
-  SequenceTracker tracker_{1};
   bool ready_sent_ = false;
   bool replay_early_ = false;
-  std::uint64_t last_seq_ = 0;
-  std::uint64_t published_ = 0;
   std::uint64_t maps_refused_ = 0;
-  LocalMapDecoder decoder_;
-  std::uint64_t undecoded_ = 0;  // local maps that were deltas on a map not held
-  RelocationState last_state_ = RelocationState::kWaitingForMap;
   Clock::time_point run_start_ = Clock::now();
   std::optional<Clock::time_point> first_part_at_;  // of the map being put together
   ShutdownCallback on_shutdown_;
@@ -268,8 +314,8 @@ void AddRelocatorStageOptions(CLI::App& app, RelocatorStageOptions& options) {
   AddCommonOptions(app, options.common);
 }
 
-int RunRelocatorStage(const RelocatorStageOptions& options, RelocatorCore* core) {
-  RelocatorStage stage(options, core);
+int RunRelocatorStage(const RelocatorStageOptions& options, RelocatorCoreFactory make_core) {
+  RelocatorStage stage(options, std::move(make_core));
   return stage.Run();
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -15,6 +16,7 @@
 #include "OdometryPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
 #include "ScanPubSubTypes.h"
+#include "reloc/common/config_error.h"
 #include "reloc/common/lockstep.h"
 #include "reloc/common/rng.h"
 #include "reloc/common/scenario.h"
@@ -37,12 +39,18 @@ std::string Join(const std::vector<std::string>& names) {
   return out;
 }
 
+std::map<std::uint32_t, std::uint32_t> RobotsOf(const Fleet& fleet) {
+  std::map<std::uint32_t, std::uint32_t> robots;
+  for (const auto& source : fleet) robots[source->robot()] = source->viewpoint_count();
+  return robots;
+}
+
 class SourceNode {
  public:
   SourceNode(const SourceNodeOptions& options, SourceFactory factory)
       : options_(options),
         factory_(std::move(factory)),
-        source_(factory_(NewRandomId())),
+        fleet_(MakeFleet(NewRandomId())),
         participant_(
             options.participant_name, options.common.domain, DdsSettingsOf(options.common)),
         run_info_(participant_, topics::kRunInfo, dds::QosPreset::kLatched),
@@ -57,23 +65,27 @@ class SourceNode {
 
   int Run() {
     const auto& timing = options_.scenario.timing();
-    const auto n = source_->viewpoint_count();
-    spdlog::info("run {:016x}: scenario '{}', seed {}, change ratio {}, {} viewpoints, mode {}",
-                 source_->run_id(),
-                 options_.scenario.name(),
-                 options_.scenario.seed(),
-                 options_.scenario.change().ratio(),
-                 n,
-                 TimingModeName(timing.mode()));
-    spdlog::info("{}", source_->Describe());
+    const RunInfo info = FleetRunInfo(fleet_, false);
+    spdlog::info(
+        "run {:016x}: scenario '{}', seed {}, change ratio {}, {} viewpoints of {} robot(s), "
+        "mode {}",
+        info.stamp.run_id,
+        options_.scenario.name(),
+        options_.scenario.seed(),
+        options_.scenario.change().ratio(),
+        info.viewpoint_count,
+        fleet_.size(),
+        TimingModeName(timing.mode()));
+    for (const auto& source : fleet_)
+      spdlog::info("robot {}: {}", source->robot(), source->Describe());
     spdlog::info("DDS profile: {}", participant_.profile_path());
 
     const bool lockstep = timing.mode() == config::Timing::LOCKSTEP;
+    gate_.set_run(fleet_.front()->run_id(), RobotsOf(fleet_));
     if (lockstep && options_.resume && !Resume()) return Stopped();
-    gate_.set_run(source_->run_id(), source_->viewpoint_count());
     const auto keep_trying = [] { return !ShutdownRequested(); };
-    if (!run_info_.Write(ToIdl(source_->run_info(false)), keep_trying)) return 1;
-    const GlobalMap map = source_->global_map();
+    if (!run_info_.Write(ToIdl(FleetRunInfo(fleet_, false)), keep_trying)) return 1;
+    const GlobalMap map = fleet_.front()->global_map();
     const std::size_t parts =
         dds::WriteMap(global_map_, map, options_.map_part_landmarks, keep_trying);
     if (parts == 0) return 1;
@@ -83,39 +95,20 @@ class SourceNode {
 
     if (lockstep) {
       spdlog::info("lockstep: waiting for consumers: {}", Join(gate_.book().expected()));
-      if (!gate_.Await(0)) return Stopped();
+      if (!gate_.AwaitReady()) return Stopped();
     } else {
       // Realtime and free: the expected consumers, if any, start together (each one's ready ack
       // says its inputs and outputs are matched), so that none misses the first viewpoints of a
       // stream nothing else holds back (a writer keeps only its history for late joiners).
       if (!gate_.book().expected().empty()) {
         spdlog::info("waiting for the consumers to be ready: {}", Join(gate_.book().expected()));
-        if (!gate_.Await(0)) return Stopped();
+        if (!gate_.AwaitReady()) return Stopped();
       }
       if (!AwaitReaders(options_.wait_readers, options_.wait_truth_readers)) return Stopped();
     }
-    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-        timing.mode() == config::Timing::REALTIME ? 1.0 / timing.rate_hz() : 0.0));
-    auto next_tick = Clock::now();
-    while (!source_->done()) {
-      Heartbeat();
-      if (ShutdownRequested()) return Stopped();
-      const SensorViewpoint viewpoint = source_->Next();
-      const auto seq = viewpoint.odometry.stamp.seq;
-      if (!odometry_.Write(ToIdl(viewpoint.odometry), keep_trying) ||
-          !scan_.Write(ToIdl(viewpoint.scan), keep_trying) ||
-          !ground_truth_.Write(ToIdl(viewpoint.truth), keep_trying)) {
-        return Stopped();
-      }
-      spdlog::debug("viewpoint {}/{}: {} returns", seq, n, viewpoint.scan.returns.size());
-      if (seq % 50 == 0 || seq == n) spdlog::info("viewpoint {}/{} published", seq, n);
-      if (lockstep && !gate_.Await(seq)) return Stopped();
-      if (timing.mode() == config::Timing::REALTIME) {
-        next_tick += period;
-        std::this_thread::sleep_until(next_tick);
-      }
-    }
-    run_info_.Write(ToIdl(source_->run_info(true)), keep_trying);
+    const bool published = lockstep ? PublishLockstep() : PublishTimed();
+    if (!published) return Stopped();
+    run_info_.Write(ToIdl(FleetRunInfo(fleet_, true)), keep_trying);
     // Nothing is lost at the end: wait until every matched reader has every sample.
     const auto timeout = std::chrono::milliseconds(5000);
     const bool delivered =
@@ -124,25 +117,136 @@ class SourceNode {
     if (!delivered) spdlog::warn("some readers did not acknowledge every sample within 5 s");
     spdlog::info(
         "done: {} viewpoints published; acknowledgements rejected: {} of consumers not "
-        "expected, {} beyond the run's last viewpoint",
-        n,
+        "expected, {} beyond the run's last viewpoint, {} of a robot not in the run",
+        info.viewpoint_count,
         gate_.book().unexpected_acks(),
-        gate_.book().acks_beyond_run());
+        gate_.book().acks_beyond_run(),
+        gate_.book().unknown_robot_acks());
     return 0;
   }
 
  private:
+  Fleet MakeFleet(std::uint64_t run_id) {
+    Fleet fleet = factory_(run_id);
+    if (fleet.empty()) throw ConfigError("the source has no robot to play");
+    std::set<std::uint32_t> robots;
+    for (const auto& source : fleet) {
+      if (!robots.insert(source->robot()).second) {
+        throw ConfigError("robot " + std::to_string(source->robot()) + " played twice");
+      }
+    }
+    return fleet;
+  }
+
+  // One viewpoint of one robot on the sensor topics; false on shutdown.
+  bool Publish(SensorSource& source) {
+    const auto keep_trying = [] { return !ShutdownRequested(); };
+    const SensorViewpoint viewpoint = source.Next();
+    const auto seq = viewpoint.odometry.stamp.seq;
+    if (!odometry_.Write(ToIdl(viewpoint.odometry), keep_trying) ||
+        !scan_.Write(ToIdl(viewpoint.scan), keep_trying) ||
+        !ground_truth_.Write(ToIdl(viewpoint.truth), keep_trying)) {
+      return false;
+    }
+    const auto n = source.viewpoint_count();
+    spdlog::debug("robot {} viewpoint {}/{}: {} returns",
+                  source.robot(),
+                  seq,
+                  n,
+                  viewpoint.scan.returns.size());
+    if (seq % 50 == 0 || seq == n) {
+      if (fleet_.size() == 1) {
+        spdlog::info("viewpoint {}/{} published", seq, n);
+      } else {
+        spdlog::info("robot {}: viewpoint {}/{} published", source.robot(), seq, n);
+      }
+    }
+    return true;
+  }
+
+  // Each robot's next viewpoint once its last one is acknowledged by every consumer, robots in
+  // turn; false on shutdown.
+  bool PublishLockstep() {
+    const auto all_done = [this] {
+      return std::all_of(fleet_.begin(), fleet_.end(), [](const auto& s) { return s->done(); });
+    };
+    while (!all_done()) {
+      Heartbeat();
+      if (ShutdownRequested()) return false;
+      bool any = false;
+      for (auto& source : fleet_) {
+        const std::uint64_t last = source->next_seq() - 1;
+        if (source->done() || !gate_.Acknowledged(source->robot(), last)) continue;
+        if (!Publish(*source)) return false;
+        any = true;
+      }
+      if (any) continue;
+      const bool moved = gate_.AwaitUntil(
+          [&] {
+            return std::any_of(fleet_.begin(), fleet_.end(), [this](const auto& s) {
+              return !s->done() && gate_.Acknowledged(s->robot(), s->next_seq() - 1);
+            });
+          },
+          [&] {
+            std::string waits;
+            for (const auto& s : fleet_) {
+              if (s->done()) continue;
+              const auto last = s->next_seq() - 1;
+              waits += fmt::format("{}robot {} viewpoint {} still waits for: {}",
+                                   waits.empty() ? "" : "; ",
+                                   s->robot(),
+                                   last,
+                                   Join(gate_.book().Missing(s->robot(), last)));
+            }
+            return waits;
+          });
+      if (!moved) return false;
+    }
+    return true;
+  }
+
+  // Realtime and free: every robot's next viewpoint, at rate_hz or as fast as the readers take
+  // them; false on shutdown.
+  bool PublishTimed() {
+    const auto& timing = options_.scenario.timing();
+    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+        timing.mode() == config::Timing::REALTIME ? 1.0 / timing.rate_hz() : 0.0));
+    auto next_tick = Clock::now();
+    bool any = true;
+    while (any) {
+      any = false;
+      Heartbeat();
+      if (ShutdownRequested()) return false;
+      for (auto& source : fleet_) {
+        if (source->done()) continue;
+        if (!Publish(*source)) return false;
+        any = true;
+      }
+      if (any && timing.mode() == config::Timing::REALTIME) {
+        next_tick += period;
+        std::this_thread::sleep_until(next_tick);
+      }
+    }
+    return true;
+  }
+
   int Stopped() {
-    spdlog::info("stopped by signal at viewpoint {} of {}",
-                 source_->next_seq() - 1,
-                 source_->viewpoint_count());
+    std::string where;
+    for (const auto& s : fleet_) {
+      where += fmt::format("{}robot {} at viewpoint {} of {}",
+                           where.empty() ? "" : ", ",
+                           s->robot(),
+                           s->next_seq() - 1,
+                           s->viewpoint_count());
+    }
+    spdlog::info("stopped by signal: {}", where);
     return 1;
   }
 
   // Listens for the consumers' latest acknowledgements; when they are on a run, takes that run
-  // over: the same run id, the source advanced past the last viewpoint they finished (the
-  // simulator's draws are a function of the seed and the viewpoint, a dataset is fixed: the rest
-  // is what the killed source would have published). False on shutdown.
+  // over: the same run id, each robot's source advanced past the last viewpoint they finished of
+  // it (the simulator's draws are a function of the seed and the viewpoint, a dataset is fixed:
+  // the rest is what the killed source would have published). False on shutdown.
   bool Resume() {
     spdlog::info("resume: listening {:.1f} s for the consumers' acknowledgements",
                  options_.resume_wait_s);
@@ -157,7 +261,8 @@ class SourceNode {
       acks.clear();
       gate_.acks().Take(&acks);
       for (const auto& ack : acks) {
-        heard.push_back(HeardAck{ack.header().run_id(), ack.consumer(), ack.header().seq()});
+        heard.push_back(HeardAck{
+            ack.header().run_id(), ack.consumer(), ack.header().seq(), ack.header().robot()});
         heard_from.insert(ack.consumer());
       }
       // Every consumer heard: their histories are in (one more turn for stragglers). Resume
@@ -172,18 +277,25 @@ class SourceNode {
     }
     const std::optional<ResumePoint> point = FindResumePoint(gate_.book().expected(), heard);
     if (!point) {
-      spdlog::info("resume: no consumer is on a run; starting run {:016x}", source_->run_id());
+      spdlog::info("resume: no consumer is on a run; starting run {:016x}",
+                   fleet_.front()->run_id());
       return true;
     }
-    source_ = factory_(point->run_id);
-    while (source_->next_seq() <= point->last_done && !source_->done()) source_->Next();
-    for (const auto& ack : heard) {
-      if (ack.run_id == point->run_id) gate_.book().Record(ack.consumer, ack.seq);
+    fleet_ = MakeFleet(point->run_id);
+    gate_.set_run(point->run_id, RobotsOf(fleet_));
+    for (auto& source : fleet_) {
+      const auto done = point->last_done.find(source->robot());
+      const std::uint64_t last = done == point->last_done.end() ? 0 : done->second;
+      while (source->next_seq() <= last && !source->done()) source->Next();
+      spdlog::info("resume: run {:016x}, robot {} continues after viewpoint {} of {}",
+                   point->run_id,
+                   source->robot(),
+                   last,
+                   source->viewpoint_count());
     }
-    spdlog::info("resume: run {:016x} continues after viewpoint {} of {}",
-                 point->run_id,
-                 point->last_done,
-                 source_->viewpoint_count());
+    for (const auto& ack : heard) {
+      if (ack.run_id == point->run_id) gate_.book().Record(ack.consumer, ack.robot, ack.seq);
+    }
     return true;
   }
 
@@ -204,7 +316,7 @@ class SourceNode {
 
   const SourceNodeOptions& options_;
   SourceFactory factory_;
-  std::unique_ptr<SensorSource> source_;  // the simulator or a dataset player
+  Fleet fleet_;  // the simulator's robots, a dataset player's
   dds::Participant participant_;
   dds::Writer<msg::RunInfoPubSubType> run_info_;
   dds::Writer<msg::GlobalMapPartPubSubType> global_map_;
@@ -216,6 +328,17 @@ class SourceNode {
 };
 
 }  // namespace
+
+RunInfo FleetRunInfo(const Fleet& fleet, bool finished) {
+  RunInfo info = fleet.front()->run_info(finished);
+  info.robots.clear();
+  info.viewpoint_count = 0;
+  for (const auto& [robot, count] : RobotsOf(fleet)) {
+    info.robots.push_back(RobotRun{robot, count});
+    info.viewpoint_count += count;
+  }
+  return info;
+}
 
 int RunSourceNode(const SourceNodeOptions& options, SourceFactory factory) {
   SourceNode node(options, std::move(factory));

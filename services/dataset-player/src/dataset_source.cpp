@@ -49,6 +49,29 @@ std::string ResolveDatasetDirectory(const config::Scenario& scenario,
                     "\nset RELOC_DATA_DIR to the folder that holds it, or pass --dataset-dir");
 }
 
+std::vector<DatasetSource> ReadFleet(const config::Scenario& scenario,
+                                     const std::string& directory) {
+  std::vector<DatasetSource> fleet;
+  if (scenario.dataset().robots_size() == 0) {
+    fleet.emplace_back(scenario, directory, 0);
+    return fleet;
+  }
+  for (const auto robot : scenario.dataset().robots()) {
+    config::Scenario one = scenario;
+    one.mutable_dataset()->set_robot(robot);
+    one.mutable_dataset()->clear_robots();
+    fleet.emplace_back(one, directory, 0);
+    const GlobalMap first = fleet.front().global_map();
+    const GlobalMap mine = fleet.back().global_map();
+    if (mine.landmarks != first.landmarks) {
+      throw ConfigError("dataset robots " + std::to_string(scenario.dataset().robots(0)) + " and " +
+                        std::to_string(robot) +
+                        " see different landmark maps: a fleet needs one map");
+    }
+  }
+  return fleet;
+}
+
 DatasetSource::DatasetSource(const config::Scenario& scenario,
                              const std::string& directory,
                              std::uint64_t run_id)
@@ -140,8 +163,10 @@ void DatasetSource::Cut(const MrclamRobotData& data) {
       continue;
     }
     const std::uint64_t seq = viewpoints_.size() + 1;
-    const StampedSeq stamp{
-        run_id_, seq, static_cast<std::int64_t>(std::llround((t - start) * 1e9))};
+    const StampedSeq stamp{run_id_,
+                           seq,
+                           static_cast<std::int64_t>(std::llround((t - start) * 1e9)),
+                           static_cast<std::uint32_t>(d.robot())};
     SensorViewpoint v;
     v.odometry.stamp = stamp;
     v.odometry.prev_from_current = motion;
@@ -204,12 +229,12 @@ void DatasetSource::Cut(const MrclamRobotData& data) {
 
 GlobalMap DatasetSource::global_map() const {
   GlobalMap map = map_;
-  map.stamp = StampedSeq{run_id_, 0, 0};
+  map.stamp = StampedSeq{run_id_, 0, 0, 0};
   return map;
 }
 
 RunInfo DatasetSource::run_info(bool finished) const {
-  return MakeRunInfo(scenario_, run_id_, viewpoint_count(), finished);
+  return MakeRunInfo(scenario_, run_id_, {RobotRun{robot(), viewpoint_count()}}, finished);
 }
 
 SensorViewpoint DatasetSource::Next() {

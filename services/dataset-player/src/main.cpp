@@ -26,6 +26,12 @@ int main(int argc, char** argv) {
   app.add_option(
       "--dataset-dir", dataset_dir, "The dataset's folder (overrides dataset.directory)");
   app.add_option("--robot", robot, "Override dataset.robot (MR.CLAM: 1 to 5)");
+  std::vector<std::uint32_t> robots;
+  app.add_option("--robots",
+                 robots,
+                 "A fleet: play these robots together in one run (overrides dataset.robots; "
+                 "comma-separated)")
+      ->delimiter(',');
   return reloc::RunMain("dataset-player", app, argc, argv, [&] {
     reloc::SetupCommon("dataset-player", cli.node.common);
     reloc::ApplySourceOptions(cli, !describe);
@@ -38,18 +44,29 @@ int main(int argc, char** argv) {
       cli.node.scenario.mutable_dataset()->set_robot(*robot);
       reloc::CheckScenario(cli.node.scenario, "--robot");
     }
+    if (!robots.empty()) {
+      auto* d = cli.node.scenario.mutable_dataset();
+      d->clear_robots();
+      for (const auto r : robots) d->add_robots(r);
+      reloc::CheckScenario(cli.node.scenario, "--robots");
+    }
     const std::string dir = reloc::dataset::ResolveDatasetDirectory(cli.node.scenario, dataset_dir);
     if (describe) {
       return reloc::dataset::PrintDescription(cli.node.scenario, dir, std::cout, map_csv);
     }
     cli.node.participant_name = "dataset-player";
     // Read and cut once (the files are checked here, before any DDS): a resume makes the same
-    // viewpoints under the run id it takes over.
-    const reloc::dataset::DatasetSource first(cli.node.scenario, dir, 0);
+    // viewpoints under the run id it takes over. A fleet: every robot's data, over one map.
+    const std::vector<reloc::dataset::DatasetSource> robots =
+        reloc::dataset::ReadFleet(cli.node.scenario, dir);
     return reloc::RunSourceNode(cli.node, [&](std::uint64_t run_id) {
-      auto source = std::make_unique<reloc::dataset::DatasetSource>(first);
-      source->set_run_id(run_id);
-      return source;
+      reloc::Fleet fleet;
+      for (const auto& robot : robots) {
+        auto source = std::make_unique<reloc::dataset::DatasetSource>(robot);
+        source->set_run_id(run_id);
+        fleet.push_back(std::move(source));
+      }
+      return fleet;
     });
   });
 }

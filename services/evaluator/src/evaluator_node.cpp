@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <map>
 #include <memory>
 
 #include "EstimatePubSubTypes.h"
@@ -37,32 +39,57 @@ class Evaluator {
     spdlog::info("evaluator '{}': waiting for the estimates of {}",
                  options_.name,
                  fmt::join(options_.schemes, ", "));
-    const bool complete =
-        stage_.Run(options_.timeout_s,
-                   {[this](const msg::RunInfo& info, bool starts) {
-                      if (starts) StartRun(info);
-                    },
-                    [this] { Advance(); },
-                    [this] { return Done(); },
-                    [this] { return fmt::format(" at viewpoint {}", collation_.settled()); }});
+    const bool complete = stage_.Run(options_.timeout_s,
+                                     {[this](const msg::RunInfo& info, bool starts) {
+                                        if (starts) StartRun(info);
+                                      },
+                                      [this] { Advance(); },
+                                      [this] { return Done(); },
+                                      [this] { return Where(); }});
     Finish(complete);
     stage_.Flush();
-    return complete && collation_.clean() ? 0 : 1;
+    const bool clean =
+        std::all_of(robots_.begin(), robots_.end(), [](const auto& r) { return r.second.clean(); });
+    return complete && clean ? 0 : 1;
   }
 
  private:
   const dds::RunFollower& run() const { return stage_.run(); }
 
   bool Done() const {
-    return run().run_id() && run().viewpoint_count() > 0 &&
-           collation_.settled() >= run().viewpoint_count();
+    if (!run().run_id() || robots_.empty()) return false;
+    for (const auto& [robot, count] : run().robots()) {
+      if (count == 0 || robots_.at(robot).settled() < count) return false;
+    }
+    return true;
+  }
+
+  // " at viewpoint N" (one robot), " at robot 1 viewpoint N, robot 2 viewpoint M" (several).
+  std::string Where() const {
+    std::string where;
+    for (const auto& [robot, collation] : robots_) {
+      where += robots_.size() == 1 ? fmt::format(" at viewpoint {}", collation.settled())
+                                   : fmt::format("{} robot {} viewpoint {}",
+                                                 where.empty() ? " at" : ",",
+                                                 robot,
+                                                 collation.settled());
+    }
+    return where;
+  }
+
+  // "robot 3: " when the run has several robots, nothing when it has one.
+  std::string Prefix(std::uint32_t robot) const {
+    return robots_.size() > 1 ? fmt::format("robot {}: ", robot) : std::string();
   }
 
   void StartRun(const msg::RunInfo& info) {
     if (followed_any_) LogRejections("run replaced");
     followed_any_ = true;
     info_ = info;
-    collation_ = RunCollation(options_.schemes);
+    robots_.clear();
+    for (const auto& [robot, count] : run().robots()) {
+      robots_.emplace(robot, RunCollation(options_.schemes));
+    }
     if (journal_) {
       journal_->Begin(
           info,
@@ -71,18 +98,22 @@ class Evaluator {
     }
   }
 
+  // Admitted samples are of a robot of the run: it has a collation.
   void AddTruth(const msg::GroundTruth& t) {
     const std::uint64_t seq = t.header().seq();
-    switch (collation_.AddTruth(seq, FromIdl(t.robot_in_world()))) {
+    RunCollation& collation = robots_.at(t.header().robot());
+    switch (collation.AddTruth(seq, FromIdl(t.robot_in_world()))) {
       case RunCollation::Verdict::kNonFinite:
-        if (collation_.nonfinite_truths() == 1) {
+        if (Total(&RunCollation::nonfinite_truths) == 1) {
           spdlog::warn("ground_truth seq {}: non-finite pose rejected (further ones counted)", seq);
         }
         return;
       case RunCollation::Verdict::kRepeat:
         return;
       case RunCollation::Verdict::kJoined:
-        spdlog::warn("joined at viewpoint {}: earlier viewpoints are not in this record", seq);
+        spdlog::warn("{}joined at viewpoint {}: earlier viewpoints are not in this record",
+                     Prefix(t.header().robot()),
+                     seq);
         break;
       default:
         break;
@@ -91,14 +122,15 @@ class Evaluator {
   }
 
   void AddEstimate(const msg::Estimate& e) {
-    switch (collation_.AddEstimate(e.scheme(), FromIdl(e))) {
+    RunCollation& collation = robots_.at(e.header().robot());
+    switch (collation.AddEstimate(e.scheme(), FromIdl(e))) {
       case RunCollation::Verdict::kNotAskedFor:
-        if (collation_.not_asked_for() == 1) {
+        if (Total(&RunCollation::not_asked_for) == 1) {
           spdlog::warn("estimates of '{}': not asked for, ignored", e.scheme());
         }
         return;
       case RunCollation::Verdict::kNonFinite:
-        if (collation_.nonfinite_estimates() == 1) {
+        if (Total(&RunCollation::nonfinite_estimates) == 1) {
           spdlog::warn(
               "{} estimate seq {}: valid with a non-finite pose, rejected (further ones counted)",
               e.scheme(),
@@ -108,10 +140,11 @@ class Evaluator {
       case RunCollation::Verdict::kRepeat:
         return;
       case RunCollation::Verdict::kRecordedAfterGap:
-        spdlog::warn("{}: estimates missing before viewpoint {} ({} so far)",
+        spdlog::warn("{}{}: estimates missing before viewpoint {} ({} so far)",
+                     Prefix(e.header().robot()),
                      e.scheme(),
                      e.header().seq(),
-                     collation_.missing(e.scheme()));
+                     collation.missing(e.scheme()));
         break;
       default:
         break;
@@ -119,19 +152,29 @@ class Evaluator {
     if (journal_) journal_->Add(e);
   }
 
-  // Acknowledges every viewpoint settled, in order; nothing before it is journaled.
+  // A count over every robot's collation.
+  std::uint64_t Total(std::uint64_t (RunCollation::*count)() const) const {
+    std::uint64_t total = 0;
+    for (const auto& [robot, collation] : robots_) total += (collation.*count)();
+    return total;
+  }
+
+  // Acknowledges every viewpoint settled, in order per robot; nothing before it is journaled.
   void Advance() {
     if (journal_) journal_->Flush();
-    while (const auto settled = collation_.Settle()) {
-      if (!settled->complete) {
-        spdlog::warn("viewpoint {}: recorded incomplete (samples missing)", settled->seq);
-      }
-      stage_.Acknowledge(settled->seq);
-      if (settled->seq % options_.progress_every == 0 || settled->seq == run().viewpoint_count()) {
-        spdlog::info(
-            "{}",
-            ProgressLine(
-                collation_.record(), options_.schemes, settled->seq, run().viewpoint_count()));
+    for (auto& [robot, collation] : robots_) {
+      const std::uint32_t count = run().robots().at(robot);
+      while (const auto settled = collation.Settle()) {
+        if (!settled->complete) {
+          spdlog::warn(
+              "{}viewpoint {}: recorded incomplete (samples missing)", Prefix(robot), settled->seq);
+        }
+        stage_.Acknowledge(robot, settled->seq);
+        if (settled->seq % options_.progress_every == 0 || settled->seq == count) {
+          spdlog::info("{}{}",
+                       Prefix(robot),
+                       ProgressLine(collation.record(), options_.schemes, settled->seq, count));
+        }
       }
     }
   }
@@ -142,42 +185,49 @@ class Evaluator {
         "pose, {} estimates of schemes not asked for, {} repeated or older truths",
         when,
         run().Counts(),
-        collation_.nonfinite_truths(),
-        collation_.nonfinite_estimates(),
-        collation_.not_asked_for(),
-        collation_.repeated_truths());
+        Total(&RunCollation::nonfinite_truths),
+        Total(&RunCollation::nonfinite_estimates),
+        Total(&RunCollation::not_asked_for),
+        Total(&RunCollation::repeated_truths));
   }
 
+  // One report per robot: in --out itself for a run of one robot, in --out/robot-N for each of
+  // several.
   void Finish(bool complete) {
     if (!run().run_id()) return;
-    RunReport report;
-    report.complete = complete;
-    report.run_id = *run().run_id();
-    report.scenario = info_.scenario_name();
-    report.seed = info_.seed();
-    report.change_ratio = info_.change_ratio();
-    report.viewpoints = run().viewpoint_count();
-    report.truth_missing = collation_.truth_missing();
-    report.schemes =
-        OrderedSummaries(collation_.record(), options_.schemes, run().viewpoint_count());
-    for (const auto& name : options_.schemes) report.missing[name] = collation_.missing(name);
-    for (const auto& line : SummaryLines(report)) spdlog::info("{}", line);
-    for (const auto& s : options_.schemes) {
-      const bool seen = std::any_of(report.schemes.begin(),
-                                    report.schemes.end(),
-                                    [&](const SchemeSummary& x) { return x.scheme == s; });
-      if (!seen) spdlog::warn("{}: no estimate arrived", s);
+    for (const auto& [robot, collation] : robots_) {
+      const std::uint32_t count = run().robots().at(robot);
+      RunReport report;
+      report.complete = complete;
+      report.run_id = *run().run_id();
+      report.scenario = info_.scenario_name();
+      report.seed = info_.seed();
+      report.change_ratio = info_.change_ratio();
+      report.viewpoints = count;
+      report.truth_missing = collation.truth_missing();
+      report.schemes = OrderedSummaries(collation.record(), options_.schemes, count);
+      for (const auto& name : options_.schemes) report.missing[name] = collation.missing(name);
+      for (const auto& line : SummaryLines(report)) spdlog::info("{}{}", Prefix(robot), line);
+      for (const auto& s : options_.schemes) {
+        const bool seen = std::any_of(report.schemes.begin(),
+                                      report.schemes.end(),
+                                      [&](const SchemeSummary& x) { return x.scheme == s; });
+        if (!seen) spdlog::warn("{}{}: no estimate arrived", Prefix(robot), s);
+      }
+      if (options_.out_dir.empty()) continue;
+      const std::string dir = robots_.size() == 1
+                                  ? options_.out_dir
+                                  : options_.out_dir + "/robot-" + std::to_string(robot);
+      WriteRunRecord(dir, report, collation.record());
+      spdlog::info("{}record written to {}", Prefix(robot), dir);
     }
     LogRejections("summary");
-    if (options_.out_dir.empty()) return;
-    WriteRunRecord(options_.out_dir, report, collation_.record());
-    spdlog::info("record written to {}", options_.out_dir);
   }
 
   const EvaluatorOptions& options_;
   dds::Collector stage_;
   msg::RunInfo info_;
-  RunCollation collation_{{}};
+  std::map<std::uint32_t, RunCollation> robots_;  // by robot, for the followed run
   bool followed_any_ = false;
   std::unique_ptr<RecordJournal> journal_;  // with --out
 };

@@ -13,12 +13,11 @@ namespace reloc::detector {
 namespace {
 
 // The detector on the paired-stage skeleton: a scan and its odometry in, the static returns out.
+// One per robot of a run.
 class DetectorCore : public dds::PairedCore<Scan, msg::Features> {
  public:
   explicit DetectorCore(const config::Scenario& scenario)
       : detector_(scenario.detector(), scenario.laser()) {}
-
-  void Reset() override { detector_.Reset(); }
 
   std::optional<msg::Features> Handle(const Paired& viewpoint) override {
     if (viewpoint.complete()) {
@@ -84,12 +83,11 @@ int RunDetectorNode(const DetectorNodeOptions& options) {
       options.scenario.detector().speed_threshold_mps(),
       options.scenario.detector().gating_distance_m(),
       options.scenario.detector().track_lifetime_viewpoints());
-  DetectorCore core(options.scenario);
   dds::PairedStage<msg::ScanPubSubType, Scan, msg::FeaturesPubSubType> stage(
       options.stage,
       options.common,
       {topics::kScan, "scans", topics::kFeatures, "viewpoints"},
-      &core);
+      [&](std::uint32_t) { return std::make_unique<DetectorCore>(options.scenario); });
   return stage.Run();
 }
 

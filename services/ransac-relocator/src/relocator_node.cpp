@@ -82,8 +82,9 @@ int RunRelocatorNode(const RelocatorNodeOptions& options) {
       r.inlier_radius_m(),
       r.triples_per_feature(),
       r.triangle_tolerance_m());
-  IncrementalRansacCore core(options.scenario.relocator());
-  return dds::RunRelocatorStage(options.stage, &core);
+  return dds::RunRelocatorStage(options.stage, [&](std::uint32_t) {
+    return std::make_unique<IncrementalRansacCore>(options.scenario.relocator());
+  });
 }
 
 void AddRelocatorOptions(CLI::App& app, RelocatorCli& cli) {

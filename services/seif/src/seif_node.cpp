@@ -18,17 +18,12 @@ namespace {
 
 // SEIF on the paired-stage skeleton: features and their odometry in, the local map out. Every
 // viewpoint gets a local map, also one whose features or odometry never came: the relocator and
-// the evaluator see no gap, only a viewpoint that observed nothing.
+// the evaluator see no gap, only a viewpoint that observed nothing. One per robot of a run, each
+// with a map of its own (a new map id: consumers start over on it).
 class SeifCore : public dds::PairedCore<Features, msg::LocalMap> {
  public:
-  SeifCore(const config::Scenario& scenario, std::uint32_t keyframe_every)
-      : scenario_(scenario), mapper_(scenario.seif(), scenario.laser()), encoder_(keyframe_every) {}
-
-  void Reset() override {
-    mapper_ = LocalMapper(scenario_.seif(), scenario_.laser());
-    map_id_ = NewRandomId();  // a new map: consumers start over on it
-    encoder_.Reset();
-  }
+  SeifCore(const config::Scenario& scenario, std::uint32_t keyframe_every, std::uint32_t robot)
+      : robot_(robot), mapper_(scenario.seif(), scenario.laser()), encoder_(keyframe_every) {}
 
   std::optional<msg::LocalMap> Handle(const Paired& viewpoint) override {
     LocalMapUpdate update;
@@ -45,6 +40,7 @@ class SeifCore : public dds::PairedCore<Features, msg::LocalMap> {
           viewpoint.seq);
       StampedSeq stamp;
       stamp.seq = viewpoint.seq;
+      stamp.robot = robot_;
       if (viewpoint.observation) stamp = viewpoint.observation->stamp;
       update = mapper_.LoseStep(stamp);
     }
@@ -74,7 +70,7 @@ class SeifCore : public dds::PairedCore<Features, msg::LocalMap> {
   }
 
  private:
-  const config::Scenario& scenario_;
+  const std::uint32_t robot_;
   LocalMapper mapper_;
   std::uint64_t map_id_ = NewRandomId();  // new whenever this process starts a map
   LocalMapEncoder encoder_;
@@ -88,12 +84,13 @@ int RunSeifNode(const SeifNodeOptions& options) {
                options.stage.name,
                options.scenario.seif().max_active_landmarks(),
                options.scenario.seif().association_chi2());
-  SeifCore core(options.scenario, options.keyframe_every);
   dds::PairedStage<msg::FeaturesPubSubType, Features, msg::LocalMapPubSubType> stage(
       options.stage,
       options.common,
       {topics::kFeatures, "features", topics::kLocalMap, "local maps", dds::kLocalMapWriterHistory},
-      &core);
+      [&](std::uint32_t robot) {
+        return std::make_unique<SeifCore>(options.scenario, options.keyframe_every, robot);
+      });
   return stage.Run();
 }
 

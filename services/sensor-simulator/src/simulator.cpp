@@ -59,12 +59,12 @@ Simulator::Simulator(const config::Scenario& scenario, std::uint64_t run_id)
 
 GlobalMap Simulator::global_map() const {
   GlobalMap map = world_.global_map;
-  map.stamp = StampedSeq{run_id_, 0, 0};
+  map.stamp = StampedSeq{run_id_, 0, 0, 0};
   return map;
 }
 
 RunInfo Simulator::run_info(bool finished) const {
-  return MakeRunInfo(scenario_, run_id_, viewpoint_count(), finished);
+  return MakeRunInfo(scenario_, run_id_, {RobotRun{robot(), viewpoint_count()}}, finished);
 }
 
 std::map<int, Eigen::Vector2d> Simulator::world_landmarks() const {
@@ -85,7 +85,7 @@ Viewpoint Simulator::Next() {
   MoveObjects(dt_s_);
   const auto stamp_ns =
       static_cast<std::int64_t>(std::llround(static_cast<double>(k) * dt_s_ * 1e9));
-  const StampedSeq stamp{run_id_, k, stamp_ns};
+  const StampedSeq stamp{run_id_, k, stamp_ns, robot()};
 
   Viewpoint viewpoint;
   viewpoint.odometry = MeasureOdometry(poses_[k - 1], poses_[k]);

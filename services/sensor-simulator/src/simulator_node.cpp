@@ -7,7 +7,9 @@ namespace reloc::sim {
 
 int RunSimulatorNode(const SimulatorNodeOptions& options) {
   return RunSourceNode(options, [&options](std::uint64_t run_id) {
-    return std::make_unique<Simulator>(options.scenario, run_id);
+    Fleet fleet;
+    fleet.push_back(std::make_unique<Simulator>(options.scenario, run_id));
+    return fleet;
   });
 }
 

@@ -59,6 +59,9 @@ class RecordingSource : public SensorSource {
     }
   }
   std::uint64_t run_id() const override { return run_id_; }
+  std::uint32_t robot() const override {
+    return recording_.viewpoints.at(1).odometry->header().robot();
+  }
   GlobalMap global_map() const override {
     GlobalMap map = *recording_.global_map;
     map.stamp.run_id = run_id_;
@@ -68,6 +71,7 @@ class RecordingSource : public SensorSource {
     RunInfo info = FromIdl(*recording_.run_info);
     info.stamp.run_id = run_id_;
     info.viewpoint_count = count_;
+    info.robots = {RobotRun{robot(), count_}};
     info.finished = finished;
     return info;
   }
@@ -109,11 +113,16 @@ int PlayLocalMaps(const dds::Recording& r, std::uint32_t count, const SourceNode
       participant, options.lockstep_consumers, options.scenario.timing().lockstep_warn_after_s());
   ShutdownCallback on_shutdown([&] { gate.wakeup().Notify(); });
   const std::uint64_t run_id = NewRandomId();
-  gate.set_run(run_id, count);
+  const std::uint32_t robot = r.viewpoints.at(1).local_map->header().robot();
+  gate.set_run(run_id, {{robot, count}});
   const auto keep_trying = [] { return !ShutdownRequested(); };
   msg::RunInfo info = *r.run_info;
   info.header().run_id(run_id);
   info.viewpoint_count(count);
+  msg::RobotRun played;
+  played.robot(robot);
+  played.viewpoint_count(count);
+  info.robots().assign(1, played);
   info.finished(false);
   GlobalMap map = *r.global_map;
   map.stamp.run_id = run_id;
@@ -125,7 +134,7 @@ int PlayLocalMaps(const dds::Recording& r, std::uint32_t count, const SourceNode
                run_id,
                count,
                fmt::join(gate.book().expected(), ", "));
-  if (!gate.Await(0)) return 1;
+  if (!gate.AwaitReady()) return 1;
   for (std::uint64_t seq = 1; seq <= count; ++seq) {
     auto v = r.viewpoints.at(seq);
     v.truth->header().run_id(run_id);
@@ -133,7 +142,7 @@ int PlayLocalMaps(const dds::Recording& r, std::uint32_t count, const SourceNode
     if (!truth.Write(*v.truth, keep_trying) || !local_map.Write(*v.local_map, keep_trying))
       return 1;
     if (seq % 50 == 0 || seq == count) spdlog::info("viewpoint {}/{} published", seq, count);
-    if (!gate.Await(seq)) return 1;
+    if (!gate.Await(robot, seq)) return 1;
   }
   info.finished(true);
   run_info.Write(info, keep_trying);
@@ -210,7 +219,9 @@ int main(int argc, char** argv) {
     if (count == 0) throw reloc::ConfigError(path + ": no whole viewpoint to play from " + from);
     if (from == "local-map") return reloc::PlayLocalMaps(recording, count, options);
     return reloc::RunSourceNode(options, [&](std::uint64_t run_id) {
-      return std::make_unique<reloc::RecordingSource>(recording, count, run_id);
+      reloc::Fleet fleet;
+      fleet.push_back(std::make_unique<reloc::RecordingSource>(recording, count, run_id));
+      return fleet;
     });
   });
 }

@@ -42,8 +42,12 @@ struct RecorderOptions {
 struct StreamProgress {
   explicit StreamProgress(dds::RecordingTag t) : tag(t) {}
   dds::RecordingTag tag;
-  std::uint64_t last_seq = 0;
+  std::map<std::uint32_t, std::uint64_t> last_seq;  // by robot
   bool seen = false;
+  std::uint64_t Last(std::uint32_t robot) const {
+    const auto it = last_seq.find(robot);
+    return it == last_seq.end() ? 0 : it->second;
+  }
   std::function<int()> matched;  // writers of the stream
 };
 
@@ -72,7 +76,8 @@ class Recorder {
     stage_.Follow<msg::EstimatePubSubType>(
         topics::kEstimate, dds::QosPreset::kStream, [this](const msg::Estimate& e) {
           Record<msg::EstimatePubSubType>(dds::kTagEstimate, e);
-          last_estimate_[e.scheme()] = std::max(last_estimate_[e.scheme()], e.header().seq());
+          auto& last = last_estimate_[e.scheme()][e.header().robot()];
+          last = std::max(last, e.header().seq());
         });
   }
 
@@ -103,7 +108,8 @@ class Recorder {
         [this, stream](const typename PubSubType::type& s) {
           Record<PubSubType>(stream->tag, s);
           stream->seen = true;
-          stream->last_seq = std::max(stream->last_seq, std::uint64_t{s.header().seq()});
+          auto& last = stream->last_seq[s.header().robot()];
+          last = std::max(last, std::uint64_t{s.header().seq()});
         },
         needed_for_ready);
     stream->matched = [&reader] { return reader.matched(); };
@@ -118,14 +124,20 @@ class Recorder {
     ++records_;
   }
 
-  // Acknowledges what is on disk: the sensor streams of every viewpoint up to `done`.
+  // Acknowledges what is on disk: each robot's sensor streams of every viewpoint up to `done`.
   void Acknowledge() {
-    const std::uint64_t done = std::min(
-        {odometry_.last_seq, scan_.last_seq, truth_.seen ? truth_.last_seq : scan_.last_seq});
-    if (done <= acked_) return;
-    file_->Flush();
-    for (std::uint64_t seq = acked_ + 1; seq <= done; ++seq) stage_.Acknowledge(seq);
-    acked_ = done;
+    bool flushed = false;
+    for (const auto& [robot, count] : stage_.run().robots()) {
+      const std::uint64_t done = std::min({odometry_.Last(robot),
+                                           scan_.Last(robot),
+                                           truth_.seen ? truth_.Last(robot) : scan_.Last(robot)});
+      auto& acked = acked_[robot];
+      if (done <= acked) continue;
+      if (!flushed) file_->Flush();
+      flushed = true;
+      for (std::uint64_t seq = acked + 1; seq <= done; ++seq) stage_.Acknowledge(robot, seq);
+      acked = done;
+    }
   }
 
   void StartRun(const msg::RunInfo& info) {
@@ -144,10 +156,10 @@ class Recorder {
                        reinterpret_cast<const unsigned char*>(scenario_text_.data()),
                        static_cast<std::uint32_t>(scenario_text_.size()));
     records_ = 0;
-    acked_ = 0;
+    acked_.clear();
     finished_ = false;
     last_estimate_.clear();
-    for (auto* s : {&odometry_, &scan_, &truth_, &features_, &local_map_}) s->last_seq = 0;
+    for (auto* s : {&odometry_, &scan_, &truth_, &features_, &local_map_}) s->last_seq.clear();
     spdlog::info("recording run {:016x} ('{}', {} viewpoints) to {}",
                  info.header().run_id(),
                  info.scenario_name(),
@@ -160,14 +172,17 @@ class Recorder {
   bool Done() const {
     const auto& run = stage_.run();
     if (!run.run_id() || !finished_) return false;
-    const std::uint64_t n = run.viewpoint_count();
-    for (const auto* s : {&odometry_, &scan_, &truth_, &features_, &local_map_}) {
-      const bool required = s == &odometry_ || s == &scan_ || s->seen || s->matched() > 0;
-      if (required && s->last_seq < n) return false;
-    }
-    for (const auto& s : options_.schemes) {
-      const auto it = last_estimate_.find(s);
-      if (it == last_estimate_.end() || it->second < n) return false;
+    for (const auto& [robot, n] : run.robots()) {
+      for (const auto* s : {&odometry_, &scan_, &truth_, &features_, &local_map_}) {
+        const bool required = s == &odometry_ || s == &scan_ || s->seen || s->matched() > 0;
+        if (required && s->Last(robot) < n) return false;
+      }
+      for (const auto& s : options_.schemes) {
+        const auto it = last_estimate_.find(s);
+        if (it == last_estimate_.end()) return false;
+        const auto last = it->second.find(robot);
+        if (last == it->second.end() || last->second < n) return false;
+      }
     }
     return true;
   }
@@ -179,12 +194,12 @@ class Recorder {
   StreamProgress truth_{dds::kTagGroundTruth};
   StreamProgress features_{dds::kTagFeatures};
   StreamProgress local_map_{dds::kTagLocalMap};
-  std::map<std::string, std::uint64_t> last_estimate_;
+  std::map<std::string, std::map<std::uint32_t, std::uint64_t>> last_estimate_;  // by robot
   std::string scenario_text_;
   std::string path_;
   std::unique_ptr<dds::SampleFileWriter> file_;
   std::uint64_t records_ = 0;
-  std::uint64_t acked_ = 0;
+  std::map<std::uint32_t, std::uint64_t> acked_;  // by robot
   bool finished_ = false;
 };
 

@@ -37,12 +37,17 @@ using Clock = std::chrono::steady_clock;
 struct StreamBook {
   const char* name;
   SequenceTracker tracker;
-  std::uint64_t foreign = 0;  // samples of another run
+  std::uint64_t foreign = 0;       // samples of another run
+  std::uint64_t other_robots = 0;  // samples of a robot not watched
 
-  // True when the sample is the next one of this run (gaps are accepted and counted).
-  bool Accept(std::uint64_t run_id, const msg::Header& header) {
+  // True when the sample is the next one of this run's robot (gaps are accepted and counted).
+  bool Accept(std::uint64_t run_id, std::uint32_t robot, const msg::Header& header) {
     if (header.run_id() != run_id) {
       ++foreign;
+      return false;
+    }
+    if (header.robot() != robot) {
+      ++other_robots;
       return false;
     }
     const auto verdict = tracker.Observe(header.seq());
@@ -230,16 +235,16 @@ class Monitor {
 
     std::vector<msg::Odometry> odometry;
     odometry_.Take(&odometry);
-    for (const auto& o : odometry) odometry_book_.Accept(*run_id_, o.header());
+    for (const auto& o : odometry) odometry_book_.Accept(*run_id_, robot_, o.header());
     std::vector<msg::Scan> scans;
     scan_.Take(&scans);
     for (const auto& s : scans) {
-      if (scan_book_.Accept(*run_id_, s.header())) returns_ += s.returns().size();
+      if (scan_book_.Accept(*run_id_, robot_, s.header())) returns_ += s.returns().size();
     }
     std::vector<msg::GroundTruth> truths;
     ground_truth_.Take(&truths);
     for (const auto& t : truths) {
-      if (!truth_book_.Accept(*run_id_, t.header())) continue;
+      if (!truth_book_.Accept(*run_id_, robot_, t.header())) continue;
       if (estimate_) true_poses_[t.header().seq()] = FromIdl(t.robot_in_world());
       for (const auto& r : t.returns()) moving_returns_ += r.object_id() >= 0 ? 1 : 0;
       last_truth_ = t;
@@ -254,7 +259,7 @@ class Monitor {
       std::vector<msg::LocalMap> local_maps;
       local_map_->Take(&local_maps);
       for (auto& m : local_maps) {
-        if (!local_map_book_.Accept(*run_id_, m.header())) continue;
+        if (!local_map_book_.Accept(*run_id_, robot_, m.header())) continue;
         AddLocalMap(m);
         last_local_map_ = std::move(m);
       }
@@ -269,7 +274,7 @@ class Monitor {
           ++estimates_unexpected_;
           continue;
         }
-        if (it->second.book.Accept(*run_id_, e.header())) it->second.last = std::move(e);
+        if (it->second.book.Accept(*run_id_, robot_, e.header())) it->second.last = std::move(e);
       }
       for (const auto& [name, book] : estimate_books_)
         now_done = std::min(now_done, book.book.last());
@@ -317,7 +322,8 @@ class Monitor {
     std::vector<msg::Features> features;
     features_->Take(&features);
     for (const auto& f : features) {
-      if (features_book_.Accept(*run_id_, f.header())) pending_features_[f.header().seq()] = f;
+      if (features_book_.Accept(*run_id_, robot_, f.header()))
+        pending_features_[f.header().seq()] = f;
     }
     for (auto it = pending_features_.begin(); it != pending_features_.end();) {
       const auto truth = truths_by_seq_.find(it->first);
@@ -340,7 +346,21 @@ class Monitor {
       ResetRunState();
     }
     run_id_ = info.header().run_id();
-    expected_viewpoints_ = options_.viewpoints.value_or(info.viewpoint_count());
+    // One robot of the run is watched: --robot, or the first.
+    robot_ = options_.robot.value_or(info.robots().empty() ? 1 : info.robots()[0].robot());
+    std::uint32_t robot_viewpoints = 0;
+    for (const auto& r : info.robots()) {
+      if (r.robot() == robot_) robot_viewpoints = r.viewpoint_count();
+    }
+    if (info.robots().size() > 1) {
+      spdlog::info("the run has {} robots: watching robot {}", info.robots().size(), robot_);
+      if (acks_) {
+        spdlog::error(
+            "--ack in a run of several robots: the monitor watches one robot and cannot "
+            "acknowledge the others' viewpoints");
+      }
+    }
+    expected_viewpoints_ = options_.viewpoints.value_or(robot_viewpoints);
     spdlog::info("run {:016x}: scenario '{}', seed {}, change ratio {}, {} viewpoints ({})",
                  *run_id_,
                  info.scenario_name(),
@@ -354,7 +374,13 @@ class Monitor {
     return run_id_ && expected_viewpoints_ > 0 && done_ >= expected_viewpoints_;
   }
 
-  void SendAck(std::uint64_t seq) { acks_->Send(*run_id_, seq); }
+  void SendAck(std::uint64_t seq) {
+    if (seq == 0) {
+      acks_->SendReady(*run_id_);
+    } else {
+      acks_->Send(*run_id_, robot_, seq);
+    }
+  }
 
   void WriteSummary(bool complete, bool clean) const {
     if (options_.summary_path.empty()) return;
@@ -530,6 +556,7 @@ class Monitor {
   eval::DetectionQuality quality_;
   std::map<std::uint64_t, Pose2> true_poses_;  // with --estimates: truth per viewpoint
   std::uint64_t estimates_unexpected_ = 0;     // estimates of relocators not asked for
+  std::uint32_t robot_ = 1;                    // the robot of the run watched
 };
 
 }  // namespace
@@ -550,6 +577,8 @@ void AddMonitorOptions(CLI::App& app, MonitorOptions& options) {
   app.add_flag("--map-only", options.map_only, "Exit once the global map has arrived");
   app.add_option(
       "--viewpoints", options.viewpoints, "Viewpoints to wait for (default: run_info's count)");
+  app.add_option(
+      "--robot", options.robot, "The robot of a run of several to watch (default: the first)");
   app.add_option("--timeout-s", options.timeout_s, "Give up after this many seconds")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -25,7 +25,8 @@ struct MonitorOptions {
   // Also wait for `estimate` of every viewpoint from each of these relocators (by key: the
   // relocator's name) and report each one's last estimate and its error against ground truth.
   std::vector<std::string> estimates;
-  std::optional<std::uint32_t> viewpoints;  // default: run_info's viewpoint_count
+  std::optional<std::uint32_t> viewpoints;  // default: run_info's viewpoint_count of the robot
+  std::optional<std::uint32_t> robot;       // the robot of the run watched; default: the first
   double timeout_s = 600.0;
   std::uint32_t progress_every = 50;
   std::string summary_path;  // JSON summary file; empty: none

@@ -47,10 +47,10 @@ std::uint32_t ViewpointCount(const config::Path& path);
 
 std::string TimingModeName(config::Timing::Mode mode);
 // A source's run description: the scenario's name, seed, change ratio and timing mode, with this
-// run's id and viewpoint count.
+// run's id and its robots (any order; the description lists them in robot order).
 RunInfo MakeRunInfo(const config::Scenario& scenario,
                     std::uint64_t run_id,
-                    std::uint32_t viewpoint_count,
+                    std::vector<RobotRun> robots,
                     bool finished);
 
 }  // namespace reloc

@@ -25,6 +25,8 @@ class SensorSource {
   virtual ~SensorSource() = default;
 
   virtual std::uint64_t run_id() const = 0;
+  // The robot whose viewpoints it plays (1, 2, ...; the samples' header.robot).
+  virtual std::uint32_t robot() const = 0;
   // The global map with this run's header (seq 0).
   virtual GlobalMap global_map() const = 0;
   virtual RunInfo run_info(bool finished) const = 0;

@@ -11,11 +11,13 @@
 
 namespace reloc {
 
-// Identifies one viewpoint of one run. seq counts from 1; 0 means "before the first viewpoint".
+// Identifies one viewpoint of one robot of one run. seq counts each robot's viewpoints from 1; 0
+// means "before the first viewpoint". robot 0 is every robot's (the global map, the run info).
 struct StampedSeq {
   std::uint64_t run_id = 0;
   std::uint64_t seq = 0;
   std::int64_t stamp_ns = 0;
+  std::uint32_t robot = 0;
 };
 
 struct RangeBearing {
@@ -80,12 +82,19 @@ struct GlobalMap {
   std::vector<Eigen::Vector2d> landmarks;
 };
 
+// One robot of a run: its samples have seq 1 .. viewpoint_count.
+struct RobotRun {
+  std::uint32_t robot = 0;
+  std::uint32_t viewpoint_count = 0;
+};
+
 struct RunInfo {
   StampedSeq stamp;
   std::string scenario_name;
   std::uint64_t seed = 0;
   double change_ratio = 0.0;
-  std::uint32_t viewpoint_count = 0;
+  std::uint32_t viewpoint_count = 0;  // all robots' together
+  std::vector<RobotRun> robots;       // in robot order, each once
   std::string mode;
   bool finished = false;
 };

@@ -68,8 +68,10 @@ class Collector {
   // when done.
   bool Run(double timeout_s, const Hooks& hooks);
 
-  // Acknowledges viewpoint `seq` of the followed run.
-  void Acknowledge(std::uint64_t seq) { acks_.Send(*run_.run_id(), seq); }
+  // Acknowledges viewpoint `seq` of `robot` of the followed run.
+  void Acknowledge(std::uint32_t robot, std::uint64_t seq) {
+    acks_.Send(*run_.run_id(), robot, seq);
+  }
   // Waits (at most 2 s) until the acknowledgements sent are received: before the process exits.
   void Flush() { acks_.WaitForAcknowledgments(std::chrono::milliseconds(2000)); }
 

@@ -1,19 +1,24 @@
 #pragma once
 // The skeleton of a paired stage (the landmark-detector, SEIF): odometry and one observation
-// stream in, paired by viewpoint (ViewpointPairer); one output stream out; lockstep
-// acknowledgements. It owns the participant and the endpoints, follows the newest run (samples of
-// a run not announced yet are kept and replayed once it is), sends ready (ack 0) once both inputs
-// are matched and each viewpoint's ack once it is handled, refreshes the health file, logs its
-// statistics (every 100 viewpoints, at the end, when a run replaces another) and, with
-// --exit-when-done, returns once the run's last viewpoint is handled and acknowledged.
+// stream in, paired by robot and viewpoint (a ViewpointPairer per robot); one output stream out;
+// lockstep acknowledgements. It owns the participant and the endpoints, follows the newest run
+// (samples of a run not announced yet are kept and replayed once it is), sends ready (ack 0) once
+// both inputs are matched and each viewpoint's ack once it is handled, refreshes the health file,
+// logs its statistics (every 100 viewpoints of a robot, at the end, when a run replaces another;
+// one line per robot) and, with --exit-when-done, returns once every robot's last viewpoint is
+// handled and acknowledged.
 //
-// A stage supplies a PairedCore: what one viewpoint makes, and the core's statistics. The
-// skeleton counts the viewpoints that lacked a half; the core says what it did about them.
+// A stage supplies a PairedCore per robot of the run (each robot's state is its own): what one
+// viewpoint makes, and the core's statistics. The skeleton counts the viewpoints that lacked a
+// half; the core says what it did about them.
 
 #include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,8 +44,6 @@ class PairedCore {
  public:
   using Paired = typename ViewpointPairer<Observation>::Paired;
   virtual ~PairedCore() = default;
-  // A new run starts: forget the last one.
-  virtual void Reset() = 0;
   // One released viewpoint: both halves, or one of them after pair_timeout_s without the other.
   // Returns what to publish for it, if anything.
   virtual std::optional<Output> Handle(const Paired& viewpoint) = 0;
@@ -63,21 +66,22 @@ class PairedStage {
   using ObservationMsg = typename ObservationPubSub::type;
   using Core = PairedCore<Observation, typename OutputPubSub::type>;
   using Paired = typename Core::Paired;
+  // A fresh core for one robot of a new run.
+  using CoreFactory = std::function<std::unique_ptr<Core>(std::uint32_t robot)>;
 
   PairedStage(const StageOptions& stage,
               const CommonOptions& common,
               const PairedStageStreams& streams,
-              Core* core)
+              CoreFactory make_core)
       : stage_(stage),
         streams_(streams),
-        core_(core),
+        make_core_(std::move(make_core)),
         participant_(stage.name, common.domain, DdsSettingsOf(common)),
         run_info_(participant_, topics::kRunInfo, QosPreset::kLatched, &wakeup_),
         odometry_(participant_, topics::kOdometry, QosPreset::kStream, &wakeup_),
         observation_(participant_, streams.observation, QosPreset::kStream, &wakeup_),
         output_(participant_, streams.output, QosPreset::kStream, streams.output_history),
         acks_(participant_, stage.name),
-        pairer_(stage.pair_timeout_s),
         on_shutdown_([this] { wakeup_.Notify(); }) {}
 
   int Run() {
@@ -95,11 +99,29 @@ class PairedStage {
  private:
   using Clock = std::chrono::steady_clock;
 
+  // One robot's state: its core, its pairer and what they did.
+  struct Lane {
+    Lane(std::unique_ptr<Core> c, std::uint32_t viewpoints, double pair_timeout_s)
+        : core(std::move(c)), viewpoint_count(viewpoints), pairer(pair_timeout_s) {}
+    std::unique_ptr<Core> core;
+    std::uint32_t viewpoint_count;
+    ViewpointPairer<Observation> pairer;
+    PairingCounters pairing;
+    std::uint64_t published = 0;
+    std::uint64_t without_odometry = 0;     // viewpoints whose odometry never came
+    std::uint64_t without_observation = 0;  // ...whose observation never came
+  };
+
   double Now() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
   bool Done() const {
-    return run_.run_id() && run_.viewpoint_count() > 0 &&
-           pairer_.last_released() >= run_.viewpoint_count();
+    if (!run_.run_id() || lanes_.empty()) return false;
+    for (const auto& [robot, lane] : lanes_) {
+      if (lane.viewpoint_count == 0 || lane.pairer.last_released() < lane.viewpoint_count) {
+        return false;
+      }
+    }
+    return true;
   }
 
   void Poll() {
@@ -118,68 +140,86 @@ class PairedStage {
     for (const auto& s : observations) {
       if (run_.Admit(s, &early_observations_, streams_.observation)) AddObservation(s);
     }
-    for (const auto& viewpoint : pairer_.Release(Now())) Handle(viewpoint);
+    for (auto& [robot, lane] : lanes_) {
+      for (const auto& viewpoint : lane.pairer.Release(Now())) Handle(robot, lane, viewpoint);
+    }
   }
 
   void OnRunInfo(const msg::RunInfo& info) {
     const bool replaces = run_.run_id().has_value();
     if (!run_.OnRunInfo(info)) return;
     if (replaces) LogStats("run replaced");  // what the run it replaces got and rejected
-    core_->Reset();
-    pairer_.Reset();
+    lanes_.clear();
+    for (const auto& [robot, count] : run_.robots()) {
+      lanes_.try_emplace(robot, make_core_(robot), count, stage_.pair_timeout_s);
+    }
     ready_sent_ = false;
     run_.Replay(&early_odometry_, [this](const msg::Odometry& o) { AddOdometry(o); });
     run_.Replay(&early_observations_, [this](const ObservationMsg& s) { AddObservation(s); });
   }
 
+  // Admitted samples are of a robot of the run: it has a lane.
   void AddOdometry(const msg::Odometry& o) {
-    pairing_.Count(pairer_.AddOdometry(FromIdl(o), Now()), "odometry", o.header().seq());
+    auto& lane = lanes_.at(o.header().robot());
+    lane.pairing.Count(lane.pairer.AddOdometry(FromIdl(o), Now()), "odometry", o.header().seq());
   }
   void AddObservation(const ObservationMsg& s) {
-    pairing_.Count(
-        pairer_.AddObservation(FromIdl(s), Now()), streams_.observation, s.header().seq());
+    auto& lane = lanes_.at(s.header().robot());
+    lane.pairing.Count(
+        lane.pairer.AddObservation(FromIdl(s), Now()), streams_.observation, s.header().seq());
   }
 
   // Ready only once both inputs are matched: otherwise a lockstep source could start while one
   // stream is still being discovered, and its first viewpoint would wait out pair_timeout_s.
   void MaybeSendReady() {
     if (ready_sent_ || odometry_.matched() == 0 || observation_.matched() == 0) return;
-    acks_.Send(*run_.run_id(), 0);
+    acks_.SendReady(*run_.run_id());
     ready_sent_ = true;
   }
 
-  void Handle(const Paired& viewpoint) {
-    if (!viewpoint.complete()) ++(viewpoint.odometry ? without_observation_ : without_odometry_);
-    if (const auto output = core_->Handle(viewpoint)) {
-      output_.Write(*output, [] { return !ShutdownRequested(); });
-      ++published_;
+  void Handle(std::uint32_t robot, Lane& lane, const Paired& viewpoint) {
+    if (!viewpoint.complete()) {
+      ++(viewpoint.odometry ? lane.without_observation : lane.without_odometry);
     }
-    if (viewpoint.seq % 100 == 0) LogStats("progress");
-    acks_.Send(*run_.run_id(), viewpoint.seq);
+    if (const auto output = lane.core->Handle(viewpoint)) {
+      output_.Write(*output, [] { return !ShutdownRequested(); });
+      ++lane.published;
+    }
+    if (viewpoint.seq % 100 == 0) LogStats("progress", robot);
+    acks_.Send(*run_.run_id(), robot, viewpoint.seq);
   }
 
-  void LogStats(const char* when) const {
-    spdlog::info(
-        "{}: {} {} published; {}, {}; {} duplicates, {} stale, {} reordered, {} {} without "
-        "odometry, {} odometry without {}; {} samples of an unannounced run waiting",
-        when,
-        published_,
-        streams_.outputs,
-        core_->Stats(),
-        run_.Counts(),
-        pairing_.duplicates,
-        pairing_.stale,
-        pairing_.reordered,
-        without_odometry_,
-        streams_.observations,
-        without_observation_,
-        streams_.observation,
-        early_odometry_.size() + early_observations_.size());
+  // One line per robot (only `only`'s when given).
+  void LogStats(const char* when, std::optional<std::uint32_t> only = std::nullopt) const {
+    if (lanes_.empty()) {
+      spdlog::info("{}: no run; {}", when, run_.Counts());
+      return;
+    }
+    for (const auto& [robot, lane] : lanes_) {
+      if (only && robot != *only) continue;
+      spdlog::info(
+          "{}: {}{} {} published; {}, {}; {} duplicates, {} stale, {} reordered, {} {} without "
+          "odometry, {} odometry without {}; {} samples of an unannounced run waiting",
+          when,
+          lanes_.size() > 1 ? fmt::format("robot {}: ", robot) : std::string(),
+          lane.published,
+          streams_.outputs,
+          lane.core->Stats(),
+          run_.Counts(),
+          lane.pairing.duplicates,
+          lane.pairing.stale,
+          lane.pairing.reordered,
+          lane.without_odometry,
+          streams_.observations,
+          lane.without_observation,
+          streams_.observation,
+          early_odometry_.size() + early_observations_.size());
+    }
   }
 
   const StageOptions& stage_;
   const PairedStageStreams streams_;
-  Core* const core_;
+  const CoreFactory make_core_;
   const Clock::time_point start_ = Clock::now();
   Wakeup wakeup_;
   Participant participant_;
@@ -188,16 +228,12 @@ class PairedStage {
   Reader<ObservationPubSub> observation_;
   Writer<OutputPubSub> output_;
   AckSender acks_;
-  ViewpointPairer<Observation> pairer_;
   ShutdownCallback on_shutdown_;
   RunFollower run_;
+  std::map<std::uint32_t, Lane> lanes_;  // by robot, for the current run
   bool ready_sent_ = false;
   std::vector<msg::Odometry> early_odometry_;
   std::vector<ObservationMsg> early_observations_;
-  PairingCounters pairing_;
-  std::uint64_t published_ = 0;
-  std::uint64_t without_odometry_ = 0;     // viewpoints whose odometry never came
-  std::uint64_t without_observation_ = 0;  // ...whose observation never came
 };
 
 }  // namespace reloc::dds

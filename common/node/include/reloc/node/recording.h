@@ -2,7 +2,8 @@
 // A recording of one run of the pipeline (tools/recorder writes it, tools/player plays it back):
 // a sample file (sample_file.h: "RELOCSF1", then records {u32 tag, u32 size, bytes}) whose
 // records are, in this order:
-//   kTagFormat    "reloc-recording 2" (UTF-8; 2: local maps may be deltas, LocalMap.idl)
+//   kTagFormat    "reloc-recording 3" (UTF-8; 2: local maps may be deltas, LocalMap.idl; 3: every
+//                 header names its robot, run_info lists the robots)
 //   kTagScenario  the scenario's text (the textproto the stages ran with; UTF-8)
 //   then every sample as it arrived, serialized as on the wire (encapsulation + CDR) of its IDL
 //   type (idl/*.idl): kTagRunInfo, kTagGlobalMapPart (the global map's parts; recorders before
@@ -41,7 +42,7 @@ enum RecordingTag : std::uint32_t {
   kTagFormat = 100,
   kTagScenario = 101,
 };
-inline constexpr const char* kRecordingFormat = "reloc-recording 2";
+inline constexpr const char* kRecordingFormat = "reloc-recording 3";
 
 // One viewpoint's samples, by what was recorded of it.
 struct RecordedViewpoint {
@@ -66,7 +67,8 @@ struct Recording {
 };
 
 // Reads a recording up to its end or its first damage (Recording::damage). Throws ConfigError
-// when the file cannot be opened, is not a sample file, or is not a recording (no format record).
+// when the file cannot be opened, is not a sample file, is not a recording (no format record), or
+// is a recording of several robots (not read yet).
 Recording ReadRecording(const std::string& path);
 
 }  // namespace reloc::dds

@@ -6,12 +6,17 @@
 // refused parts counted), sends ready (ack 0) once the local-map stream is matched and the map is
 // in (or map_wait_s has passed: then the estimates say waiting-for-map until it comes), replays
 // the run's local maps that came before its run_info, drops repeated and older local maps and
-// counts gaps, acknowledges every viewpoint, refreshes the health file, logs progress and its
-// statistics and, with exit_when_done, returns once the run's last viewpoint is done.
+// counts gaps (per robot), acknowledges every viewpoint, refreshes the health file, logs progress
+// and its statistics (a line per robot) and, with exit_when_done, returns once every robot's last
+// viewpoint is done.
 //
-// A relocator supplies a RelocatorCore: what a new run, a whole global map and one local map do.
+// A relocator supplies a RelocatorCore per robot of the run (made by a factory; every robot is
+// relocated on its own, against the map they share): what a new run, a whole global map and one
+// local map do.
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -46,7 +51,10 @@ struct RelocatorStageOptions {
 // --map-wait-s, --exit-when-done and the common options (each relocator adds its own --name).
 void AddRelocatorStageOptions(CLI::App& app, RelocatorStageOptions& options);
 
+// A fresh core for one robot of a new run (Reset with the run's seed follows).
+using RelocatorCoreFactory = std::function<std::unique_ptr<RelocatorCore>(std::uint32_t robot)>;
+
 // Runs the stage until shutdown (or the run's end with exit_when_done); the exit status.
-int RunRelocatorStage(const RelocatorStageOptions& options, RelocatorCore* core);
+int RunRelocatorStage(const RelocatorStageOptions& options, RelocatorCoreFactory make_core);
 
 }  // namespace reloc::dds

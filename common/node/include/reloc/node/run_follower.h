@@ -3,14 +3,16 @@
 // announced yet (its run_info may come after its first samples, on another topic) are kept, up to
 // kMaxEarlySamples per stream, and handed back once that run is announced; samples of an earlier
 // run are rejected and counted. Every stage that consumes a sensor source's streams uses one.
-// Also rejected and counted, whatever their run: a sample over the bounds of sample_limits.h, and
-// one whose seq is not a viewpoint of its run (0, or beyond run_info's viewpoint_count; a global
-// map, the run's state, has seq 0): such a seq would otherwise end the run early for the stage
-// (everything after it looks stale).
+// Also rejected and counted, whatever their run: a sample over the bounds of sample_limits.h, one
+// of a robot the run does not have (run_info's robots), and one whose seq is not a viewpoint of
+// its robot (0, or beyond that robot's viewpoint_count; a global map, the run's state, has seq 0
+// and robot 0): such a seq would otherwise end the run early for the stage (everything after it
+// looks stale).
 
 #include <spdlog/spdlog.h>
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -36,7 +38,10 @@ class RunFollower {
     run_id_ = info.header().run_id();
     known_runs_.insert(*run_id_);
     viewpoint_count_ = info.viewpoint_count();
-    spdlog::info("run {:016x}: {} viewpoints", *run_id_, viewpoint_count_);
+    robots_.clear();
+    for (const auto& robot : info.robots()) robots_[robot.robot()] = robot.viewpoint_count();
+    spdlog::info(
+        "run {:016x}: {} viewpoints of {} robot(s)", *run_id_, viewpoint_count_, robots_.size());
     return true;
   }
 
@@ -75,19 +80,27 @@ class RunFollower {
   }
 
   const std::optional<std::uint64_t>& run_id() const { return run_id_; }
+  // All robots' viewpoints together.
   std::uint32_t viewpoint_count() const { return viewpoint_count_; }
+  // The run's robots and the viewpoint count of each.
+  const std::map<std::uint32_t, std::uint32_t>& robots() const { return robots_; }
   // Samples of another run rejected.
   std::uint64_t rejected() const { return rejected_; }
   // Samples of this run whose seq is no viewpoint of it.
   std::uint64_t out_of_run() const { return out_of_run_; }
+  // Samples of this run for a robot it does not have.
+  std::uint64_t unknown_robot() const { return unknown_robot_; }
   // Samples over a bound of sample_limits.h.
   std::uint64_t oversized() const { return oversized_; }
   // The three counts, for a stage's log line.
   std::string Counts() const {
-    return fmt::format("{} of another run, {} with a seq outside the run, {} oversized",
-                       rejected_,
-                       out_of_run_,
-                       oversized_);
+    return fmt::format(
+        "{} of another run, {} of a robot not in the run, {} with a seq outside the run, {} "
+        "oversized",
+        rejected_,
+        unknown_robot_,
+        out_of_run_,
+        oversized_);
   }
 
  private:
@@ -98,16 +111,29 @@ class RunFollower {
       !std::is_same_v<Sample, msg::GlobalMap> && !std::is_same_v<Sample, msg::GlobalMapPart>;
 
   bool InRun(const msg::Header& header, const char* stream) {
-    // A run of unknown length (viewpoint_count 0) bounds seq from below only.
-    if (header.seq() >= 1 && (viewpoint_count_ == 0 || header.seq() <= viewpoint_count_)) {
-      return true;
+    const auto robot = robots_.find(header.robot());
+    if (robot == robots_.end()) {
+      if (unknown_robot_++ == 0) {
+        spdlog::warn("{} seq {} rejected: run {:016x} has no robot {} (further ones counted)",
+                     stream,
+                     header.seq(),
+                     header.run_id(),
+                     header.robot());
+      }
+      return false;
     }
+    // A robot of unknown length (viewpoint_count 0) bounds seq from below only.
+    const std::uint32_t last = robot->second;
+    if (header.seq() >= 1 && (last == 0 || header.seq() <= last)) return true;
     if (out_of_run_++ == 0) {
-      spdlog::warn("{} seq {} rejected: run {:016x} has viewpoints 1 to {} (further ones counted)",
-                   stream,
-                   header.seq(),
-                   header.run_id(),
-                   viewpoint_count_);
+      spdlog::warn(
+          "{} seq {} rejected: robot {} of run {:016x} has viewpoints 1 to {} (further ones "
+          "counted)",
+          stream,
+          header.seq(),
+          header.robot(),
+          header.run_id(),
+          last);
     }
     return false;
   }
@@ -124,7 +150,9 @@ class RunFollower {
   std::optional<std::uint64_t> run_id_;
   std::set<std::uint64_t> known_runs_;
   std::uint32_t viewpoint_count_ = 0;
+  std::map<std::uint32_t, std::uint32_t> robots_;  // robot -> viewpoint count
   std::uint64_t rejected_ = 0;
+  std::uint64_t unknown_robot_ = 0;
   std::uint64_t out_of_run_ = 0;
   std::uint64_t oversized_ = 0;
 };

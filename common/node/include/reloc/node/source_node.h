@@ -2,11 +2,13 @@
 // The sensor-source node: publishes a SensorSource's run (the simulator's, a dataset player's) on
 // the pipeline's topics, and the command line every source shares.
 //
-// Publishes run_info and global_map (latched; the map in parts, map_parts.h), then per viewpoint
-// odometry, scan and ground_truth (streams). Subscribes to ack. In lockstep it first waits for a
-// ready acknowledgement (seq 0) from every expected consumer, then publishes viewpoint t+1 only
-// once all of them acknowledged t, logging the missing ones every timing.lockstep_warn_after_s.
-// Realtime publishes at rate_hz; free as fast as the readers take it.
+// A run has one robot or several (a fleet: one SensorSource per robot, over one global map). It
+// publishes run_info and global_map (latched; the map in parts, map_parts.h), then per robot and
+// viewpoint odometry, scan and ground_truth (streams). Subscribes to ack. In lockstep it first
+// waits for a ready acknowledgement (seq 0) from every expected consumer, then publishes a robot's
+// viewpoint t+1 only once all of them acknowledged that robot's t (each robot at its own pace),
+// logging the missing ones every timing.lockstep_warn_after_s. Realtime publishes every robot's
+// next viewpoint at rate_hz; free as fast as the readers take them.
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
@@ -43,8 +45,13 @@ struct SourceNodeOptions {
   std::size_t map_part_landmarks = dds::kDefaultPartLandmarks;
 };
 
-// Makes the source of a run with this id (a new run, or the one a resume takes over).
-using SourceFactory = std::function<std::unique_ptr<SensorSource>(std::uint64_t run_id)>;
+// The sources of a run, one per robot (each robot once), over one global map.
+using Fleet = std::vector<std::unique_ptr<SensorSource>>;
+// Makes the sources of a run with this id (a new run, or the one a resume takes over).
+using SourceFactory = std::function<Fleet(std::uint64_t run_id)>;
+
+// The run's description: the first source's, with every robot of the fleet.
+RunInfo FleetRunInfo(const Fleet& fleet, bool finished);
 
 // Runs the whole run; returns the process exit status (0: every viewpoint published, and in
 // lockstep acknowledged; 1: stopped early by a signal). Throws on DDS set-up failure.

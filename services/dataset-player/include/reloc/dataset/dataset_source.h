@@ -48,6 +48,14 @@ struct DatasetCounts {
 std::string ResolveDatasetDirectory(const config::Scenario& scenario,
                                     const std::string& override_dir = "");
 
+class DatasetSource;
+// The sources of a run: one per robot of dataset.robots (a fleet), or dataset.robot's alone; run
+// id 0. They share the global map (the landmarks and the change are the dataset's and the seed's,
+// not a robot's); a robot's source is the one a run of that robot alone plays. Throws ConfigError
+// as DatasetSource does.
+std::vector<DatasetSource> ReadFleet(const config::Scenario& scenario,
+                                     const std::string& directory);
+
 class DatasetSource : public SensorSource {
  public:
   // Reads and cuts the whole part played (throws ConfigError on a malformed file, naming file
@@ -57,6 +65,9 @@ class DatasetSource : public SensorSource {
                 std::uint64_t run_id);
 
   std::uint64_t run_id() const override { return run_id_; }
+  std::uint32_t robot() const override {
+    return static_cast<std::uint32_t>(scenario_.dataset().robot());
+  }
   GlobalMap global_map() const override;
   RunInfo run_info(bool finished) const override;
   std::uint32_t viewpoint_count() const override {

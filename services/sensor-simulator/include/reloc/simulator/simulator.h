@@ -38,6 +38,7 @@ class Simulator : public SensorSource {
 
   const World& world() const { return world_; }
   std::uint64_t run_id() const override { return run_id_; }
+  std::uint32_t robot() const override { return 1; }
   GlobalMap global_map() const override;
   RunInfo run_info(bool finished) const override;
   std::uint32_t viewpoint_count() const override {
