@@ -57,12 +57,12 @@ int main(int argc, char** argv) {
     cli.node.participant_name = "dataset-player";
     // Read and cut once (the files are checked here, before any DDS): a resume makes the same
     // viewpoints under the run id it takes over. A fleet: every robot's data, over one map.
-    const std::vector<reloc::dataset::DatasetSource> robots =
+    const std::vector<reloc::dataset::DatasetSource> played =
         reloc::dataset::ReadFleet(cli.node.scenario, dir);
     return reloc::RunSourceNode(cli.node, [&](std::uint64_t run_id) {
       reloc::Fleet fleet;
-      for (const auto& robot : robots) {
-        auto source = std::make_unique<reloc::dataset::DatasetSource>(robot);
+      for (const auto& one : played) {
+        auto source = std::make_unique<reloc::dataset::DatasetSource>(one);
         source->set_run_id(run_id);
         fleet.push_back(std::move(source));
       }
