@@ -98,10 +98,18 @@ class Evaluator {
     }
   }
 
-  // Admitted samples are of a robot of the run: it has a collation.
+  // A robot's collation; nullptr for a robot the run does not have (the run follower rejects
+  // such samples; a journal replays only what it admitted).
+  RunCollation* CollationOf(std::uint32_t robot) {
+    const auto it = robots_.find(robot);
+    return it == robots_.end() ? nullptr : &it->second;
+  }
+
   void AddTruth(const msg::GroundTruth& t) {
     const std::uint64_t seq = t.header().seq();
-    RunCollation& collation = robots_.at(t.header().robot());
+    RunCollation* const of = CollationOf(t.header().robot());
+    if (of == nullptr) return;
+    RunCollation& collation = *of;
     switch (collation.AddTruth(seq, FromIdl(t.robot_in_world()))) {
       case RunCollation::Verdict::kNonFinite:
         if (Total(&RunCollation::nonfinite_truths) == 1) {
@@ -122,7 +130,9 @@ class Evaluator {
   }
 
   void AddEstimate(const msg::Estimate& e) {
-    RunCollation& collation = robots_.at(e.header().robot());
+    RunCollation* const of = CollationOf(e.header().robot());
+    if (of == nullptr) return;
+    RunCollation& collation = *of;
     switch (collation.AddEstimate(e.scheme(), FromIdl(e))) {
       case RunCollation::Verdict::kNotAskedFor:
         if (Total(&RunCollation::not_asked_for) == 1) {
