@@ -107,6 +107,7 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
     p.NonNegative(d.min_travel_m(), "dataset.min_travel_m");
     p.NonNegative(d.map_margin_m(), "dataset.map_margin_m");
     if (s.has_mapped_area()) p.Box(s.mapped_area(), "mapped_area");
+    p.Require(!s.has_fleet(), "fleet", "is the simulation's: a dataset's robots are dataset.robots");
   } else {
     p.Require(s.world().has_bounds(), "world.bounds", "required");
     p.Box(s.world().bounds(), "world.bounds");
@@ -119,6 +120,25 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
     p.Require(BoxContains(s.world().bounds(), s.mapped_area()),
               "mapped_area",
               "must lie inside world.bounds");
+
+    const auto& fleet = s.fleet();
+    p.Require(fleet.robots() >= 1 && fleet.robots() <= 1024,
+              "fleet.robots",
+              "is " + std::to_string(fleet.robots()) + ", allowed [1, 1024]");
+    p.Require(fleet.robot() >= 1 && fleet.robot() <= fleet.robots(),
+              "fleet.robot",
+              "is " + std::to_string(fleet.robot()) + ", the fleet has robots 1 to " +
+                  std::to_string(fleet.robots()));
+    p.Finite(fleet.offset().x_m(), "fleet.offset.x_m");
+    p.Finite(fleet.offset().y_m(), "fleet.offset.y_m");
+    if (fleet.robots() > 1 && fleet.robots() <= 1024) {
+      const config::Path last = RobotPath(s, fleet.robots());
+      p.Require(BoxContains(s.world().bounds(), last.start()) &&
+                    BoxContains(s.world().bounds(), last.goal()),
+                "fleet",
+                "robot " + std::to_string(fleet.robots()) +
+                    "'s path (shifted by offset) must lie inside world.bounds");
+    }
 
     const auto& path = s.path();
     p.Require(path.has_start(), "path.start", "required");
@@ -335,6 +355,29 @@ std::string TimingModeName(config::Timing::Mode mode) {
       return "free";
   }
   return "unknown";
+}
+
+config::Vec2 FleetOffset(const config::Scenario& scenario) {
+  config::Vec2 offset;
+  offset.set_x_m(scenario.fleet().offset().has_x_m() || scenario.fleet().offset().has_y_m()
+                     ? scenario.fleet().offset().x_m()
+                     : 6.0);
+  offset.set_y_m(scenario.fleet().offset().y_m());
+  return offset;
+}
+
+config::Path RobotPath(const config::Scenario& scenario, std::uint32_t robot) {
+  config::Path path = scenario.path();
+  const config::Vec2 offset = FleetOffset(scenario);
+  const double k = robot >= 1 ? static_cast<double>(robot - 1) : 0.0;
+  const auto shift = [&](config::Vec2* p) {
+    p->set_x_m(p->x_m() + k * offset.x_m());
+    p->set_y_m(p->y_m() + k * offset.y_m());
+  };
+  shift(path.mutable_start());
+  shift(path.mutable_goal());
+  for (auto& w : *path.mutable_waypoints()) shift(&w);
+  return path;
 }
 
 RunInfo MakeRunInfo(const config::Scenario& scenario,

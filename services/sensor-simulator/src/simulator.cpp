@@ -31,18 +31,29 @@ double Reflect(double value, double lo, double hi, bool* reversed) {
   return hi - (folded - width);
 }
 
+// A robot's own noise: robot 1's streams keep the names of a run of one robot, so that a fleet's
+// first robot draws what it would alone.
+std::string RobotStream(std::uint32_t robot, const char* what) {
+  return robot <= 1 ? std::string("sensor-simulator/") + what
+                    : "sensor-simulator/robot" + std::to_string(robot) + "/" + what;
+}
+
 }  // namespace
 
-Simulator::Simulator(const config::Scenario& scenario, std::uint64_t run_id)
+Simulator::Simulator(const config::Scenario& scenario, std::uint64_t run_id, std::uint32_t robot)
     : scenario_(scenario),
       run_id_(run_id),
+      robot_(robot == 0 ? scenario.fleet().robot() : robot),
       world_(MakeWorld(scenario)),
       landmark_index_(std::make_unique<PointIndex2d>(Positions(world_.landmarks))),
-      poses_(TruePoses(scenario.path())),
-      odometry_rng_(MakeRandomStream(scenario.seed(), "sensor-simulator/odometry")),
-      laser_rng_(MakeRandomStream(scenario.seed(), "sensor-simulator/laser")),
+      poses_(TruePoses(RobotPath(scenario, robot_))),
+      odometry_rng_(MakeRandomStream(scenario.seed(), RobotStream(robot_, "odometry"))),
+      laser_rng_(MakeRandomStream(scenario.seed(), RobotStream(robot_, "laser"))),
       object_rng_(MakeRandomStream(scenario.seed(), "sensor-simulator/objects")),
       dt_s_(scenario.path().step_m() / scenario.path().speed_mps()) {
+  for (std::uint32_t r = 1; r <= scenario.fleet().robots(); ++r) {
+    others_.push_back(r == robot_ ? std::vector<Pose2>() : TruePoses(RobotPath(scenario, r)));
+  }
   const auto& config = scenario.moving_objects();
   std::uniform_real_distribution<double> ux(world_.bounds.min_x_m, world_.bounds.max_x_m);
   std::uniform_real_distribution<double> uy(world_.bounds.min_y_m, world_.bounds.max_y_m);
@@ -90,7 +101,9 @@ Viewpoint Simulator::Next() {
   Viewpoint viewpoint;
   viewpoint.odometry = MeasureOdometry(poses_[k - 1], poses_[k]);
   viewpoint.odometry.stamp = stamp;
+  sensing_ = k;
   SenseAt(poses_[k], &viewpoint.scan, &viewpoint.truth);
+  sensing_ = 0;
   viewpoint.scan.stamp = stamp;
   viewpoint.truth.stamp = stamp;
   return viewpoint;
@@ -173,6 +186,12 @@ void Simulator::SenseAt(const Pose2& robot_in_world, Scan* scan, GroundTruth* tr
   }
   for (std::size_t i = 0; i < objects_.size(); ++i) {
     sense(objects_[i].position_m, TrueReturn{-1, -1, static_cast<std::int32_t>(i), false});
+  }
+  // The fleet's other robots, where they are at this viewpoint (all drive at one pace).
+  for (std::size_t r = 0; r < others_.size(); ++r) {
+    if (sensing_ == 0 || sensing_ >= others_[r].size()) continue;
+    const auto id = static_cast<std::int32_t>(objects_.size() + r);
+    sense(others_[r][sensing_].translation(), TrueReturn{-1, -1, id, false});
   }
   // A laser sweeps by bearing; the order must not reveal which return is a landmark.
   std::sort(sensed.begin(), sensed.end(), [](const Sensed& a, const Sensed& b) {

@@ -46,6 +46,11 @@ double PathLength(const config::Path& path);
 std::uint32_t ViewpointCount(const config::Path& path);
 
 std::string TimingModeName(config::Timing::Mode mode);
+// The simulation's fleet (Fleet in scenario.proto): the offset between neighbouring robots'
+// paths ((6, 0) m unless set), and robot `robot`'s path (robot 1's is path itself).
+config::Vec2 FleetOffset(const config::Scenario& scenario);
+config::Path RobotPath(const config::Scenario& scenario, std::uint32_t robot);
+
 // A source's run description: the scenario's name, seed, change ratio and timing mode, with this
 // run's id and its robots (any order; the description lists them in robot order).
 RunInfo MakeRunInfo(const config::Scenario& scenario,

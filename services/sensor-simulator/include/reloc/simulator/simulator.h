@@ -1,7 +1,10 @@
 #pragma once
 // The sensor simulator core: steps a robot along the scenario's path and produces, per viewpoint,
 // the noisy odometry, the id-free laser scan (landmarks and moving objects alike) and the ground
-// truth that only the evaluator may read. No DDS; deterministic given the scenario.
+// truth that only the evaluator may read. No DDS; deterministic given the scenario and the robot.
+// A fleet (scenario.fleet) is one Simulator per robot over the same world and moving objects;
+// each robot's laser also sees the others at their poses of the same viewpoint (returns of
+// moving objects numbered after the scenario's objects: object id count + r - 1 for robot r).
 //
 // Sensor models (scenario.proto gives the parameters):
 //   odometry  t_meas = (1 + e_t) t,  e_t ~ N(0, translation_sigma_ratio^2)
@@ -33,12 +36,13 @@ using Viewpoint = SensorViewpoint;
 
 class Simulator : public SensorSource {
  public:
-  // The scenario must be valid (reloc::CheckScenario). `run_id` goes into every header.
-  Simulator(const config::Scenario& scenario, std::uint64_t run_id);
+  // The scenario must be valid (reloc::CheckScenario). `run_id` goes into every header; `robot`
+  // (1 .. fleet.robots, 0: fleet.robot) is the robot of the fleet this one plays.
+  Simulator(const config::Scenario& scenario, std::uint64_t run_id, std::uint32_t robot = 0);
 
   const World& world() const { return world_; }
   std::uint64_t run_id() const override { return run_id_; }
-  std::uint32_t robot() const override { return 1; }
+  std::uint32_t robot() const override { return robot_; }
   GlobalMap global_map() const override;
   RunInfo run_info(bool finished) const override;
   std::uint32_t viewpoint_count() const override {
@@ -62,9 +66,12 @@ class Simulator : public SensorSource {
 
   config::Scenario scenario_;
   std::uint64_t run_id_;
+  std::uint32_t robot_;
   World world_;
   std::unique_ptr<PointIndex2d> landmark_index_;
   std::vector<Pose2> poses_;
+  std::vector<std::vector<Pose2>> others_;  // the fleet's other robots' poses, by robot - 1
+  std::uint64_t sensing_ = 0;               // the viewpoint being sensed (0: none, SenseAt alone)
   std::vector<MovingObject> objects_;
   RandomStream odometry_rng_;
   RandomStream laser_rng_;
