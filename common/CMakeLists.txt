@@ -9,6 +9,7 @@ add_library(reloc_common
     src/pipeline_plan.cpp
     src/sequence.cpp
     src/lockstep.cpp
+    src/membership.cpp
     src/point_index.cpp
     src/local_map_delta.cpp)
 add_library(reloc::common ALIAS reloc_common)
@@ -38,6 +39,7 @@ add_library(reloc_node
     node/src/convert.cpp
     node/src/map_parts.cpp
     node/src/ack_sender.cpp
+    node/src/instance_group.cpp
     node/src/pairing_counters.cpp
     node/src/shutdown.cpp
     node/src/health.cpp

@@ -10,7 +10,8 @@ set(RELOC_MSG_IDL
     Features.idl
     LocalMap.idl
     Estimate.idl
-    Ack.idl)
+    Ack.idl
+    Member.idl)
 set(msg_out ${CMAKE_BINARY_DIR}/generated/msg)
 reloc_fastddsgen(msg_sources ${CMAKE_CURRENT_SOURCE_DIR} ${msg_out} ${RELOC_MSG_IDL})
 

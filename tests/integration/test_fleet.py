@@ -2,8 +2,11 @@
 stage, each keeping every robot's state apart): the simulator's fleet of 16 robots in the paper's
 world, each among the others' moving objects. Every robot's estimates equal, viewpoint by
 viewpoint, its run alone in-process (reloc-eval with fleet.robot set: the same robot seeing the
-same fleet). (The dataset player's fleet is in test_dataset_player.)"""
+same fleet), also with the relocator stage as two instances sharing the robots; one of two
+instances killed mid-run (SIGKILL): its robots move to the other and no viewpoint is lost.
+(The dataset player's fleet is in test_dataset_player.)"""
 
+import time
 import unittest
 
 from harness import PipelineTestCase, read_viewpoints
@@ -31,6 +34,59 @@ class FleetTest(PipelineTestCase):
                 self.assert_same_estimates(
                     read_viewpoints(out / f"robot-{robot}" / "viewpoints.csv"), single, SCHEMES,
                     viewpoints=160)
+
+    def start_scaled(self, out, instances, settings=PART):
+        """The pipeline with the relocator stage as `instances` instances sharing the robots
+        (each ready once all are live); returns the evaluator and the instances by name."""
+        started = {}
+        for p in self.plan(out, SCHEMES, None, ["change.ratio=0.3", *settings]):
+            if p["name"] == "hybrid":
+                for name in instances:
+                    started[name] = self.start_planned(
+                        p, "--instance", name, "--members", str(len(instances)), name=name)
+                continue
+            extra = {"source": ("--robots", str(ROBOTS)),
+                     "evaluator": ("--timeout-s", "300")}.get(p["name"], ())
+            started[p["name"]] = self.start_planned(p, *extra)
+        return started["evaluator"], {name: started[name] for name in instances}
+
+    def test_two_relocator_instances_share_the_robots_and_give_the_same_estimates(self):
+        out = self.tmp / "scaled"
+        evaluator, instances = self.start_scaled(out, ("hybrid-a", "hybrid-b"))
+        self.assertEqual(evaluator.wait(300), 0, self.outputs())
+        owned = {}
+        for name, p in instances.items():
+            self.assertEqual(p.wait(30), 0, p.output())
+            line = p.wait_for_line("run begins:", 1)
+            owned[name] = int(line.split("run begins: ")[1].split(" of")[0])
+        self.assertEqual(sum(owned.values()), ROBOTS, owned)
+        self.assertTrue(all(n > 0 for n in owned.values()), owned)
+        for robot in range(1, ROBOTS + 1):
+            single = self.in_process_estimates(
+                "0.3", SCHEMES, settings=(*PART, f"fleet.robots={ROBOTS}", f"fleet.robot={robot}"))
+            with self.subTest(robot=robot):
+                self.assert_same_estimates(
+                    read_viewpoints(out / f"robot-{robot}" / "viewpoints.csv"), single, SCHEMES,
+                    viewpoints=160)
+
+    def test_a_relocator_instance_killed_mid_run_loses_no_viewpoint(self):
+        out = self.tmp / "failover"
+        # The whole paper path (400 viewpoints a robot): the kill lands mid-run.
+        evaluator, instances = self.start_scaled(out, ("hybrid-a", "hybrid-b"), settings=())
+        instances["hybrid-b"].wait_for_line("viewpoint 50:", 120)
+        killed_at = time.monotonic()
+        instances["hybrid-b"].kill()
+        line = instances["hybrid-a"].wait_for_line("instances changed:", 30)
+        served_after_s = time.monotonic() - killed_at
+        self.assertIn(f"{ROBOTS} of {ROBOTS} robots here", line)
+        self.assertEqual(evaluator.wait(300), 0, self.outputs())
+        for robot in range(1, ROBOTS + 1):
+            summary = self.read_json(out / f"robot-{robot}" / "summary.json")
+            self.assertTrue(summary["complete"], (robot, summary))
+            self.assertEqual(summary["truth_missing"], 0, (robot, summary))
+            self.assertEqual(summary["schemes"]["hybrid"]["viewpoints"], 400, (robot, summary))
+            self.assertEqual(summary["schemes"]["hybrid"]["missing"], 0, (robot, summary))
+        print(f"\nfailover: the killed instance's robots served again after {served_after_s:.2f} s")
 
     def test_a_fleet_that_leaves_the_world_is_refused_naming_the_field(self):
         code, text = self.run_tool("sensor-simulator", "--robots", "100", "--expect", "nobody")

@@ -18,6 +18,7 @@
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
 #include "reloc/node/health.h"
+#include "reloc/node/instance_group.h"
 #include "reloc/node/map_parts.h"
 #include "reloc/node/run_follower.h"
 #include "reloc/node/shutdown.h"
@@ -44,6 +45,7 @@ class RelocatorStage {
         local_map_(participant_, topics::kLocalMap, QosPreset::kStream, &wakeup_),
         estimate_(participant_, topics::kEstimate, QosPreset::kStream),
         acks_(participant_, options.name),
+        group_(participant_, options.name, options.instance, &wakeup_),
         on_shutdown_([this] { wakeup_.Notify(); }) {}
 
   int Run() {
@@ -65,6 +67,9 @@ class RelocatorStage {
     std::uint32_t viewpoint_count = 0;
     SequenceTracker tracker{1};
     LocalMapDecoder decoder;
+    bool owned = true;  // this instance relocates the robot (a stage scaled out shares them)
+    // Not owned: the newest whole local map, kept for a take-over.
+    std::optional<LocalMap> latest;
     std::uint64_t last_seq = 0;
     std::uint64_t published = 0;
     std::uint64_t undecoded = 0;  // local maps that were deltas on a map not held
@@ -73,6 +78,8 @@ class RelocatorStage {
 
   bool Done() const {
     if (!run_.run_id() || lanes_.empty()) return false;
+    // Scaled out: another instance relocates some robots; the source says when all is done.
+    if (group_.scaled()) return finished_;
     for (const auto& [robot, lane] : lanes_) {
       if (lane.viewpoint_count == 0 || lane.last_seq < lane.viewpoint_count) return false;
     }
@@ -86,6 +93,7 @@ class RelocatorStage {
   }
 
   void Poll() {
+    if (group_.Poll()) OnMembersChanged();
     std::vector<msg::RunInfo> infos;
     run_info_.Take(&infos);
     for (const auto& info : infos) OnRunInfo(info);
@@ -93,7 +101,7 @@ class RelocatorStage {
     global_map_.Take(&parts);
     for (const auto& part : parts) OnMapPart(part);
     if (!run_.run_id()) return;  // local maps wait in the reader until the run is known
-    if (!ready_sent_ && local_map_.matched() > 0) {
+    if (!ready_sent_ && local_map_.matched() > 0 && group_.size() >= options_.members) {
       const double waited = SecondsSince(run_start_);
       if (HasMap() || waited >= options_.map_wait_s) {
         if (!HasMap()) {
@@ -123,15 +131,25 @@ class RelocatorStage {
 
   void OnRunInfo(const msg::RunInfo& info) {
     const bool replaces = run_.run_id().has_value();
-    if (!run_.OnRunInfo(info)) return;
+    if (!run_.OnRunInfo(info)) {
+      if (run_.run_id() && info.header().run_id() == *run_.run_id() && info.finished()) {
+        finished_ = true;
+      }
+      return;
+    }
     if (replaces) LogStats("run replaced");  // what the run it replaces got and rejected
     lanes_.clear();
+    map_.reset();
+    seed_ = info.seed();
+    finished_ = info.finished();
     for (const auto& [robot, count] : run_.robots()) {
       Lane& lane = lanes_[robot];
       lane.core = make_core_(robot);
-      lane.core->Reset(info.seed());
+      lane.core->Reset(seed_);
       lane.viewpoint_count = count;
+      lane.owned = group_.Owns(robot);
     }
+    if (group_.scaled()) LogOwned("run begins");
     ready_sent_ = false;
     replay_early_ = true;
     run_start_ = Clock::now();
@@ -171,6 +189,7 @@ class RelocatorStage {
     for (auto& [robot, lane] : lanes_) {
       if (!lane.core->SetGlobalMap(map, &why)) refused = true;
     }
+    if (!refused && group_.scaled()) map_ = map;  // for a robot taken over later
     if (refused) {
       ++maps_refused_;
       spdlog::warn("global map refused ({} landmarks): {}; waiting for a usable one",
@@ -204,6 +223,15 @@ class RelocatorStage {
         break;
       case SequenceTracker::Verdict::kNext:
         break;
+    }
+    if (!lane.owned) {
+      // Another instance relocates this robot: keep its newest map, to take it over from there.
+      if (LocalMapDecoder::Whole(decoded)) {
+        lane.latest = std::move(whole);
+      } else {
+        lane.latest.reset();
+      }
+      return;
     }
     if (!LocalMapDecoder::Whole(decoded)) {
       // A delta on a map not held (joined late, a map lost): this viewpoint's estimate says
@@ -251,6 +279,53 @@ class RelocatorStage {
     acks_.Send(*run_.run_id(), robot, seq);
   }
 
+  // The live instances of this stage changed: robots move to or from this one. A robot taken over
+  // starts from a fresh core on the newest local map held (its estimate and ack go out at once:
+  // the instance that had it may have died before acknowledging it).
+  void OnMembersChanged() {
+    spdlog::info("instances of '{}': {}", options_.name, group_.Members());
+    if (!run_.run_id()) return;
+    for (auto& [robot, lane] : lanes_) {
+      const bool owns = group_.Owns(robot);
+      if (owns && !lane.owned) TakeOver(robot, lane);
+      lane.owned = owns;
+    }
+    LogOwned("instances changed");
+  }
+
+  void TakeOver(std::uint32_t robot, Lane& lane) {
+    ++taken_over_;
+    lane.core = make_core_(robot);
+    lane.core->Reset(seed_);
+    std::string why;
+    if (map_ && !lane.core->SetGlobalMap(*map_, &why)) {
+      spdlog::warn("robot {}: global map refused on take-over: {}", robot, why);
+    }
+    lane.owned = true;
+    if (!lane.latest || lane.latest->stamp.seq <= lane.last_seq || !ready_sent_) {
+      spdlog::info("robot {}: taken over, from its next local map", robot);
+      return;
+    }
+    const LocalMap latest = std::move(*lane.latest);
+    lane.latest.reset();
+    spdlog::info("robot {}: taken over at viewpoint {}", robot, latest.stamp.seq);
+    if (const auto estimate = lane.core->Process(latest))
+      Publish(lane, *estimate, robot, latest.stamp.seq);
+  }
+
+  void LogOwned(const char* when) const {
+    std::vector<std::uint32_t> owned;
+    for (const auto& [robot, lane] : lanes_) {
+      if (lane.owned) owned.push_back(robot);
+    }
+    spdlog::info("{}: {} of {} robots here ({}); instances: {}",
+                 when,
+                 owned.size(),
+                 lanes_.size(),
+                 fmt::join(owned, ", "),
+                 group_.Members());
+  }
+
   // "robot 3: " when the run has several robots, nothing when it has one.
   std::string RobotPrefix(std::uint32_t robot) const {
     return lanes_.size() > 1 ? fmt::format("robot {}: ", robot) : std::string();
@@ -262,6 +337,7 @@ class RelocatorStage {
       return;
     }
     for (const auto& [robot, lane] : lanes_) {
+      if (group_.scaled() && lane.published == 0 && !lane.owned) continue;
       spdlog::info(
           "{}: {}{} estimates published, {}; rejected: {}, {} duplicates, {} stale, {} missing "
           "local maps, {} local maps without their base, {} maps refused, {} map parts refused",
@@ -288,8 +364,13 @@ class RelocatorStage {
   Reader<msg::LocalMapPubSubType> local_map_;
   Writer<msg::EstimatePubSubType> estimate_;
   AckSender acks_;
+  InstanceGroup group_;
   RunFollower run_;
   MapAssembler maps_;
+  std::optional<GlobalMap> map_;  // scaled out: the run's map, for a robot taken over
+  std::uint64_t seed_ = 0;
+  bool finished_ = false;  // the source says the run is finished (every viewpoint acknowledged)
+  std::uint64_t taken_over_ = 0;
   std::map<std::uint32_t, Lane> lanes_;  // by robot, for the current run
   std::vector<msg::LocalMap> early_local_;
   bool ready_sent_ = false;
@@ -311,6 +392,14 @@ void AddRelocatorStageOptions(CLI::App& app, RelocatorStageOptions& options) {
   app.add_flag("--exit-when-done",
                options.exit_when_done,
                "Exit once the run's last viewpoint is processed");
+  app.add_option("--instance",
+                 options.instance,
+                 "Scale out: this instance's name; the stage's instances share the run's robots");
+  app.add_option("--members",
+                 options.members,
+                 "Scale out: send ready once this many instances of the stage are live")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
   AddCommonOptions(app, options.common);
 }
 

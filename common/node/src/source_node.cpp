@@ -202,6 +202,10 @@ class SourceNode {
           });
       if (!moved) return false;
     }
+    // Every robot's last viewpoint acknowledged too: the run is finished only then.
+    for (const auto& source : fleet_) {
+      if (!gate_.Await(source->robot(), source->viewpoint_count())) return false;
+    }
     return true;
   }
 

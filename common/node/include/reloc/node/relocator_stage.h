@@ -46,9 +46,16 @@ struct RelocatorStageOptions {
   std::string name;  // estimate key, participant and lockstep consumer name
   bool exit_when_done = false;
   double map_wait_s = 5.0;  // send ready without a global map after this long
+  // Scaled out: this instance's name among the stage's (`name`'s) instances, which share the
+  // run's robots (reloc/node/instance_group.h); empty: the only one, every robot its own.
+  std::string instance;
+  // Ready only once this many instances of the stage are live (so that the robots are shared
+  // before the run starts).
+  std::size_t members = 1;
 };
 
-// --map-wait-s, --exit-when-done and the common options (each relocator adds its own --name).
+// --map-wait-s, --exit-when-done, --instance, --members and the common options (each relocator
+// adds its own --name).
 void AddRelocatorStageOptions(CLI::App& app, RelocatorStageOptions& options);
 
 // A fresh core for one robot of a new run (Reset with the run's seed follows).

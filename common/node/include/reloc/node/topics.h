@@ -12,5 +12,6 @@ inline constexpr const char* kFeatures = "features";         // reloc::msg::Feat
 inline constexpr const char* kLocalMap = "local_map";        // reloc::msg::LocalMap, stream
 inline constexpr const char* kEstimate = "estimate";         // reloc::msg::Estimate, stream
 inline constexpr const char* kAck = "ack";                   // reloc::msg::Ack, stream
+inline constexpr const char* kMember = "member";             // reloc::msg::Member, latched
 
 }  // namespace reloc::topics

@@ -1,0 +1,56 @@
+#pragma once
+// The instances of one stage scaled out (reloc/common/membership.h) over DDS: each instance
+// publishes a heartbeat on the `member` topic every beat_s and hears the others'; the robots of a
+// run are shared by rendezvous hashing over the members heard within timeout_s (a killed
+// instance's robots move to the others after that long). A stage without an instance name is a
+// group of one: it owns every robot and sends nothing.
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "MemberPubSubTypes.h"
+#include "reloc/common/membership.h"
+#include "reloc/node/endpoints.h"
+#include "reloc/node/wakeup.h"
+
+namespace reloc::dds {
+
+class InstanceGroup {
+ public:
+  static constexpr double kBeatS = 0.2;
+  static constexpr double kTimeoutS = 1.0;
+
+  // `role`: the stage's lockstep consumer name; `instance`: this instance's name, unique among
+  // the role's (empty: a group of one).
+  InstanceGroup(Participant& participant,
+                const std::string& role,
+                const std::string& instance,
+                Wakeup* wakeup);
+
+  // Beats when due and takes the heartbeats that came; true when the live members changed.
+  bool Poll();
+  bool Owns(std::uint32_t robot) const { return !scaled() || membership_.Owns(robot); }
+  bool scaled() const { return writer_ != nullptr; }
+  std::size_t size() const { return membership_.live().size(); }
+  // "hybrid-a, hybrid-b"
+  std::string Members() const;
+  // Heartbeats of another role's instance on the topic, ignored.
+  std::uint64_t other_roles() const { return other_roles_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  double Now() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+  std::string role_;
+  Membership membership_;
+  std::unique_ptr<Writer<msg::MemberPubSubType>> writer_;
+  std::unique_ptr<Reader<msg::MemberPubSubType>> reader_;
+  const Clock::time_point start_ = Clock::now();
+  double next_beat_s_ = 0.0;
+  std::uint64_t beats_ = 0;
+  std::uint64_t other_roles_ = 0;
+};
+
+}  // namespace reloc::dds
