@@ -3,7 +3,8 @@ stage, each keeping every robot's state apart): the simulator's fleet of 16 robo
 world, each among the others' moving objects. Every robot's estimates equal, viewpoint by
 viewpoint, its run alone in-process (reloc-eval with fleet.robot set: the same robot seeing the
 same fleet), also with the relocator stage as two instances sharing the robots; one of two
-instances killed mid-run (SIGKILL): its robots move to the other and no viewpoint is lost.
+instances killed mid-run (SIGKILL): its robots move to the other and no viewpoint is lost; two
+processes under one instance name: logged, counted, and the run completes.
 (The dataset player's fleet is in test_dataset_player.)"""
 
 import time
@@ -87,6 +88,19 @@ class FleetTest(PipelineTestCase):
             self.assertEqual(summary["schemes"]["hybrid"]["viewpoints"], 400, (robot, summary))
             self.assertEqual(summary["schemes"]["hybrid"]["missing"], 0, (robot, summary))
         print(f"\nfailover: the killed instance's robots served again after {served_after_s:.2f} s")
+
+    def test_two_instances_of_one_name_are_logged_and_counted_and_the_run_completes(self):
+        out = self.tmp / "twins"
+        evaluator, instances = self.start_scaled(out, ("twin",))
+        plan = [p for p in self.plan(out, SCHEMES, None, ["change.ratio=0.3", *PART])
+                if p["name"] == "hybrid"][0]
+        other = self.start_planned(plan, "--instance", "twin", name="twin-again")
+        self.assertEqual(evaluator.wait(300), 0, self.outputs())
+        for p in (instances["twin"], other):
+            self.assertEqual(p.wait(30), 0, p.output())
+        both = instances["twin"].output() + other.output()
+        self.assertIn("another process runs as instance 'twin'", both)
+        self.assertRegex(both, r"robots taken over, [1-9]\d* claimed by another instance too")
 
     def test_a_fleet_that_leaves_the_world_is_refused_naming_the_field(self):
         code, text = self.run_tool("sensor-simulator", "--robots", "100", "--expect", "nobody")

@@ -1,9 +1,11 @@
 #include "reloc/node/instance_group.h"
 
-#include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <vector>
 
+#include "reloc/common/rng.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
 
@@ -13,7 +15,9 @@ InstanceGroup::InstanceGroup(Participant& participant,
                              const std::string& role,
                              const std::string& instance,
                              Wakeup* wakeup)
-    : role_(role), membership_(instance.empty() ? role : instance, kTimeoutS) {
+    : role_(role),
+      membership_(instance.empty() ? role : instance, kTimeoutS),
+      incarnation_(NewRandomId()) {
   if (instance.empty()) return;
   writer_ = std::make_unique<Writer<msg::MemberPubSubType>>(
       participant, topics::kMember, QosPreset::kLatched);
@@ -27,8 +31,11 @@ bool InstanceGroup::Poll() {
   if (now >= next_beat_s_) {
     msg::Member beat;
     beat.instance(membership_.self());
+    beat.incarnation(incarnation_);
     beat.role(role_);
     beat.beat(++beats_);
+    beat.run_id(run_id_);
+    beat.robots(claim_);
     writer_->Write(beat, [] { return !ShutdownRequested(); });
     next_beat_s_ = now + kBeatS;
   }
@@ -39,10 +46,53 @@ bool InstanceGroup::Poll() {
       ++other_roles_;
       continue;
     }
+    if (m.instance() == membership_.self() && m.incarnation() == incarnation_) continue;
     membership_.Heard(m.instance(), now);
+    const auto key = std::make_pair(m.instance(), m.incarnation());
+    if (m.instance() == membership_.self() && others_.count(key) == 0) {
+      spdlog::error("another process runs as instance '{}' of '{}': instance names must differ",
+                    m.instance(),
+                    role_);
+    }
+    others_[key] = m;
+    others_heard_[key] = now;
   }
   const std::vector<std::string> before = membership_.live();
-  return membership_.Update(now) != before;
+  const bool changed = membership_.Update(now) != before;
+  // Claims of this run's robots by another live process that this one claims too.
+  std::set<std::uint32_t> contested;
+  for (auto it = others_.begin(); it != others_.end();) {
+    if (now - others_heard_[it->first] > kTimeoutS) {
+      others_heard_.erase(it->first);
+      it = others_.erase(it);
+      continue;
+    }
+    if (run_id_ != 0 && it->second.run_id() == run_id_) {
+      for (const auto robot : it->second.robots()) {
+        if (std::find(claim_.begin(), claim_.end(), robot) != claim_.end()) {
+          contested.insert(robot);
+        }
+      }
+    }
+    ++it;
+  }
+  for (const auto robot : contested) {
+    if (contested_now_.count(robot) == 0) {
+      ++contested_;
+      spdlog::warn("robot {}: claimed by another instance of '{}' too (instances: {})",
+                   robot,
+                   role_,
+                   Members());
+    }
+  }
+  contested_now_ = std::move(contested);
+  return changed;
+}
+
+void InstanceGroup::Claim(std::uint64_t run_id, std::vector<std::uint32_t> robots) {
+  run_id_ = run_id;
+  claim_ = std::move(robots);
+  next_beat_s_ = 0.0;  // say it at once
 }
 
 std::string InstanceGroup::Members() const {

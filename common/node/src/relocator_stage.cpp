@@ -149,7 +149,7 @@ class RelocatorStage {
       lane.viewpoint_count = count;
       lane.owned = group_.Owns(robot);
     }
-    if (group_.scaled()) LogOwned("run begins");
+    if (group_.scaled()) AnnounceOwned("run begins");
     ready_sent_ = false;
     replay_early_ = true;
     run_start_ = Clock::now();
@@ -290,7 +290,7 @@ class RelocatorStage {
       if (owns && !lane.owned) TakeOver(robot, lane);
       lane.owned = owns;
     }
-    LogOwned("instances changed");
+    AnnounceOwned("instances changed");
   }
 
   void TakeOver(std::uint32_t robot, Lane& lane) {
@@ -313,11 +313,13 @@ class RelocatorStage {
       Publish(lane, *estimate, robot, latest.stamp.seq);
   }
 
-  void LogOwned(const char* when) const {
+  // Logs the robots this instance relocates and says so in its heartbeats.
+  void AnnounceOwned(const char* when) {
     std::vector<std::uint32_t> owned;
     for (const auto& [robot, lane] : lanes_) {
       if (lane.owned) owned.push_back(robot);
     }
+    group_.Claim(*run_.run_id(), owned);
     spdlog::info("{}: {} of {} robots here ({}); instances: {}",
                  when,
                  owned.size(),
@@ -335,6 +337,13 @@ class RelocatorStage {
     if (!run_.run_id() || lanes_.empty()) {
       spdlog::info("{}: no run", when);
       return;
+    }
+    if (group_.scaled()) {
+      spdlog::info("{}: instances {}; {} robots taken over, {} claimed by another instance too",
+                   when,
+                   group_.Members(),
+                   taken_over_,
+                   group_.contested());
     }
     for (const auto& [robot, lane] : lanes_) {
       if (group_.scaled() && lane.published == 0 && !lane.owned) continue;

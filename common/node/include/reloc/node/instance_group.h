@@ -7,8 +7,11 @@
 
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "MemberPubSubTypes.h"
 #include "reloc/common/membership.h"
@@ -31,6 +34,11 @@ class InstanceGroup {
 
   // Beats when due and takes the heartbeats that came; true when the live members changed.
   bool Poll();
+  // What this instance handles now (sent with its heartbeats): robots of run `run_id`.
+  void Claim(std::uint64_t run_id, std::vector<std::uint32_t> robots);
+  // Robots of this instance's claim that a live other instance claims too (views that differ
+  // for a moment, or two instances of one name): counted by Poll, each time it begins.
+  std::uint64_t contested() const { return contested_; }
   bool Owns(std::uint32_t robot) const { return !scaled() || membership_.Owns(robot); }
   bool scaled() const { return writer_ != nullptr; }
   std::size_t size() const { return membership_.live().size(); }
@@ -51,6 +59,14 @@ class InstanceGroup {
   double next_beat_s_ = 0.0;
   std::uint64_t beats_ = 0;
   std::uint64_t other_roles_ = 0;
+  std::uint64_t run_id_ = 0;
+  std::vector<std::uint32_t> claim_;
+  const std::uint64_t incarnation_;
+  // The newest heartbeat of each other process of the role (by name and incarnation).
+  std::map<std::pair<std::string, std::uint64_t>, msg::Member> others_;
+  std::map<std::pair<std::string, std::uint64_t>, double> others_heard_;
+  std::set<std::uint32_t> contested_now_;
+  std::uint64_t contested_ = 0;
 };
 
 }  // namespace reloc::dds
