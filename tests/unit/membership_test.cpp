@@ -24,7 +24,9 @@ TEST(Rendezvous, AMemberLeavingMovesOnlyItsRobots) {
   const std::vector<std::string> two = {"a", "c"};
   for (std::uint32_t robot = 1; robot <= 100; ++robot) {
     const std::string before = RendezvousOwner(robot, three);
-    if (before != "b") EXPECT_EQ(RendezvousOwner(robot, two), before) << robot;
+    if (before != "b") {
+      EXPECT_EQ(RendezvousOwner(robot, two), before) << robot;
+    }
   }
 }
 
