@@ -10,6 +10,7 @@
 #include <string>
 
 #include "AckPubSubTypes.h"
+#include "MemberPubSubTypes.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/map_parts.h"
 #include "reloc/node/recording.h"
@@ -150,6 +151,14 @@ int main(int argc, char** argv) {
   WriteTopicSeed<msg::LocalMapPubSubType>(topics, "local_map_delta", 6, delta);
   WriteTopicSeed<msg::EstimatePubSubType>(topics, "estimate", 7, s.estimate);
   WriteTopicSeed<msg::AckPubSubType>(topics, "ack", 8, s.ack);
+  msg::Member member;
+  member.instance("hybrid-2");
+  member.role("hybrid");
+  member.incarnation(0x5eed);
+  member.beat(12);
+  member.run_id(0x1234abcd);
+  member.robots({1, 4, 9});
+  WriteTopicSeed<msg::MemberPubSubType>(topics, "member", 10, member);
   const auto parts = reloc::dds::SplitMap(reloc::FromIdl(s.global_map));
   WriteTopicSeed<msg::GlobalMapPartPubSubType>(topics, "global_map_part", 9, parts.front());
 

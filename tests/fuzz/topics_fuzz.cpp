@@ -1,9 +1,10 @@
 // Fuzz target: every topic type's deserialization from bytes off the wire (what a DataReader does
 // with a peer's payload) and its conversion to the core type (reloc/node/convert.h and the
-// relocator's estimate conversion; a global map part through the assembler, map_parts.h). The first
-// byte picks the type, the rest is the payload (encapsulation header, then CDR). A payload that is
-// not a sample must be refused, not crash or exhaust memory; a sample must convert, and its
-// conversion must convert back and serialize.
+// relocator's estimate conversion; a global map part through the assembler, map_parts.h; a member
+// heartbeat through the membership, reloc/common/membership.h). The first byte picks the type,
+// the rest is the payload (encapsulation header, then CDR). A payload that is not a sample must be
+// refused, not crash or exhaust memory; a sample must convert, and its conversion must convert
+// back and serialize.
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <cstdint>
@@ -15,9 +16,11 @@
 #include "GlobalMapPubSubTypes.h"
 #include "GroundTruthPubSubTypes.h"
 #include "LocalMapPubSubTypes.h"
+#include "MemberPubSubTypes.h"
 #include "OdometryPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
 #include "ScanPubSubTypes.h"
+#include "reloc/common/membership.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/map_parts.h"
 
@@ -58,7 +61,7 @@ void Check(const std::uint8_t* data, std::size_t size, const Convert& convert) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  const std::uint8_t which = data[0] % 10;
+  const std::uint8_t which = data[0] % 11;
   ++data;
   --size;
   namespace msg = reloc::msg;
@@ -104,6 +107,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (!assembler.Add(s).empty()) return s;
         const auto whole = assembler.TakeWhole(s.header().run_id());
         return whole ? reloc::dds::SplitMap(*whole, s.landmarks().size() + 1).front() : s;
+      });
+      break;
+    case 10:
+      // A heartbeat goes through the membership and the robots' rendezvous owners.
+      Check<msg::MemberPubSubType>(data, size, [](const msg::Member& s) {
+        reloc::Membership membership("self", 1.0);
+        membership.Heard(s.instance(), 0.5);
+        membership.Update(1.0);
+        for (const auto robot : s.robots()) {
+          if (reloc::RendezvousOwner(robot, membership.live()).empty()) __builtin_trap();
+        }
+        return s;
       });
       break;
     default:
