@@ -2,9 +2,9 @@
 stage, each keeping every robot's state apart): the simulator's fleet of 16 robots in the paper's
 world, each among the others' moving objects. Every robot's estimates equal, viewpoint by
 viewpoint, its run alone in-process (reloc-eval with fleet.robot set: the same robot seeing the
-same fleet), also with the relocator stage as two instances sharing the robots; one of two
-instances killed mid-run (SIGKILL): its robots move to the other and no viewpoint is lost; two
-processes under one instance name: logged, counted, and the run completes.
+same fleet), also with the relocator stage, or SEIF, as two instances sharing the robots; one of
+two relocator instances killed mid-run (SIGKILL): its robots move to the other and no viewpoint
+is lost; two processes under one instance name: logged, counted, and the run completes.
 (The dataset player's fleet is in test_dataset_player.)"""
 
 import time
@@ -36,12 +36,13 @@ class FleetTest(PipelineTestCase):
                     read_viewpoints(out / f"robot-{robot}" / "viewpoints.csv"), single, SCHEMES,
                     viewpoints=160)
 
-    def start_scaled(self, out, instances, settings=PART):
-        """The pipeline with the relocator stage as `instances` instances sharing the robots
-        (each ready once all are live); returns the evaluator and the instances by name."""
+    def start_scaled(self, out, instances, settings=PART, stage="hybrid"):
+        """The pipeline with one stage (the relocator, or `stage`) as `instances` instances
+        sharing the robots (each ready once all are live); returns the evaluator and the
+        instances by name."""
         started = {}
         for p in self.plan(out, SCHEMES, None, ["change.ratio=0.3", *settings]):
-            if p["name"] == "hybrid":
+            if p["name"] == stage:
                 for name in instances:
                     started[name] = self.start_planned(
                         p, "--instance", name, "--members", str(len(instances)), name=name)
@@ -62,6 +63,23 @@ class FleetTest(PipelineTestCase):
             owned[name] = int(line.split("run begins: ")[1].split(" of")[0])
         self.assertEqual(sum(owned.values()), ROBOTS, owned)
         self.assertTrue(all(n > 0 for n in owned.values()), owned)
+        for robot in range(1, ROBOTS + 1):
+            single = self.in_process_estimates(
+                "0.3", SCHEMES, settings=(*PART, f"fleet.robots={ROBOTS}", f"fleet.robot={robot}"))
+            with self.subTest(robot=robot):
+                self.assert_same_estimates(
+                    read_viewpoints(out / f"robot-{robot}" / "viewpoints.csv"), single, SCHEMES,
+                    viewpoints=160)
+
+    def test_two_seif_instances_share_the_robots_and_give_the_same_estimates(self):
+        out = self.tmp / "seif-scaled"
+        evaluator, instances = self.start_scaled(out, ("seif-a", "seif-b"), stage="seif")
+        self.assertEqual(evaluator.wait(300), 0, self.outputs())
+        owned = 0
+        for name, p in instances.items():
+            self.assertEqual(p.wait(30), 0, p.output())
+            owned += int(p.wait_for_line("run begins:", 1).split("run begins: ")[1].split(" of")[0])
+        self.assertEqual(owned, ROBOTS)
         for robot in range(1, ROBOTS + 1):
             single = self.in_process_estimates(
                 "0.3", SCHEMES, settings=(*PART, f"fleet.robots={ROBOTS}", f"fleet.robot={robot}"))

@@ -75,6 +75,14 @@ void AddStageOptions(CLI::App& app, StageOptions& options) {
   app.add_flag("--exit-when-done",
                options.exit_when_done,
                "Exit once the run's last viewpoint is processed");
+  app.add_option("--instance",
+                 options.instance,
+                 "Scale out: this instance's name; the stage's instances share the run's robots");
+  app.add_option("--members",
+                 options.members,
+                 "Scale out: send ready once this many instances of the stage are live")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
 }
 
 }  // namespace reloc

@@ -89,7 +89,16 @@ bool InstanceGroup::Poll() {
   return changed;
 }
 
-void InstanceGroup::Claim(std::uint64_t run_id, std::vector<std::uint32_t> robots) {
+void InstanceGroup::Claim(const char* when,
+                          std::uint64_t run_id,
+                          std::vector<std::uint32_t> robots,
+                          std::size_t of) {
+  spdlog::info("{}: {} of {} robots here ({}); instances: {}",
+               when,
+               robots.size(),
+               of,
+               fmt::join(robots, ", "),
+               Members());
   run_id_ = run_id;
   claim_ = std::move(robots);
   next_beat_s_ = 0.0;  // say it at once

@@ -319,13 +319,7 @@ class RelocatorStage {
     for (const auto& [robot, lane] : lanes_) {
       if (lane.owned) owned.push_back(robot);
     }
-    group_.Claim(*run_.run_id(), owned);
-    spdlog::info("{}: {} of {} robots here ({}); instances: {}",
-                 when,
-                 owned.size(),
-                 lanes_.size(),
-                 fmt::join(owned, ", "),
-                 group_.Members());
+    group_.Claim(when, *run_.run_id(), owned, lanes_.size());
   }
 
   // "robot 3: " when the run has several robots, nothing when it has one.

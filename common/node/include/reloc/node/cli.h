@@ -37,6 +37,10 @@ struct StageOptions {
   std::string name;             // consumer name in lockstep acknowledgements
   double pair_timeout_s = 2.0;  // give up waiting for a viewpoint's other half after this long
   bool exit_when_done = false;  // exit once the run's last viewpoint is processed
+  // Scaled out: this instance's name among the stage's (`name`'s) instances, which share the
+  // run's robots (reloc/node/instance_group.h); empty: the only one.
+  std::string instance;
+  std::size_t members = 1;  // ready only once this many instances are live
 };
 
 void AddStageOptions(CLI::App& app, StageOptions& options);

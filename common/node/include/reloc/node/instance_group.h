@@ -34,8 +34,12 @@ class InstanceGroup {
 
   // Beats when due and takes the heartbeats that came; true when the live members changed.
   bool Poll();
-  // What this instance handles now (sent with its heartbeats): robots of run `run_id`.
-  void Claim(std::uint64_t run_id, std::vector<std::uint32_t> robots);
+  // What this instance handles now (sent with its heartbeats): `robots` of the `of` robots of run
+  // `run_id`; logged, saying `when`.
+  void Claim(const char* when,
+             std::uint64_t run_id,
+             std::vector<std::uint32_t> robots,
+             std::size_t of);
   // Robots of this instance's claim that a live other instance claims too (views that differ
   // for a moment, or two instances of one name): counted by Poll, each time it begins.
   std::uint64_t contested() const { return contested_; }

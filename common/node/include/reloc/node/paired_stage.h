@@ -11,6 +11,12 @@
 // A stage supplies a PairedCore per robot of the run (each robot's state is its own): what one
 // viewpoint makes, and the core's statistics. The skeleton counts the viewpoints that lacked a
 // half; the core says what it did about them.
+//
+// Scaled out (StageOptions::instance): the stage's instances share the robots
+// (instance_group.h); every instance pairs every robot's viewpoints, and only the robot's owner
+// hands them to a core. A robot taken over from an instance that left gets a fresh core, which
+// starts on the newest viewpoint paired (handled and acknowledged at once: the instance that had
+// it may have died before acknowledging it); for SEIF that is a new map.
 
 #include <spdlog/spdlog.h>
 
@@ -31,6 +37,7 @@
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
 #include "reloc/node/health.h"
+#include "reloc/node/instance_group.h"
 #include "reloc/node/pairing_counters.h"
 #include "reloc/node/run_follower.h"
 #include "reloc/node/shutdown.h"
@@ -82,6 +89,7 @@ class PairedStage {
         observation_(participant_, streams.observation, QosPreset::kStream, &wakeup_),
         output_(participant_, streams.output, QosPreset::kStream, streams.output_history),
         acks_(participant_, stage.name),
+        group_(participant_, stage.name, stage.instance, &wakeup_),
         on_shutdown_([this] { wakeup_.Notify(); }) {}
 
   int Run() {
@@ -107,6 +115,9 @@ class PairedStage {
     std::uint32_t viewpoint_count;
     ViewpointPairer<Observation> pairer;
     PairingCounters pairing;
+    bool owned = true;             // this instance handles the robot (scaled out: one does)
+    std::optional<Paired> latest;  // not owned: the newest viewpoint paired, for a take-over
+    std::uint64_t handled = 0;     // the last viewpoint handled here
     std::uint64_t published = 0;
     std::uint64_t without_odometry = 0;     // viewpoints whose odometry never came
     std::uint64_t without_observation = 0;  // ...whose observation never came
@@ -116,6 +127,8 @@ class PairedStage {
 
   bool Done() const {
     if (!run_.run_id() || lanes_.empty()) return false;
+    // Scaled out: another instance handles some robots; the source says when all is done.
+    if (group_.scaled()) return finished_;
     for (const auto& [robot, lane] : lanes_) {
       if (lane.viewpoint_count == 0 || lane.pairer.last_released() < lane.viewpoint_count) {
         return false;
@@ -125,6 +138,7 @@ class PairedStage {
   }
 
   void Poll() {
+    if (group_.Poll()) OnMembersChanged();
     std::vector<msg::RunInfo> infos;
     run_info_.Take(&infos);
     for (const auto& info : infos) OnRunInfo(info);
@@ -141,18 +155,67 @@ class PairedStage {
       if (run_.Admit(s, &early_observations_, streams_.observation)) AddObservation(s);
     }
     for (auto& [robot, lane] : lanes_) {
-      for (const auto& viewpoint : lane.pairer.Release(Now())) Handle(robot, lane, viewpoint);
+      for (auto& viewpoint : lane.pairer.Release(Now())) {
+        if (lane.owned) {
+          Handle(robot, lane, viewpoint);
+        } else {
+          lane.latest = std::move(viewpoint);
+        }
+      }
     }
+  }
+
+  // The live instances of this stage changed: robots move to or from this one.
+  void OnMembersChanged() {
+    spdlog::info("instances of '{}': {}", stage_.name, group_.Members());
+    if (!run_.run_id()) return;
+    for (auto& [robot, lane] : lanes_) {
+      const bool owns = group_.Owns(robot);
+      if (owns && !lane.owned) TakeOver(robot, lane);
+      lane.owned = owns;
+    }
+    AnnounceOwned("instances changed");
+  }
+
+  void TakeOver(std::uint32_t robot, Lane& lane) {
+    ++taken_over_;
+    lane.core = make_core_(robot);
+    lane.owned = true;
+    if (!lane.latest || lane.latest->seq <= lane.handled || !ready_sent_) {
+      spdlog::info("robot {}: taken over, from its next viewpoint", robot);
+      return;
+    }
+    const Paired latest = std::move(*lane.latest);
+    lane.latest.reset();
+    spdlog::info("robot {}: taken over at viewpoint {}", robot, latest.seq);
+    Handle(robot, lane, latest);
+  }
+
+  void AnnounceOwned(const char* when) {
+    std::vector<std::uint32_t> owned;
+    for (const auto& [robot, lane] : lanes_) {
+      if (lane.owned) owned.push_back(robot);
+    }
+    group_.Claim(when, *run_.run_id(), owned, lanes_.size());
   }
 
   void OnRunInfo(const msg::RunInfo& info) {
     const bool replaces = run_.run_id().has_value();
-    if (!run_.OnRunInfo(info)) return;
+    if (!run_.OnRunInfo(info)) {
+      if (run_.run_id() && info.header().run_id() == *run_.run_id() && info.finished()) {
+        finished_ = true;
+      }
+      return;
+    }
     if (replaces) LogStats("run replaced");  // what the run it replaces got and rejected
+    finished_ = info.finished();
     lanes_.clear();
     for (const auto& [robot, count] : run_.robots()) {
-      lanes_.try_emplace(robot, make_core_(robot), count, stage_.pair_timeout_s);
+      auto& lane =
+          lanes_.try_emplace(robot, make_core_(robot), count, stage_.pair_timeout_s).first->second;
+      lane.owned = group_.Owns(robot);
     }
+    if (group_.scaled()) AnnounceOwned("run begins");
     ready_sent_ = false;
     run_.Replay(&early_odometry_, [this](const msg::Odometry& o) { AddOdometry(o); });
     run_.Replay(&early_observations_, [this](const ObservationMsg& s) { AddObservation(s); });
@@ -172,7 +235,10 @@ class PairedStage {
   // Ready only once both inputs are matched: otherwise a lockstep source could start while one
   // stream is still being discovered, and its first viewpoint would wait out pair_timeout_s.
   void MaybeSendReady() {
-    if (ready_sent_ || odometry_.matched() == 0 || observation_.matched() == 0) return;
+    if (ready_sent_ || odometry_.matched() == 0 || observation_.matched() == 0 ||
+        group_.size() < stage_.members) {
+      return;
+    }
     acks_.SendReady(*run_.run_id());
     ready_sent_ = true;
   }
@@ -185,6 +251,7 @@ class PairedStage {
       output_.Write(*output, [] { return !ShutdownRequested(); });
       ++lane.published;
     }
+    lane.handled = viewpoint.seq;
     if (viewpoint.seq % 100 == 0) LogStats("progress", robot);
     acks_.Send(*run_.run_id(), robot, viewpoint.seq);
   }
@@ -195,8 +262,16 @@ class PairedStage {
       spdlog::info("{}: no run; {}", when, run_.Counts());
       return;
     }
+    if (group_.scaled() && !only) {
+      spdlog::info("{}: instances {}; {} robots taken over, {} claimed by another instance too",
+                   when,
+                   group_.Members(),
+                   taken_over_,
+                   group_.contested());
+    }
     for (const auto& [robot, lane] : lanes_) {
       if (only && robot != *only) continue;
+      if (group_.scaled() && lane.published == 0 && !lane.owned) continue;
       spdlog::info(
           "{}: {}{} {} published; {}, {}; {} duplicates, {} stale, {} reordered, {} {} without "
           "odometry, {} odometry without {}; {} samples of an unannounced run waiting",
@@ -228,8 +303,11 @@ class PairedStage {
   Reader<ObservationPubSub> observation_;
   Writer<OutputPubSub> output_;
   AckSender acks_;
+  InstanceGroup group_;
   ShutdownCallback on_shutdown_;
   RunFollower run_;
+  bool finished_ = false;  // the source says the run is finished (every viewpoint acknowledged)
+  std::uint64_t taken_over_ = 0;
   std::map<std::uint32_t, Lane> lanes_;  // by robot, for the current run
   bool ready_sent_ = false;
   std::vector<msg::Odometry> early_odometry_;
