@@ -20,6 +20,26 @@ PART = ("path.start.y_m=-40", "path.goal.y_m=40")
 
 class FleetTest(PipelineTestCase):
 
+    def assert_each_robot_as_alone(self, out):
+        """Every robot's record in `out` equals its run alone in-process."""
+        for robot in range(1, ROBOTS + 1):
+            single = self.in_process_estimates(
+                "0.3", SCHEMES, settings=(*PART, f"fleet.robots={ROBOTS}", f"fleet.robot={robot}"))
+            with self.subTest(robot=robot):
+                self.assert_same_estimates(
+                    read_viewpoints(out / f"robot-{robot}" / "viewpoints.csv"), single, SCHEMES,
+                    viewpoints=160)
+
+    def instances_share(self, instances):
+        """The robots each of the exited `instances` handled at the run's start add up to all."""
+        owned = {}
+        for name, p in instances.items():
+            self.assertEqual(p.wait(30), 0, p.output())
+            line = p.wait_for_line("run begins:", 1)
+            owned[name] = int(line.split("run begins: ")[1].split(" of")[0])
+        self.assertEqual(sum(owned.values()), ROBOTS, owned)
+        self.assertTrue(all(n > 0 for n in owned.values()), owned)
+
     def test_sixteen_simulated_robots_each_give_their_run_alone(self):
         out = self.tmp / "fleet"
         evaluator = self.start_pipeline("0.3", out, schemes=SCHEMES, settings=PART,
@@ -28,13 +48,7 @@ class FleetTest(PipelineTestCase):
         source = self.processes[0]
         self.assertEqual(source.wait(30), 0, source.output())
         self.assertIn(f"of {ROBOTS} robot(s)", source.output())
-        for robot in range(1, ROBOTS + 1):
-            single = self.in_process_estimates(
-                "0.3", SCHEMES, settings=(*PART, f"fleet.robots={ROBOTS}", f"fleet.robot={robot}"))
-            with self.subTest(robot=robot):
-                self.assert_same_estimates(
-                    read_viewpoints(out / f"robot-{robot}" / "viewpoints.csv"), single, SCHEMES,
-                    viewpoints=160)
+        self.assert_each_robot_as_alone(out)
 
     def start_scaled(self, out, instances, settings=PART, stage="hybrid"):
         """The pipeline with one stage (the relocator, or `stage`) as `instances` instances
@@ -56,37 +70,15 @@ class FleetTest(PipelineTestCase):
         out = self.tmp / "scaled"
         evaluator, instances = self.start_scaled(out, ("hybrid-a", "hybrid-b"))
         self.assertEqual(evaluator.wait(300), 0, self.outputs())
-        owned = {}
-        for name, p in instances.items():
-            self.assertEqual(p.wait(30), 0, p.output())
-            line = p.wait_for_line("run begins:", 1)
-            owned[name] = int(line.split("run begins: ")[1].split(" of")[0])
-        self.assertEqual(sum(owned.values()), ROBOTS, owned)
-        self.assertTrue(all(n > 0 for n in owned.values()), owned)
-        for robot in range(1, ROBOTS + 1):
-            single = self.in_process_estimates(
-                "0.3", SCHEMES, settings=(*PART, f"fleet.robots={ROBOTS}", f"fleet.robot={robot}"))
-            with self.subTest(robot=robot):
-                self.assert_same_estimates(
-                    read_viewpoints(out / f"robot-{robot}" / "viewpoints.csv"), single, SCHEMES,
-                    viewpoints=160)
+        self.instances_share(instances)
+        self.assert_each_robot_as_alone(out)
 
     def test_two_seif_instances_share_the_robots_and_give_the_same_estimates(self):
         out = self.tmp / "seif-scaled"
         evaluator, instances = self.start_scaled(out, ("seif-a", "seif-b"), stage="seif")
         self.assertEqual(evaluator.wait(300), 0, self.outputs())
-        owned = 0
-        for name, p in instances.items():
-            self.assertEqual(p.wait(30), 0, p.output())
-            owned += int(p.wait_for_line("run begins:", 1).split("run begins: ")[1].split(" of")[0])
-        self.assertEqual(owned, ROBOTS)
-        for robot in range(1, ROBOTS + 1):
-            single = self.in_process_estimates(
-                "0.3", SCHEMES, settings=(*PART, f"fleet.robots={ROBOTS}", f"fleet.robot={robot}"))
-            with self.subTest(robot=robot):
-                self.assert_same_estimates(
-                    read_viewpoints(out / f"robot-{robot}" / "viewpoints.csv"), single, SCHEMES,
-                    viewpoints=160)
+        self.instances_share(instances)
+        self.assert_each_robot_as_alone(out)
 
     def test_a_relocator_instance_killed_mid_run_loses_no_viewpoint(self):
         out = self.tmp / "failover"
@@ -95,9 +87,9 @@ class FleetTest(PipelineTestCase):
         instances["hybrid-b"].wait_for_line("viewpoint 50:", 120)
         killed_at = time.monotonic()
         instances["hybrid-b"].kill()
-        line = instances["hybrid-a"].wait_for_line("instances changed:", 30)
+        instances["hybrid-a"].wait_for_line(
+            f"instances changed: {ROBOTS} of {ROBOTS} robots here", 30)
         served_after_s = time.monotonic() - killed_at
-        self.assertIn(f"{ROBOTS} of {ROBOTS} robots here", line)
         self.assertEqual(evaluator.wait(300), 0, self.outputs())
         for robot in range(1, ROBOTS + 1):
             summary = self.read_json(out / f"robot-{robot}" / "summary.json")

@@ -75,11 +75,15 @@ void AddStageOptions(CLI::App& app, StageOptions& options) {
   app.add_flag("--exit-when-done",
                options.exit_when_done,
                "Exit once the run's last viewpoint is processed");
+  AddInstanceOptions(app, &options.instance, &options.members);
+}
+
+void AddInstanceOptions(CLI::App& app, std::string* instance, std::size_t* members) {
   app.add_option("--instance",
-                 options.instance,
+                 *instance,
                  "Scale out: this instance's name; the stage's instances share the run's robots");
   app.add_option("--members",
-                 options.members,
+                 *members,
                  "Scale out: send ready once this many instances of the stage are live")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();

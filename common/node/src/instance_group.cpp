@@ -25,20 +25,25 @@ InstanceGroup::InstanceGroup(Participant& participant,
       participant, topics::kMember, QosPreset::kLatched, wakeup);
 }
 
+void InstanceGroup::Beat() {
+  if (!scaled()) return;
+  const double now = Now();
+  if (now < next_beat_s_) return;
+  msg::Member beat;
+  beat.instance(membership_.self());
+  beat.incarnation(incarnation_);
+  beat.role(role_);
+  beat.beat(++beats_);
+  beat.run_id(run_id_);
+  beat.robots(claim_);
+  writer_->Write(beat, [] { return !ShutdownRequested(); });
+  next_beat_s_ = now + kBeatS;
+}
+
 bool InstanceGroup::Poll() {
   if (!scaled()) return false;
+  Beat();
   const double now = Now();
-  if (now >= next_beat_s_) {
-    msg::Member beat;
-    beat.instance(membership_.self());
-    beat.incarnation(incarnation_);
-    beat.role(role_);
-    beat.beat(++beats_);
-    beat.run_id(run_id_);
-    beat.robots(claim_);
-    writer_->Write(beat, [] { return !ShutdownRequested(); });
-    next_beat_s_ = now + kBeatS;
-  }
   std::vector<msg::Member> heard;
   reader_->Take(&heard);
   for (const auto& m : heard) {
@@ -59,6 +64,7 @@ bool InstanceGroup::Poll() {
   }
   const std::vector<std::string> before = membership_.live();
   const bool changed = membership_.Update(now) != before;
+  if (changed) spdlog::info("instances of '{}': {}", role_, Members());
   // Claims of this run's robots by another live process that this one claims too.
   std::set<std::uint32_t> contested;
   for (auto it = others_.begin(); it != others_.end();) {

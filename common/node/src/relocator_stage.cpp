@@ -147,9 +147,10 @@ class RelocatorStage {
       lane.core = make_core_(robot);
       lane.core->Reset(seed_);
       lane.viewpoint_count = count;
-      lane.owned = group_.Owns(robot);
     }
-    if (group_.scaled()) AnnounceOwned("run begins");
+    if (group_.scaled()) {
+      group_.Share("run begins", *run_.run_id(), lanes_, [](auto, Lane&) {});
+    }
     ready_sent_ = false;
     replay_early_ = true;
     run_start_ = Clock::now();
@@ -188,6 +189,7 @@ class RelocatorStage {
     bool refused = false;
     for (auto& [robot, lane] : lanes_) {
       if (!lane.core->SetGlobalMap(map, &why)) refused = true;
+      group_.Beat();
     }
     if (!refused && group_.scaled()) map_ = map;  // for a robot taken over later
     if (refused) {
@@ -200,6 +202,7 @@ class RelocatorStage {
 
   // An admitted local map is of a robot of the run: it has a lane.
   void Handle(const msg::LocalMap& m) {
+    group_.Beat();
     const std::uint32_t robot = m.header().robot();
     Lane& lane = lanes_.at(robot);
     const std::uint64_t seq = m.header().seq();
@@ -283,14 +286,10 @@ class RelocatorStage {
   // starts from a fresh core on the newest local map held (its estimate and ack go out at once:
   // the instance that had it may have died before acknowledging it).
   void OnMembersChanged() {
-    spdlog::info("instances of '{}': {}", options_.name, group_.Members());
     if (!run_.run_id()) return;
-    for (auto& [robot, lane] : lanes_) {
-      const bool owns = group_.Owns(robot);
-      if (owns && !lane.owned) TakeOver(robot, lane);
-      lane.owned = owns;
-    }
-    AnnounceOwned("instances changed");
+    group_.Share("instances changed", *run_.run_id(), lanes_, [this](auto robot, Lane& lane) {
+      TakeOver(robot, lane);
+    });
   }
 
   void TakeOver(std::uint32_t robot, Lane& lane) {
@@ -311,15 +310,6 @@ class RelocatorStage {
     spdlog::info("robot {}: taken over at viewpoint {}", robot, latest.stamp.seq);
     if (const auto estimate = lane.core->Process(latest))
       Publish(lane, *estimate, robot, latest.stamp.seq);
-  }
-
-  // Logs the robots this instance relocates and says so in its heartbeats.
-  void AnnounceOwned(const char* when) {
-    std::vector<std::uint32_t> owned;
-    for (const auto& [robot, lane] : lanes_) {
-      if (lane.owned) owned.push_back(robot);
-    }
-    group_.Claim(when, *run_.run_id(), owned, lanes_.size());
   }
 
   // "robot 3: " when the run has several robots, nothing when it has one.
@@ -395,14 +385,7 @@ void AddRelocatorStageOptions(CLI::App& app, RelocatorStageOptions& options) {
   app.add_flag("--exit-when-done",
                options.exit_when_done,
                "Exit once the run's last viewpoint is processed");
-  app.add_option("--instance",
-                 options.instance,
-                 "Scale out: this instance's name; the stage's instances share the run's robots");
-  app.add_option("--members",
-                 options.members,
-                 "Scale out: send ready once this many instances of the stage are live")
-      ->check(CLI::Range(1, 1024))
-      ->capture_default_str();
+  AddInstanceOptions(app, &options.instance, &options.members);
   AddCommonOptions(app, options.common);
 }
 

@@ -44,5 +44,7 @@ struct StageOptions {
 };
 
 void AddStageOptions(CLI::App& app, StageOptions& options);
+// --instance and --members: a stage scaled out (reloc/node/instance_group.h).
+void AddInstanceOptions(CLI::App& app, std::string* instance, std::size_t* members);
 
 }  // namespace reloc

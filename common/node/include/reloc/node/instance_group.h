@@ -23,7 +23,9 @@ namespace reloc::dds {
 class InstanceGroup {
  public:
   static constexpr double kBeatS = 0.2;
-  static constexpr double kTimeoutS = 1.0;
+  // Long enough for a busy instance: a stage beats between samples too (Beat), but one viewpoint
+  // of a big map, or a run's cores being built, can hold its thread for a while.
+  static constexpr double kTimeoutS = 2.0;
 
   // `role`: the stage's lockstep consumer name; `instance`: this instance's name, unique among
   // the role's (empty: a group of one).
@@ -32,8 +34,11 @@ class InstanceGroup {
                 const std::string& instance,
                 Wakeup* wakeup);
 
-  // Beats when due and takes the heartbeats that came; true when the live members changed.
+  // Beats when due and takes the heartbeats that came; true (and logged) when the live members
+  // changed.
   bool Poll();
+  // Sends the heartbeat if it is due, nothing else: for a stage's long loops.
+  void Beat();
   // What this instance handles now (sent with its heartbeats): `robots` of the `of` robots of run
   // `run_id`; logged, saying `when`.
   void Claim(const char* when,
@@ -48,6 +53,20 @@ class InstanceGroup {
   std::size_t size() const { return membership_.live().size(); }
   // "hybrid-a, hybrid-b"
   std::string Members() const;
+  // Shares a run's robots: `lanes` maps each robot to its state, whose `owned` says whether this
+  // instance handles it; each robot it gains gets `take_over(robot, lane)` first. Logs and claims
+  // what it handles (saying `when`).
+  template <class Lanes, class TakeOver>
+  void Share(const char* when, std::uint64_t run_id, Lanes& lanes, const TakeOver& take_over) {
+    std::vector<std::uint32_t> owned;
+    for (auto& [robot, lane] : lanes) {
+      const bool owns = Owns(robot);
+      if (owns && !lane.owned) take_over(robot, lane);
+      lane.owned = owns;
+      if (owns) owned.push_back(robot);
+    }
+    Claim(when, run_id, std::move(owned), lanes.size());
+  }
   // Heartbeats of another role's instance on the topic, ignored.
   std::uint64_t other_roles() const { return other_roles_; }
 

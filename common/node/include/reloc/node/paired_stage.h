@@ -167,14 +167,10 @@ class PairedStage {
 
   // The live instances of this stage changed: robots move to or from this one.
   void OnMembersChanged() {
-    spdlog::info("instances of '{}': {}", stage_.name, group_.Members());
     if (!run_.run_id()) return;
-    for (auto& [robot, lane] : lanes_) {
-      const bool owns = group_.Owns(robot);
-      if (owns && !lane.owned) TakeOver(robot, lane);
-      lane.owned = owns;
-    }
-    AnnounceOwned("instances changed");
+    group_.Share("instances changed", *run_.run_id(), lanes_, [this](auto robot, Lane& lane) {
+      TakeOver(robot, lane);
+    });
   }
 
   void TakeOver(std::uint32_t robot, Lane& lane) {
@@ -191,14 +187,6 @@ class PairedStage {
     Handle(robot, lane, latest);
   }
 
-  void AnnounceOwned(const char* when) {
-    std::vector<std::uint32_t> owned;
-    for (const auto& [robot, lane] : lanes_) {
-      if (lane.owned) owned.push_back(robot);
-    }
-    group_.Claim(when, *run_.run_id(), owned, lanes_.size());
-  }
-
   void OnRunInfo(const msg::RunInfo& info) {
     const bool replaces = run_.run_id().has_value();
     if (!run_.OnRunInfo(info)) {
@@ -211,11 +199,11 @@ class PairedStage {
     finished_ = info.finished();
     lanes_.clear();
     for (const auto& [robot, count] : run_.robots()) {
-      auto& lane =
-          lanes_.try_emplace(robot, make_core_(robot), count, stage_.pair_timeout_s).first->second;
-      lane.owned = group_.Owns(robot);
+      lanes_.try_emplace(robot, make_core_(robot), count, stage_.pair_timeout_s);
     }
-    if (group_.scaled()) AnnounceOwned("run begins");
+    if (group_.scaled()) {
+      group_.Share("run begins", *run_.run_id(), lanes_, [](auto, Lane&) {});
+    }
     ready_sent_ = false;
     run_.Replay(&early_odometry_, [this](const msg::Odometry& o) { AddOdometry(o); });
     run_.Replay(&early_observations_, [this](const ObservationMsg& s) { AddObservation(s); });
@@ -244,6 +232,7 @@ class PairedStage {
   }
 
   void Handle(std::uint32_t robot, Lane& lane, const Paired& viewpoint) {
+    group_.Beat();
     if (!viewpoint.complete()) {
       ++(viewpoint.odometry ? lane.without_observation : lane.without_odometry);
     }
