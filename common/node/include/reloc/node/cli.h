@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "reloc/app/cli.h"
@@ -34,6 +35,8 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options);
 
 // Options of a stage that pairs odometry with another stream and acknowledges viewpoints.
 struct StageOptions {
+  StageOptions() = default;
+  explicit StageOptions(std::string stage_name) : name(std::move(stage_name)) {}
   std::string name;             // consumer name in lockstep acknowledgements
   double pair_timeout_s = 2.0;  // give up waiting for a viewpoint's other half after this long
   bool exit_when_done = false;  // exit once the run's last viewpoint is processed
