@@ -77,11 +77,6 @@ class Evaluator {
     return where;
   }
 
-  // "robot 3: " when the run has several robots, nothing when it has one.
-  std::string Prefix(std::uint32_t robot) const {
-    return robots_.size() > 1 ? fmt::format("robot {}: ", robot) : std::string();
-  }
-
   void StartRun(const msg::RunInfo& info) {
     if (followed_any_) LogRejections("run replaced");
     followed_any_ = true;
@@ -120,7 +115,7 @@ class Evaluator {
         return;
       case RunCollation::Verdict::kJoined:
         spdlog::warn("{}joined at viewpoint {}: earlier viewpoints are not in this record",
-                     Prefix(t.header().robot()),
+                     run().RobotPrefix(t.header().robot()),
                      seq);
         break;
       default:
@@ -151,7 +146,7 @@ class Evaluator {
         return;
       case RunCollation::Verdict::kRecordedAfterGap:
         spdlog::warn("{}{}: estimates missing before viewpoint {} ({} so far)",
-                     Prefix(e.header().robot()),
+                     run().RobotPrefix(e.header().robot()),
                      e.scheme(),
                      e.header().seq(),
                      collation.missing(e.scheme()));
@@ -176,13 +171,14 @@ class Evaluator {
       const std::uint32_t count = run().robots().at(robot);
       while (const auto settled = collation.Settle()) {
         if (!settled->complete) {
-          spdlog::warn(
-              "{}viewpoint {}: recorded incomplete (samples missing)", Prefix(robot), settled->seq);
+          spdlog::warn("{}viewpoint {}: recorded incomplete (samples missing)",
+                       run().RobotPrefix(robot),
+                       settled->seq);
         }
         stage_.Acknowledge(robot, settled->seq);
         if (settled->seq % options_.progress_every == 0 || settled->seq == count) {
           spdlog::info("{}{}",
-                       Prefix(robot),
+                       run().RobotPrefix(robot),
                        ProgressLine(collation.record(), options_.schemes, settled->seq, count));
         }
       }
@@ -217,19 +213,20 @@ class Evaluator {
       report.truth_missing = collation.truth_missing();
       report.schemes = OrderedSummaries(collation.record(), options_.schemes, count);
       for (const auto& name : options_.schemes) report.missing[name] = collation.missing(name);
-      for (const auto& line : SummaryLines(report)) spdlog::info("{}{}", Prefix(robot), line);
+      for (const auto& line : SummaryLines(report))
+        spdlog::info("{}{}", run().RobotPrefix(robot), line);
       for (const auto& s : options_.schemes) {
         const bool seen = std::any_of(report.schemes.begin(),
                                       report.schemes.end(),
                                       [&](const SchemeSummary& x) { return x.scheme == s; });
-        if (!seen) spdlog::warn("{}{}: no estimate arrived", Prefix(robot), s);
+        if (!seen) spdlog::warn("{}{}: no estimate arrived", run().RobotPrefix(robot), s);
       }
       if (options_.out_dir.empty()) continue;
       const std::string dir = robots_.size() == 1
                                   ? options_.out_dir
                                   : options_.out_dir + "/robot-" + std::to_string(robot);
       WriteRunRecord(dir, report, collation.record());
-      spdlog::info("{}record written to {}", Prefix(robot), dir);
+      spdlog::info("{}record written to {}", run().RobotPrefix(robot), dir);
     }
     LogRejections("summary");
   }

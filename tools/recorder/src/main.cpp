@@ -86,7 +86,6 @@ class Recorder {
                                  {[this](const msg::RunInfo& info, bool starts) {
                                     if (starts) StartRun(info);
                                     Record<msg::RunInfoPubSubType>(dds::kTagRunInfo, info);
-                                    finished_ = finished_ || info.finished();
                                   },
                                   [this] { Acknowledge(); },
                                   [this] { return Done(); },
@@ -157,7 +156,6 @@ class Recorder {
                        static_cast<std::uint32_t>(scenario_text_.size()));
     records_ = 0;
     acked_.clear();
-    finished_ = false;
     last_estimate_.clear();
     for (auto* s : {&odometry_, &scan_, &truth_, &features_, &local_map_}) s->last_seq.clear();
     spdlog::info("recording run {:016x} ('{}', {} viewpoints) to {}",
@@ -171,7 +169,7 @@ class Recorder {
   // delivered (and, with --schemes, from those schemes).
   bool Done() const {
     const auto& run = stage_.run();
-    if (!run.run_id() || !finished_) return false;
+    if (!run.run_id() || !run.finished()) return false;
     for (const auto& [robot, n] : run.robots()) {
       for (const auto* s : {&odometry_, &scan_, &truth_, &features_, &local_map_}) {
         const bool required = s == &odometry_ || s == &scan_ || s->seen || s->matched() > 0;
@@ -200,7 +198,6 @@ class Recorder {
   std::unique_ptr<dds::SampleFileWriter> file_;
   std::uint64_t records_ = 0;
   std::map<std::uint32_t, std::uint64_t> acked_;  // by robot
-  bool finished_ = false;
 };
 
 }  // namespace

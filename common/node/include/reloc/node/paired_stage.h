@@ -128,7 +128,7 @@ class PairedStage {
   bool Done() const {
     if (!run_.run_id() || lanes_.empty()) return false;
     // Scaled out: another instance handles some robots; the source says when all is done.
-    if (group_.scaled()) return finished_;
+    if (group_.scaled()) return run_.finished();
     for (const auto& [robot, lane] : lanes_) {
       if (lane.viewpoint_count == 0 || lane.pairer.last_released() < lane.viewpoint_count) {
         return false;
@@ -189,14 +189,8 @@ class PairedStage {
 
   void OnRunInfo(const msg::RunInfo& info) {
     const bool replaces = run_.run_id().has_value();
-    if (!run_.OnRunInfo(info)) {
-      if (run_.run_id() && info.header().run_id() == *run_.run_id() && info.finished()) {
-        finished_ = true;
-      }
-      return;
-    }
+    if (!run_.OnRunInfo(info)) return;
     if (replaces) LogStats("run replaced");  // what the run it replaces got and rejected
-    finished_ = info.finished();
     lanes_.clear();
     for (const auto& [robot, count] : run_.robots()) {
       lanes_.try_emplace(robot, make_core_(robot), count, stage_.pair_timeout_s);
@@ -265,7 +259,7 @@ class PairedStage {
           "{}: {}{} {} published; {}, {}; {} duplicates, {} stale, {} reordered, {} {} without "
           "odometry, {} odometry without {}; {} samples of an unannounced run waiting",
           when,
-          lanes_.size() > 1 ? fmt::format("robot {}: ", robot) : std::string(),
+          run_.RobotPrefix(robot),
           lane.published,
           streams_.outputs,
           lane.core->Stats(),
@@ -295,7 +289,6 @@ class PairedStage {
   InstanceGroup group_;
   ShutdownCallback on_shutdown_;
   RunFollower run_;
-  bool finished_ = false;  // the source says the run is finished (every viewpoint acknowledged)
   std::uint64_t taken_over_ = 0;
   std::map<std::uint32_t, Lane> lanes_;  // by robot, for the current run
   bool ready_sent_ = false;

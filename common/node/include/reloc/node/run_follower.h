@@ -31,11 +31,15 @@ class RunFollower {
 
   // True when `info` starts a new run: the caller resets its per-run state, then Replays.
   bool OnRunInfo(const msg::RunInfo& info) {
-    if (run_id_ && *run_id_ == info.header().run_id()) return false;
+    if (run_id_ && *run_id_ == info.header().run_id()) {
+      finished_ = finished_ || info.finished();
+      return false;
+    }
     if (run_id_) {
       spdlog::warn("new run {:016x} replaces run {:016x}", info.header().run_id(), *run_id_);
     }
     run_id_ = info.header().run_id();
+    finished_ = info.finished();
     known_runs_.insert(*run_id_);
     viewpoint_count_ = info.viewpoint_count();
     robots_.clear();
@@ -84,6 +88,12 @@ class RunFollower {
   std::uint32_t viewpoint_count() const { return viewpoint_count_; }
   // The run's robots and the viewpoint count of each.
   const std::map<std::uint32_t, std::uint32_t>& robots() const { return robots_; }
+  // The source has said the run is finished (every viewpoint published and acknowledged).
+  bool finished() const { return finished_; }
+  // "robot 3: " before a line about one robot of a run of several; nothing in a run of one.
+  std::string RobotPrefix(std::uint32_t robot) const {
+    return robots_.size() > 1 ? fmt::format("robot {}: ", robot) : std::string();
+  }
   // Samples of another run rejected.
   std::uint64_t rejected() const { return rejected_; }
   // Samples of this run whose seq is no viewpoint of it.
@@ -151,6 +161,7 @@ class RunFollower {
   std::set<std::uint64_t> known_runs_;
   std::uint32_t viewpoint_count_ = 0;
   std::map<std::uint32_t, std::uint32_t> robots_;  // robot -> viewpoint count
+  bool finished_ = false;
   std::uint64_t rejected_ = 0;
   std::uint64_t unknown_robot_ = 0;
   std::uint64_t out_of_run_ = 0;
