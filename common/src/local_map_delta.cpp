@@ -78,7 +78,7 @@ LocalMapDecoder::Result LocalMapDecoder::Apply(const LocalMap& received,
                                                const LocalMapDelta& delta,
                                                LocalMap* whole) {
   if (!delta.delta) {
-    *whole = received;
+    if (whole != nullptr) *whole = received;
     // A repeated or older whole map of the map held (a replayed history) leaves it held.
     if (!current_ || current_->map_id != received.map_id ||
         current_->stamp.seq < received.stamp.seq) {
@@ -105,8 +105,8 @@ LocalMapDecoder::Result LocalMapDecoder::Apply(const LocalMap& received,
   LocalMap out = Frame(received);
   out.features.reserve(by_id.size());
   for (const auto& [id, f] : by_id) out.features.push_back(f);
-  current_ = out;
-  *whole = std::move(out);
+  if (whole != nullptr) *whole = out;
+  current_ = std::move(out);
   return Result::kApplied;
 }
 

@@ -76,6 +76,21 @@ TEST(LocalMapDelta, TheDecodedMapsAreTheEncodedOnesBitForBitAndDeltasAreSmall) {
   EXPECT_LT(sent_features, 200u * 30);
 }
 
+TEST(LocalMapDelta, ADecoderGivenNoOutputStillHoldsTheNewestMap) {
+  LocalMapEncoder encoder(16);
+  LocalMapDecoder decoder;
+  EXPECT_EQ(decoder.held(), nullptr);
+  const auto maps = MapSequence(40, 3);
+  for (const auto& whole : maps) {
+    LocalMap sent;
+    LocalMapDelta delta;
+    encoder.Encode(whole, &sent, &delta);
+    ASSERT_TRUE(LocalMapDecoder::Whole(decoder.Apply(sent, delta, nullptr)));
+    ASSERT_NE(decoder.held(), nullptr);
+    ExpectIdentical(*decoder.held(), whole);
+  }
+}
+
 TEST(LocalMapDelta, ALateDecoderWaitsForTheNextKeyframe) {
   LocalMapEncoder encoder(8);
   LocalMapDecoder decoder;

@@ -67,9 +67,9 @@ class RelocatorStage {
     std::uint32_t viewpoint_count = 0;
     SequenceTracker tracker{1};
     LocalMapDecoder decoder;
-    bool owned = true;  // this instance relocates the robot (a stage scaled out shares them)
-    // Not owned: the newest whole local map, kept for a take-over.
-    std::optional<LocalMap> latest;
+    // This instance relocates the robot (a stage scaled out shares them). Not owned, its local
+    // maps are still decoded (the decoder holds the newest, for a take-over), not relocated.
+    bool owned = true;
     std::uint64_t last_seq = 0;
     std::uint64_t published = 0;
     std::uint64_t undecoded = 0;  // local maps that were deltas on a map not held
@@ -79,7 +79,7 @@ class RelocatorStage {
   bool Done() const {
     if (!run_.run_id() || lanes_.empty()) return false;
     // Scaled out: another instance relocates some robots; the source says when all is done.
-    if (group_.scaled()) return finished_;
+    if (group_.scaled()) return run_.finished();
     for (const auto& [robot, lane] : lanes_) {
       if (lane.viewpoint_count == 0 || lane.last_seq < lane.viewpoint_count) return false;
     }
@@ -103,8 +103,9 @@ class RelocatorStage {
     if (!run_.run_id()) return;  // local maps wait in the reader until the run is known
     if (!ready_sent_ && local_map_.matched() > 0 && group_.size() >= options_.members) {
       const double waited = SecondsSince(run_start_);
-      if (HasMap() || waited >= options_.map_wait_s) {
-        if (!HasMap()) {
+      const bool has_map = HasMap();
+      if (has_map || waited >= options_.map_wait_s) {
+        if (!has_map) {
           spdlog::warn(
               "no usable global map after {:.1f} s: estimates say waiting-for-map until one "
               "arrives",
@@ -131,17 +132,11 @@ class RelocatorStage {
 
   void OnRunInfo(const msg::RunInfo& info) {
     const bool replaces = run_.run_id().has_value();
-    if (!run_.OnRunInfo(info)) {
-      if (run_.run_id() && info.header().run_id() == *run_.run_id() && info.finished()) {
-        finished_ = true;
-      }
-      return;
-    }
+    if (!run_.OnRunInfo(info)) return;
     if (replaces) LogStats("run replaced");  // what the run it replaces got and rejected
     lanes_.clear();
     map_.reset();
     seed_ = info.seed();
-    finished_ = info.finished();
     for (const auto& [robot, count] : run_.robots()) {
       Lane& lane = lanes_[robot];
       lane.core = make_core_(robot);
@@ -209,33 +204,25 @@ class RelocatorStage {
     // Every map goes through the decoder, also one dropped below as repeated or older: a
     // restarted SEIF replays its new map's first viewpoints, and the deltas after them need them.
     LocalMap whole;
-    const auto decoded = lane.decoder.Apply(FromIdl(m), DeltaOf(m), &whole);
+    const auto decoded = lane.decoder.Apply(FromIdl(m), DeltaOf(m), lane.owned ? &whole : nullptr);
     switch (lane.tracker.Observe(seq)) {
       case SequenceTracker::Verdict::kDuplicate:
       case SequenceTracker::Verdict::kStale:
         spdlog::warn("{}local map {}: repeated or older than {}; dropped",
-                     RobotPrefix(robot),
+                     run_.RobotPrefix(robot),
                      seq,
                      lane.last_seq);
         return;
       case SequenceTracker::Verdict::kGap:
         spdlog::warn("{}local map {}: {} missing before it so far",
-                     RobotPrefix(robot),
+                     run_.RobotPrefix(robot),
                      seq,
                      lane.tracker.missing());
         break;
       case SequenceTracker::Verdict::kNext:
         break;
     }
-    if (!lane.owned) {
-      // Another instance relocates this robot: keep its newest map, to take it over from there.
-      if (LocalMapDecoder::Whole(decoded)) {
-        lane.latest = std::move(whole);
-      } else {
-        lane.latest.reset();
-      }
-      return;
-    }
+    if (!lane.owned) return;  // another instance relocates this robot
     if (!LocalMapDecoder::Whole(decoded)) {
       // A delta on a map not held (joined late, a map lost): this viewpoint's estimate says
       // no-hypothesis, so that every consumer still gets one, until a whole map comes.
@@ -243,7 +230,7 @@ class RelocatorStage {
         spdlog::warn(
             "{}local map {}: {}; estimates say no-hypothesis until a whole map comes (further "
             "ones counted)",
-            RobotPrefix(robot),
+            run_.RobotPrefix(robot),
             seq,
             decoded == LocalMapDecoder::Result::kNoBase ? "a delta on a map not held"
                                                         : "a delta that does not fit the map held");
@@ -261,7 +248,7 @@ class RelocatorStage {
       spdlog::info(
           "{}viewpoint {}: {}, {} hypotheses, {} features, best {}/{}, robot at ({:.2f}, "
           "{:.2f}), {:.2f} ms",
-          RobotPrefix(robot),
+          run_.RobotPrefix(robot),
           seq,
           ToString(estimate->state),
           estimate->hypotheses,
@@ -301,20 +288,16 @@ class RelocatorStage {
       spdlog::warn("robot {}: global map refused on take-over: {}", robot, why);
     }
     lane.owned = true;
-    if (!lane.latest || lane.latest->stamp.seq <= lane.last_seq || !ready_sent_) {
+    // The newest local map received, if it decoded (else the map held is an older one).
+    const LocalMap* latest = lane.decoder.held();
+    const std::uint64_t newest = lane.tracker.next_expected() - 1;
+    if (latest == nullptr || latest->stamp.seq != newest || newest <= lane.last_seq ||
+        !ready_sent_) {
       spdlog::info("robot {}: taken over, from its next local map", robot);
       return;
     }
-    const LocalMap latest = std::move(*lane.latest);
-    lane.latest.reset();
-    spdlog::info("robot {}: taken over at viewpoint {}", robot, latest.stamp.seq);
-    if (const auto estimate = lane.core->Process(latest))
-      Publish(lane, *estimate, robot, latest.stamp.seq);
-  }
-
-  // "robot 3: " when the run has several robots, nothing when it has one.
-  std::string RobotPrefix(std::uint32_t robot) const {
-    return lanes_.size() > 1 ? fmt::format("robot {}: ", robot) : std::string();
+    spdlog::info("robot {}: taken over at viewpoint {}", robot, newest);
+    if (const auto estimate = lane.core->Process(*latest)) Publish(lane, *estimate, robot, newest);
   }
 
   void LogStats(const char* when) const {
@@ -335,7 +318,7 @@ class RelocatorStage {
           "{}: {}{} estimates published, {}; rejected: {}, {} duplicates, {} stale, {} missing "
           "local maps, {} local maps without their base, {} maps refused, {} map parts refused",
           when,
-          RobotPrefix(robot),
+          run_.RobotPrefix(robot),
           lane.published,
           lane.core->Stats(),
           run_.Counts(),
@@ -362,7 +345,6 @@ class RelocatorStage {
   MapAssembler maps_;
   std::optional<GlobalMap> map_;  // scaled out: the run's map, for a robot taken over
   std::uint64_t seed_ = 0;
-  bool finished_ = false;  // the source says the run is finished (every viewpoint acknowledged)
   std::uint64_t taken_over_ = 0;
   std::map<std::uint32_t, Lane> lanes_;  // by robot, for the current run
   std::vector<msg::LocalMap> early_local_;

@@ -50,8 +50,11 @@ class LocalMapDecoder {
                     // held map is dropped, nothing until the next keyframe
   };
 
-  // `received` and its delta fields as they came; *whole: the whole map (kWhole, kApplied).
+  // `received` and its delta fields as they came; *whole: the whole map (kWhole, kApplied), unless
+  // `whole` is null (only the map held is brought up to date: a consumer that does not use it now).
   Result Apply(const LocalMap& received, const LocalMapDelta& delta, LocalMap* whole);
+  // The newest whole map held (the last kWhole or kApplied one of its map), or null.
+  const LocalMap* held() const { return current_ ? &*current_ : nullptr; }
   // Whether Apply gave the whole map.
   static bool Whole(Result r) { return r == Result::kWhole || r == Result::kApplied; }
   void Reset() { current_.reset(); }
