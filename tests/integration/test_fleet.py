@@ -31,12 +31,13 @@ class FleetTest(PipelineTestCase):
                     viewpoints=160)
 
     def instances_share(self, instances):
-        """The robots each of the exited `instances` handled at the run's start add up to all."""
+        """The robots each of the exited `instances` handled when it said it was ready add up to
+        all. (Not at its run_info: that may come before the other instances are heard.)"""
         owned = {}
         for name, p in instances.items():
             self.assertEqual(p.wait(30), 0, p.output())
-            line = p.wait_for_line("run begins:", 1)
-            owned[name] = int(line.split("run begins: ")[1].split(" of")[0])
+            line = p.wait_for_line("ready:", 1)
+            owned[name] = int(line.split("ready: ")[1].split(" of")[0])
         self.assertEqual(sum(owned.values()), ROBOTS, owned)
         self.assertTrue(all(n > 0 for n in owned.values()), owned)
 

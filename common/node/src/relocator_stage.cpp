@@ -111,6 +111,9 @@ class RelocatorStage {
               "arrives",
               waited);
         }
+        // What this instance handles as the run starts (its run_info may have come before the
+        // other instances were heard).
+        if (group_.scaled()) OnMembersChanged("ready");
         acks_.SendReady(*run_.run_id());
         ready_sent_ = true;
       }
@@ -272,9 +275,9 @@ class RelocatorStage {
   // The live instances of this stage changed: robots move to or from this one. A robot taken over
   // starts from a fresh core on the newest local map held (its estimate and ack go out at once:
   // the instance that had it may have died before acknowledging it).
-  void OnMembersChanged() {
+  void OnMembersChanged(const char* when = "instances changed") {
     if (!run_.run_id()) return;
-    group_.Share("instances changed", *run_.run_id(), lanes_, [this](auto robot, Lane& lane) {
+    group_.Share(when, *run_.run_id(), lanes_, [this](auto robot, Lane& lane) {
       TakeOver(robot, lane);
     });
   }

@@ -166,9 +166,9 @@ class PairedStage {
   }
 
   // The live instances of this stage changed: robots move to or from this one.
-  void OnMembersChanged() {
+  void OnMembersChanged(const char* when = "instances changed") {
     if (!run_.run_id()) return;
-    group_.Share("instances changed", *run_.run_id(), lanes_, [this](auto robot, Lane& lane) {
+    group_.Share(when, *run_.run_id(), lanes_, [this](auto robot, Lane& lane) {
       TakeOver(robot, lane);
     });
   }
@@ -221,6 +221,9 @@ class PairedStage {
         group_.size() < stage_.members) {
       return;
     }
+    // What this instance handles as the run starts (its run_info may have come before the other
+    // instances were heard).
+    if (group_.scaled()) OnMembersChanged("ready");
     acks_.SendReady(*run_.run_id());
     ready_sent_ = true;
   }
