@@ -3,8 +3,8 @@ stage, each keeping every robot's state apart): the simulator's fleet of 16 robo
 world, each among the others' moving objects. Every robot's estimates equal, viewpoint by
 viewpoint, its run alone in-process (reloc-eval with fleet.robot set: the same robot seeing the
 same fleet), also with the relocator stage, or SEIF, as two instances sharing the robots; one of
-two relocator instances killed mid-run (SIGKILL): its robots move to the other and no viewpoint
-is lost; two processes under one instance name: logged, counted, and the run completes.
+two relocator, SEIF or detector instances killed mid-run (SIGKILL): its robots move to the other
+and no viewpoint is lost; two processes under one instance name: logged, counted, and the run completes.
 (The dataset player's fleet is in test_dataset_player.)"""
 
 import time
@@ -81,14 +81,16 @@ class FleetTest(PipelineTestCase):
         self.instances_share(instances)
         self.assert_each_robot_as_alone(out)
 
-    def test_a_relocator_instance_killed_mid_run_loses_no_viewpoint(self):
-        out = self.tmp / "failover"
+    def killed_mid_run_loses_no_viewpoint(self, stage, names, busy_line):
+        """One of two `stage` instances (`names`) killed (SIGKILL) once the second says
+        `busy_line`: its robots move to the first and every robot's record completes."""
+        out = self.tmp / f"failover-{stage}"
         # The whole paper path (400 viewpoints a robot): the kill lands mid-run.
-        evaluator, instances = self.start_scaled(out, ("hybrid-a", "hybrid-b"), settings=())
-        instances["hybrid-b"].wait_for_line("viewpoint 50:", 120)
+        evaluator, instances = self.start_scaled(out, names, settings=(), stage=stage)
+        instances[names[1]].wait_for_line(busy_line, 120)
         killed_at = time.monotonic()
-        instances["hybrid-b"].kill()
-        instances["hybrid-a"].wait_for_line(
+        instances[names[1]].kill()
+        instances[names[0]].wait_for_line(
             f"instances changed: {ROBOTS} of {ROBOTS} robots here", 30)
         served_after_s = time.monotonic() - killed_at
         self.assertEqual(evaluator.wait(300), 0, self.outputs())
@@ -98,7 +100,21 @@ class FleetTest(PipelineTestCase):
             self.assertEqual(summary["truth_missing"], 0, (robot, summary))
             self.assertEqual(summary["schemes"]["hybrid"]["viewpoints"], 400, (robot, summary))
             self.assertEqual(summary["schemes"]["hybrid"]["missing"], 0, (robot, summary))
-        print(f"\nfailover: the killed instance's robots served again after {served_after_s:.2f} s")
+        print(f"\nfailover ({stage}): the killed instance's robots served again after "
+              f"{served_after_s:.2f} s")
+
+    def test_a_relocator_instance_killed_mid_run_loses_no_viewpoint(self):
+        self.killed_mid_run_loses_no_viewpoint(
+            "hybrid", ("hybrid-a", "hybrid-b"), "viewpoint 50:")
+
+    def test_a_seif_instance_killed_mid_run_loses_no_viewpoint(self):
+        # SEIF's state is not on any stream: the robots taken over start a new map (their
+        # relocators see it as SEIF restarted), so the estimates differ from the run alone.
+        self.killed_mid_run_loses_no_viewpoint("seif", ("seif-a", "seif-b"), "progress: robot")
+
+    def test_a_detector_instance_killed_mid_run_loses_no_viewpoint(self):
+        self.killed_mid_run_loses_no_viewpoint(
+            "landmark-detector", ("detector-a", "detector-b"), "progress: robot")
 
     def test_two_instances_of_one_name_are_logged_and_counted_and_the_run_completes(self):
         out = self.tmp / "twins"
