@@ -29,6 +29,7 @@ reloc_unit_test(app_test SOURCES unit/app_test.cpp LIBS reloc::app)
 reloc_unit_test(node_test SOURCES unit/convert_test.cpp unit/convert_estimate_test.cpp
           unit/dds_settings_test.cpp unit/qos_test.cpp
           unit/latency_log_test.cpp unit/map_parts_test.cpp unit/sample_file_test.cpp
+          unit/run_follower_test.cpp
           LIBS reloc::node)
 reloc_unit_test(detector_test SOURCES unit/detector_test.cpp
   LIBS reloc::detector reloc::simulator)

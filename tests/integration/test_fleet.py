@@ -4,9 +4,12 @@ world, each among the others' moving objects. Every robot's estimates equal, vie
 viewpoint, its run alone in-process (reloc-eval with fleet.robot set: the same robot seeing the
 same fleet), also with the relocator stage, or SEIF, as two instances sharing the robots; one of
 two relocator, SEIF or detector instances killed mid-run (SIGKILL): its robots move to the other
-and no viewpoint is lost; two processes under one instance name: logged, counted, and the run completes.
+and no viewpoint is lost; two processes under one instance name: logged, counted, and the run completes; a robot
+whose source stops mid-run (a scripted source): the others complete, every stage ends its run
+there and exits, and the evaluator's record of it says so.
 (The dataset player's fleet is in test_dataset_player.)"""
 
+import math
 import time
 import unittest
 
@@ -16,6 +19,26 @@ SCHEMES = ("hybrid",)
 ROBOTS = 16
 # The paper's world and map, a shorter path: 80 m across the mapped area, 160 viewpoints a robot.
 PART = ("path.start.y_m=-40", "path.goal.y_m=40")
+
+
+CONSUMERS = ("landmark-detector", "seif", "hybrid", "evaluator")
+
+
+def disappearing_robot_script():
+    """Two robots of 6 viewpoints each, driving along x past three landmarks; robot 2's source
+    stops after viewpoint 3 and the finished run_info says so."""
+    lines = ["run 71 6 robots=2", "global-map -50 -50 50 50 4:1 5:-2 7:3"]
+    lines += [f"wait-ack {name} 0" for name in CONSUMERS]
+    for seq in range(1, 7):
+        x = 0.5 * (seq - 1)
+        returns = " ".join(f"{math.hypot(lx - x, ly):.6f}:{math.atan2(ly, lx - x):.6f}"
+                           for lx, ly in ((4.0, 1.0), (5.0, -2.0), (7.0, 3.0)))
+        for robot in ((1, 2) if seq <= 3 else (1,)):
+            lines += [f"odometry {seq} 0.5 0 0 robot={robot}", f"scan {seq} robot={robot} {returns}",
+                      f"truth {seq} {x} 0 0 robot={robot}"]
+            lines += [f"wait-ack {name} {seq} robot={robot}" for name in CONSUMERS]
+    lines.append("finish 2:3")
+    return "\n".join(lines) + "\n"
 
 
 class FleetTest(PipelineTestCase):
@@ -134,6 +157,30 @@ class FleetTest(PipelineTestCase):
         self.assertEqual(code, 2, text)
         self.assertIn("fleet", text)
         self.assertIn("world.bounds", text)
+
+
+    def test_a_robot_whose_source_stops_mid_run_ends_there_and_the_others_complete(self):
+        stages = [self.start("landmark-detector", "--exit-when-done"),
+                  self.start("seif", "--exit-when-done"),
+                  self.start("ransac-relocator", "--scheme", "hybrid", "--exit-when-done",
+                             name="hybrid")]
+        out = self.tmp / "disappearing"
+        stages.append(self.start("evaluator", "--schemes", *SCHEMES, "--out", out,
+                                 "--timeout-s", "120"))
+        script = self.tmp / "disappearing.script"
+        script.write_text(disappearing_robot_script())
+        inject = self.start("reloc-inject", "--script", script, "--timeout-s", "60")
+        self.assertEqual(inject.wait(120), 0, self.outputs())
+        for p in stages:
+            self.assertEqual(p.wait(30), 0, f"{p.name}:\n{p.output()}")
+            self.assertIn("robot 2: the source ended it after viewpoint 3 of 6", p.output())
+        for robot, viewpoints in ((1, 6), (2, 3)):
+            summary = self.read_json(out / f"robot-{robot}" / "summary.json")
+            self.assertTrue(summary["complete"], (robot, summary))
+            self.assertEqual(summary["viewpoints"], viewpoints, (robot, summary))
+            self.assertEqual(summary["announced_viewpoints"], 6, (robot, summary))
+            self.assertEqual(summary["schemes"]["hybrid"]["missing"], 0, (robot, summary))
+        self.assertIn("ended by the source after viewpoint 3 of 6", stages[-1].output())
 
 
 if __name__ == "__main__":

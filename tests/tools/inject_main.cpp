@@ -5,12 +5,14 @@
 // (a reader that stopped acknowledging) fails its line with a message; it never hangs.
 //
 // Script, one command per line ('#' comments):
-//   run RUN_ID VIEWPOINTS                      publish run_info (latched) of robot 1; later lines
-//                                              use RUN_ID
+//   run RUN_ID VIEWPOINTS [robots=N]           publish run_info (latched) of robot 1 (robots 1 to
+//                                              N), VIEWPOINTS each; later lines use RUN_ID
+//   finish [R:COUNT ...]                       that run_info again, finished; robot R with COUNT
+//                                              viewpoints (fewer: the source ended it early)
 //   odometry SEQ DX DY DTHETA [run=ID]         stamp = SEQ * 0.5 s
 //   scan SEQ [run=ID] [R:B ...]                R and B may be nan, inf, -inf or negative
 //   features SEQ [run=ID] [R:B ...]            as the detector would publish them (for seif)
-//   wait-ack NAME SEQ                          until NAME acknowledged SEQ (or later)
+//   wait-ack NAME SEQ [robot=N]                until NAME acknowledged SEQ (or later)
 //   wait-features SEQ                          until features of SEQ arrived
 //   wait-local-map SEQ                         until a local map of SEQ arrived
 //   global-map [run=ID] MINX MINY MAXX MAXY [X:Y ...]   the mapped area and its landmarks (latched)
@@ -103,6 +105,12 @@ class Injector {
     if (!(in >> command) || command[0] == '#') return true;
     if (command == "run") {
       in >> run_id_ >> viewpoints_;
+      std::uint32_t robots = 1;
+      std::string token;
+      while (in >> token) {
+        if (token.rfind("robots=", 0) != 0) return Fail(number, "unknown key in " + token);
+        robots = static_cast<std::uint32_t>(std::stoul(token.substr(7)));
+      }
       acked_.clear();  // waits and the summary are about the newest run
       features_seen_.clear();
       local_maps_seen_.clear();
@@ -111,13 +119,34 @@ class Injector {
       msg::RunInfo info;
       info.header().run_id(run_id_);
       info.scenario_name("injected");
-      info.viewpoint_count(viewpoints_);
-      msg::RobotRun robot;
-      robot.robot(kRobot);
-      robot.viewpoint_count(viewpoints_);
-      info.robots().assign(1, robot);
+      info.viewpoint_count(viewpoints_ * robots);
+      for (std::uint32_t r = kRobot; r < kRobot + robots; ++r) {
+        msg::RobotRun robot;
+        robot.robot(r);
+        robot.viewpoint_count(viewpoints_);
+        info.robots().push_back(robot);
+      }
       info.mode("lockstep");
+      run_info_sent_ = info;
       return Send(run_info_, info, number);
+    }
+    if (command == "finish") {
+      msg::RunInfo info = run_info_sent_;
+      info.finished(true);
+      std::string token;
+      while (in >> token) {
+        const auto colon = token.find(':');
+        if (colon == std::string::npos) return Fail(number, "finish wants R:COUNT");
+        const auto robot = static_cast<std::uint32_t>(std::stoul(token.substr(0, colon)));
+        const auto count = static_cast<std::uint32_t>(std::stoul(token.substr(colon + 1)));
+        for (auto& r : info.robots()) {
+          if (r.robot() == robot) r.viewpoint_count(count);
+        }
+      }
+      // The script's last line, typically: every reader has it before the injector exits.
+      return Send(run_info_, info, number) &&
+             (run_info_.WaitForAcknowledgments(std::chrono::milliseconds(5000)) ||
+              Fail(number, "finished run_info not acknowledged by every reader within 5 s"));
     }
     if (command == "odometry" || command == "scan" || command == "features") {
       std::uint64_t seq = 0;
@@ -359,10 +388,16 @@ class Injector {
              Fail(number, "no local map for seq " + std::to_string(seq));
     }
     if (command == "wait-ack") {
-      std::string name;
+      std::string name, token;
       std::uint64_t seq = 0;
       in >> name >> seq;
-      return WaitFor([&] { return acked_.count(name) && acked_[name] >= seq; }) ||
+      std::uint32_t robot = kRobot;
+      if (in >> token) {
+        if (token.rfind("robot=", 0) != 0) return Fail(number, "unknown key in " + token);
+        robot = static_cast<std::uint32_t>(std::stoul(token.substr(6)));
+      }
+      const auto key = std::make_pair(name, robot);
+      return WaitFor([&] { return acked_.count(key) && acked_[key] >= seq; }) ||
              Fail(number, "no ack " + std::to_string(seq) + " from " + name);
     }
     if (command == "wait-features") {
@@ -401,8 +436,11 @@ class Injector {
     }
     out << "}, \"acks\": {";
     first = true;
-    for (const auto& [name, seq] : acked_) {
-      out << (first ? "" : ", ") << "\"" << name << "\": " << seq;
+    for (const auto& [key, seq] : acked_) {
+      // Robot 1's under the consumer's name, another robot's as "NAME robot N".
+      out << (first ? "" : ", ") << "\"" << key.first
+          << (key.second == kRobot ? std::string() : " robot " + std::to_string(key.second))
+          << "\": " << seq;
       first = false;
     }
     out << "}}\n";
@@ -497,7 +535,8 @@ class Injector {
     acks_.Take(&acks);
     for (const auto& a : acks) {
       if (a.header().run_id() != run_id_) continue;
-      auto& last = acked_[a.consumer()];
+      // The ready ack (robot 0, seq 0) as robot 1's seq 0: `wait-ack NAME 0` waits for it.
+      auto& last = acked_[{a.consumer(), std::max(a.header().robot(), kRobot)}];
       last = std::max(last, a.header().seq());
     }
     std::vector<msg::LocalMap> maps;
@@ -551,7 +590,9 @@ class Injector {
   Clock::duration timeout_;
   std::uint64_t run_id_ = 0;
   std::uint32_t viewpoints_ = 0;
-  std::map<std::string, std::uint64_t> acked_;
+  msg::RunInfo run_info_sent_;  // by the newest `run` line
+  // The newest seq acknowledged, by consumer and robot.
+  std::map<std::pair<std::string, std::uint32_t>, std::uint64_t> acked_;
   std::map<std::uint64_t, std::size_t> features_seen_;
   std::map<std::uint64_t, long long> local_maps_seen_;
   reloc::LocalMapDecoder local_maps_;

@@ -64,7 +64,6 @@ class RelocatorStage {
   // One robot's relocation: its core, and the local maps it has had.
   struct Lane {
     std::unique_ptr<RelocatorCore> core;
-    std::uint32_t viewpoint_count = 0;
     SequenceTracker tracker{1};
     LocalMapDecoder decoder;
     // This instance relocates the robot (a stage scaled out shares them). Not owned, its local
@@ -81,7 +80,9 @@ class RelocatorStage {
     // Scaled out: another instance relocates some robots; the source says when all is done.
     if (group_.scaled()) return run_.finished();
     for (const auto& [robot, lane] : lanes_) {
-      if (lane.viewpoint_count == 0 || lane.last_seq < lane.viewpoint_count) return false;
+      // The robot's count as the source last gave it (a finished run may end one early).
+      const std::uint32_t count = run_.robots().at(robot);
+      if (count == 0 || lane.last_seq < count) return false;
     }
     return true;
   }
@@ -140,11 +141,11 @@ class RelocatorStage {
     lanes_.clear();
     map_.reset();
     seed_ = info.seed();
-    for (const auto& [robot, count] : run_.robots()) {
+    for (const auto& robot_run : run_.robots()) {
+      const std::uint32_t robot = robot_run.first;
       Lane& lane = lanes_[robot];
       lane.core = make_core_(robot);
       lane.core->Reset(seed_);
-      lane.viewpoint_count = count;
     }
     if (group_.scaled()) {
       group_.Share("run begins", *run_.run_id(), lanes_, [](auto, Lane&) {});

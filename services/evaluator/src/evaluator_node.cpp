@@ -210,6 +210,10 @@ class Evaluator {
       report.seed = info_.seed();
       report.change_ratio = info_.change_ratio();
       report.viewpoints = count;
+      report.announced_viewpoints = count;
+      for (const auto& r : info_.robots()) {
+        if (r.robot() == robot) report.announced_viewpoints = r.viewpoint_count();
+      }
       report.truth_missing = collation.truth_missing();
       report.schemes = OrderedSummaries(collation.record(), options_.schemes, count);
       for (const auto& name : options_.schemes) report.missing[name] = collation.missing(name);

@@ -59,12 +59,17 @@ std::string ProgressLine(const RunRecord& record,
 
 std::vector<std::string> SummaryLines(const RunReport& report) {
   std::vector<std::string> lines;
-  lines.push_back(fmt::format("{} of run {:016x}: scenario '{}', seed {}, change ratio {}",
+  lines.push_back(fmt::format("{} of run {:016x}: scenario '{}', seed {}, change ratio {}{}",
                               report.complete ? "summary" : "partial summary",
                               report.run_id,
                               report.scenario,
                               report.seed,
-                              report.change_ratio));
+                              report.change_ratio,
+                              report.announced_viewpoints > report.viewpoints
+                                  ? fmt::format("; ended by the source after viewpoint {} of {}",
+                                                report.viewpoints,
+                                                report.announced_viewpoints)
+                                  : std::string()));
   lines.push_back(fmt::format("{:>16} {:>12} {:>13} {:>16} {:>16} {:>9} {:>9} {:>11} {:>8}",
                               "scheme",
                               "goal error",
@@ -102,6 +107,7 @@ void WriteRunRecord(const std::string& dir, const RunReport& report, const RunRe
   json << std::setprecision(10) << "{\"complete\": " << (report.complete ? "true" : "false")
        << ", \"scenario\": \"" << report.scenario << "\", \"seed\": " << report.seed
        << ", \"change_ratio\": " << report.change_ratio << ", \"viewpoints\": " << report.viewpoints
+       << ", \"announced_viewpoints\": " << report.announced_viewpoints
        << ", \"truth_missing\": " << report.truth_missing << ", \"schemes\": {";
   bool first = true;
   for (const auto& s : report.schemes) {

@@ -109,10 +109,9 @@ class PairedStage {
 
   // One robot's state: its core, its pairer and what they did.
   struct Lane {
-    Lane(std::unique_ptr<Core> c, std::uint32_t viewpoints, double pair_timeout_s)
-        : core(std::move(c)), viewpoint_count(viewpoints), pairer(pair_timeout_s) {}
+    Lane(std::unique_ptr<Core> c, double pair_timeout_s)
+        : core(std::move(c)), pairer(pair_timeout_s) {}
     std::unique_ptr<Core> core;
-    std::uint32_t viewpoint_count;
     ViewpointPairer<Observation> pairer;
     PairingCounters pairing;
     bool owned = true;             // this instance handles the robot (scaled out: one does)
@@ -129,10 +128,10 @@ class PairedStage {
     if (!run_.run_id() || lanes_.empty()) return false;
     // Scaled out: another instance handles some robots; the source says when all is done.
     if (group_.scaled()) return run_.finished();
+    // A robot's count as the source last gave it (a finished run may have ended one early).
     for (const auto& [robot, lane] : lanes_) {
-      if (lane.viewpoint_count == 0 || lane.pairer.last_released() < lane.viewpoint_count) {
-        return false;
-      }
+      const std::uint32_t count = run_.robots().at(robot);
+      if (count == 0 || lane.pairer.last_released() < count) return false;
     }
     return true;
   }
@@ -192,8 +191,8 @@ class PairedStage {
     if (!run_.OnRunInfo(info)) return;
     if (replaces) LogStats("run replaced");  // what the run it replaces got and rejected
     lanes_.clear();
-    for (const auto& [robot, count] : run_.robots()) {
-      lanes_.try_emplace(robot, make_core_(robot), count, stage_.pair_timeout_s);
+    for (const auto& robot : run_.robots()) {
+      lanes_.try_emplace(robot.first, make_core_(robot.first), stage_.pair_timeout_s);
     }
     if (group_.scaled()) {
       group_.Share("run begins", *run_.run_id(), lanes_, [](auto, Lane&) {});

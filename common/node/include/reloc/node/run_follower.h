@@ -32,6 +32,7 @@ class RunFollower {
   // True when `info` starts a new run: the caller resets its per-run state, then Replays.
   bool OnRunInfo(const msg::RunInfo& info) {
     if (run_id_ && *run_id_ == info.header().run_id()) {
+      if (info.finished() && !finished_) Finish(info);
       finished_ = finished_ || info.finished();
       return false;
     }
@@ -90,6 +91,9 @@ class RunFollower {
   const std::map<std::uint32_t, std::uint32_t>& robots() const { return robots_; }
   // The source has said the run is finished (every viewpoint published and acknowledged).
   bool finished() const { return finished_; }
+  // Robots the finished run_info ended before their announced last viewpoint (a robot that
+  // disappeared mid-run: robots() now gives the viewpoints it had).
+  std::uint64_t ended_early() const { return ended_early_; }
   // "robot 3: " before a line about one robot of a run of several; nothing in a run of one.
   std::string RobotPrefix(std::uint32_t robot) const {
     return robots_.size() > 1 ? fmt::format("robot {}: ", robot) : std::string();
@@ -119,6 +123,38 @@ class RunFollower {
   template <class Sample>
   static constexpr bool kIsViewpoint =
       !std::is_same_v<Sample, msg::GlobalMap> && !std::is_same_v<Sample, msg::GlobalMapPart>;
+
+  // A finished run_info gives each robot's viewpoints as published: fewer than announced for a
+  // robot whose source stopped mid-run. Such a robot's run ends there (a stage waiting for its
+  // last viewpoint would wait forever); more than announced is refused (seq bounds were the
+  // announced ones).
+  void Finish(const msg::RunInfo& info) {
+    for (const auto& r : info.robots()) {
+      const auto it = robots_.find(r.robot());
+      const std::uint32_t had = r.viewpoint_count();
+      if (it == robots_.end() || (it->second != 0 && had > it->second)) {
+        spdlog::warn("finished run_info: robot {} with {} viewpoints ignored (announced: {})",
+                     r.robot(),
+                     had,
+                     it == robots_.end() ? std::string("no such robot")
+                                         : std::to_string(it->second));
+        continue;
+      }
+      if (had == it->second) continue;
+      if (it->second == 0) {  // a robot of unknown length: now known
+        it->second = had;
+        viewpoint_count_ += had;
+        continue;
+      }
+      spdlog::warn("robot {}: the source ended it after viewpoint {} of {}: its run ends there",
+                   r.robot(),
+                   had,
+                   it->second);
+      viewpoint_count_ -= it->second - had;
+      it->second = had;
+      ++ended_early_;
+    }
+  }
 
   bool InRun(const msg::Header& header, const char* stream) {
     const auto robot = robots_.find(header.robot());
@@ -166,6 +202,7 @@ class RunFollower {
   std::uint64_t unknown_robot_ = 0;
   std::uint64_t out_of_run_ = 0;
   std::uint64_t oversized_ = 0;
+  std::uint64_t ended_early_ = 0;
 };
 
 }  // namespace reloc::dds

@@ -19,6 +19,9 @@ struct RunReport {
   std::uint64_t seed = 0;
   double change_ratio = 0.0;
   std::uint64_t viewpoints = 0;
+  // As the run's first run_info said: more than `viewpoints` for a robot that the source ended
+  // early (its finished run_info gave fewer).
+  std::uint64_t announced_viewpoints = 0;
   std::uint64_t truth_missing = 0;
   std::vector<SchemeSummary> schemes;  // in the order asked for; a scheme never heard of: absent
   std::map<std::string, std::uint64_t> missing;  // per scheme: estimates that never arrived
