@@ -26,3 +26,7 @@ services:
       - --scheme
       - exhaustive
       - --exit-when-done
+      - --members
+      - ${RELOC_RELOCATOR_REPLICAS:-1}
+    deploy:
+      replicas: ${RELOC_RELOCATOR_REPLICAS:-1}

@@ -10,6 +10,13 @@
 # restarted (restart: on-failure) and rejoins: a relocator resumes from the latched map and the
 # next local map; the simulator (--resume) continues the run after the last finished viewpoint.
 # Stages exit 0 at the run's end (--exit-when-done) and stay down.
+#
+# A fleet, stages scaled out (docs/operations.md, "Several robots, a stage scaled out"):
+#   RELOC_ROBOTS=16 RELOC_SEIF_REPLICAS=2 RELOC_RELOCATOR_REPLICAS=2 docker compose -f ... up
+# RELOC_DETECTOR_REPLICAS, RELOC_SEIF_REPLICAS, RELOC_RELOCATOR_REPLICAS (each relocator): the
+# replicas of a stage (deploy.replicas; docker-compose 1.x honours it with --compatibility). Each
+# replica is told --members K and names itself HOSTNAME-PID (its container's host name), so that
+# the replicas share the robots; K = 1 is a stage alone.
 
 x-stage: &stage
   image: ${RELOC_IMAGE:-reloc:latest}
@@ -60,6 +67,9 @@ services:
       - landmark-detector,seif,evaluator,${RELOC_SCHEMES:-hybrid,depth-first,breadth-first}
       # A restarted simulator continues the run its consumers are on instead of a new one.
       - --resume
+      # A fleet: this many robots in one run (each robot's record in results/robot-N).
+      - --robots
+      - ${RELOC_ROBOTS:-1}
 
   detector:
     <<: *stage
@@ -68,6 +78,10 @@ services:
       - --scenario
       - /opt/reloc/share/reloc/scenarios/${RELOC_SCENARIO:-paper}.textproto
       - --exit-when-done
+      - --members
+      - ${RELOC_DETECTOR_REPLICAS:-1}
+    deploy:
+      replicas: ${RELOC_DETECTOR_REPLICAS:-1}
 
   seif:
     <<: *stage
@@ -76,6 +90,10 @@ services:
       - --scenario
       - /opt/reloc/share/reloc/scenarios/${RELOC_SCENARIO:-paper}.textproto
       - --exit-when-done
+      - --members
+      - ${RELOC_SEIF_REPLICAS:-1}
+    deploy:
+      replicas: ${RELOC_SEIF_REPLICAS:-1}
 
   relocator-hybrid:
     <<: *stage
@@ -86,6 +104,10 @@ services:
       - --scheme
       - hybrid
       - --exit-when-done
+      - --members
+      - ${RELOC_RELOCATOR_REPLICAS:-1}
+    deploy:
+      replicas: ${RELOC_RELOCATOR_REPLICAS:-1}
 
   relocator-depth-first:
     <<: *stage
@@ -96,6 +118,10 @@ services:
       - --scheme
       - depth-first
       - --exit-when-done
+      - --members
+      - ${RELOC_RELOCATOR_REPLICAS:-1}
+    deploy:
+      replicas: ${RELOC_RELOCATOR_REPLICAS:-1}
 
   relocator-breadth-first:
     <<: *stage
@@ -106,6 +132,10 @@ services:
       - --scheme
       - breadth-first
       - --exit-when-done
+      - --members
+      - ${RELOC_RELOCATOR_REPLICAS:-1}
+    deploy:
+      replicas: ${RELOC_RELOCATOR_REPLICAS:-1}
 
   evaluator:
     <<: *stage

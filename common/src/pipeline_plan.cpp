@@ -11,6 +11,8 @@ namespace {
 
 constexpr std::size_t kMaxPipelineBytes = 1u << 20;
 constexpr const char* kSource = "source";
+constexpr std::uint32_t kMaxReplicas = 1024;   // a stage's --members bound
+constexpr std::uint64_t kMaxProcesses = 4096;  // instances times replicas, every stage's
 
 // The names of a stage's processes: its instances, or its own name.
 std::vector<std::string> ProcessNames(const config::PipelineStage& stage) {
@@ -86,8 +88,13 @@ std::vector<std::string> ValidatePipeline(const config::Pipeline& pipeline) {
       problems.push_back(where + ".name: repeated");
     }
     if (stage.executable().empty()) problems.push_back(where + ".executable: required");
+    if (stage.replicas() < 1 || stage.replicas() > kMaxReplicas) {
+      problems.push_back(where + ".replicas: " + std::to_string(stage.replicas()) + " (1 to " +
+                         std::to_string(kMaxReplicas) + ")");
+    }
     if (stage.executable() == kSource) {
       ++sources;
+      if (stage.replicas() != 1) problems.push_back(where + ".replicas: a source has one");
       if (stage.instances_size() > 0) problems.push_back(where + ".instances: a source has none");
       if (stage.lockstep_consumer()) {
         problems.push_back(where + ".lockstep_consumer: a source does not wait for itself");
@@ -110,6 +117,14 @@ std::vector<std::string> ValidatePipeline(const config::Pipeline& pipeline) {
         }
       }
     }
+  }
+  std::uint64_t planned = 0;
+  for (const auto& stage : pipeline.stage()) {
+    planned += ProcessNames(stage).size() * std::uint64_t{stage.replicas()};
+  }
+  if (planned > kMaxProcesses) {
+    problems.push_back("stage: " + std::to_string(planned) + " processes (instances times " +
+                       "replicas; at most " + std::to_string(kMaxProcesses) + ")");
   }
   if (sources != 1) {
     problems.push_back("stage: " + std::to_string(sources) +
@@ -136,7 +151,8 @@ void SetInstances(config::Pipeline* pipeline, const std::string& spec) {
     throw ConfigError("--instances '" + spec + "': expected STAGE=NAME,NAME,...");
   }
   const std::string name = spec.substr(0, equals);
-  for (auto& stage : *pipeline->mutable_stage()) {
+  config::Pipeline changed = *pipeline;  // left as it was when the change is refused
+  for (auto& stage : *changed.mutable_stage()) {
     if (stage.name() != name) continue;
     if (stage.instances_size() == 0) {
       throw ConfigError("--instances '" + spec + "': stage " + name + " has no instances");
@@ -149,11 +165,32 @@ void SetInstances(config::Pipeline* pipeline, const std::string& spec) {
       if (comma == std::string::npos) break;
       at = comma + 1;
     }
-    const auto problems = ValidatePipeline(*pipeline);
+    const auto problems = ValidatePipeline(changed);
     if (!problems.empty()) throw ConfigError("--instances '" + spec + "': " + problems.front());
+    *pipeline = std::move(changed);
     return;
   }
   throw ConfigError("--instances '" + spec + "': the pipeline has no stage " + name);
+}
+
+void SetReplicas(config::Pipeline* pipeline, const std::string& spec) {
+  const auto equals = spec.find('=');
+  const std::string name = spec.substr(0, equals == std::string::npos ? 0 : equals);
+  const std::string count = equals == std::string::npos ? "" : spec.substr(equals + 1);
+  if (name.empty() || count.empty() || count.size() > 4 ||
+      count.find_first_not_of("0123456789") != std::string::npos) {
+    throw ConfigError("--replicas '" + spec + "': expected STAGE=K");
+  }
+  config::Pipeline changed = *pipeline;  // left as it was when the change is refused
+  for (auto& stage : *changed.mutable_stage()) {
+    if (stage.name() != name) continue;
+    stage.set_replicas(static_cast<std::uint32_t>(std::stoul(count)));
+    const auto problems = ValidatePipeline(changed);
+    if (!problems.empty()) throw ConfigError("--replicas '" + spec + "': " + problems.front());
+    *pipeline = std::move(changed);
+    return;
+  }
+  throw ConfigError("--replicas '" + spec + "': the pipeline has no stage " + name);
 }
 
 void RemoveStage(config::Pipeline* pipeline, const std::string& name) {
@@ -192,23 +229,37 @@ config::Plan PlanPipeline(const config::Pipeline& pipeline,
   config::PlannedProcess* source = nullptr;
   for (const auto& stage : pipeline.stage()) {
     const bool instanced = stage.instances_size() > 0;
+    const std::uint32_t replicas = stage.replicas();
     for (const auto& name : ProcessNames(stage)) {
-      config::PlannedProcess* p = plan.add_process();
-      p->set_name(name);
-      p->set_stage(stage.name());
-      p->set_executable(stage.executable() == kSource ? SourceExecutable(scenario)
-                                                      : stage.executable());
-      p->set_lockstep_consumer(stage.lockstep_consumer());
-      if (stage.takes_scenario()) {
-        for (const auto& arg : scenario_args) p->add_args(arg);
+      for (std::uint32_t replica = 1; replica <= replicas; ++replica) {
+        config::PlannedProcess* p = plan.add_process();
+        p->set_name(replicas == 1 ? name : name + "-" + std::to_string(replica));
+        p->set_consumer(name);
+        p->set_stage(stage.name());
+        p->set_executable(stage.executable() == kSource ? SourceExecutable(scenario)
+                                                        : stage.executable());
+        p->set_lockstep_consumer(stage.lockstep_consumer());
+        if (stage.takes_scenario()) {
+          for (const auto& arg : scenario_args) p->add_args(arg);
+        }
+        for (const auto& arg : stage.args()) {
+          std::string problem;
+          p->add_args(Substitute(arg, instanced ? name : "", names, inputs.out, &problem));
+          if (!problem.empty()) {
+            throw ConfigError("pipeline stage " + stage.name() + ": " + problem);
+          }
+        }
+        if (replicas > 1) {
+          for (const auto& arg : {std::string("--instance"),
+                                  p->name(),
+                                  std::string("--members"),
+                                  std::to_string(replicas)}) {
+            p->add_args(arg);
+          }
+        }
+        if (stage.executable() == kSource) source = p;
       }
-      for (const auto& arg : stage.args()) {
-        std::string problem;
-        p->add_args(Substitute(arg, instanced ? name : "", names, inputs.out, &problem));
-        if (!problem.empty()) throw ConfigError("pipeline stage " + stage.name() + ": " + problem);
-      }
-      if (stage.executable() == kSource) source = p;
-      if (p->lockstep_consumer()) consumers.push_back(name);
+      if (stage.lockstep_consumer()) consumers.push_back(name);
     }
   }
   if (source != nullptr && !consumers.empty()) {

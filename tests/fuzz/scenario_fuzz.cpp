@@ -44,6 +44,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       } catch (const reloc::ConfigError&) {
       }
       try {
+        reloc::SetReplicas(&pipeline, first);
+      } catch (const reloc::ConfigError&) {
+      }
+      try {
         reloc::RemoveStage(&pipeline, first);
       } catch (const reloc::ConfigError&) {
       }

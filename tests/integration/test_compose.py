@@ -36,7 +36,8 @@ WHY_NOT_RUN = WHY_NOT_STATIC or netns.available()
 
 
 # Flags a compose service may add to the pipeline description's command: the deployment's.
-DEPLOYMENT_FLAGS = {"--change-ratio", "--seed", "--resume", "--timeout-s"}
+# (--robots and --members: a fleet and the replicas sharing it, chosen by variables; 1 by default.)
+DEPLOYMENT_FLAGS = {"--change-ratio", "--seed", "--resume", "--timeout-s", "--robots", "--members"}
 
 
 def flags(args):
@@ -145,6 +146,20 @@ class ComposeFileTest(PipelineTestCase):
             extra = set(flags(services[found[0]][1:])) - set(want)
             self.assertLessEqual(extra, DEPLOYMENT_FLAGS, f"{found[0]}: {extra}")
             del services[found[0]]
+
+    def test_variables_make_a_fleet_and_replicas_that_share_it(self):
+        config = compose_config(RELOC_ROBOTS="16", RELOC_SEIF_REPLICAS="2",
+                                RELOC_RELOCATOR_REPLICAS="3")
+        services = config["services"]
+        sim = services["simulator"]["command"]
+        self.assertEqual(sim[sim.index("--robots") + 1], "16")
+        for name, replicas in (("detector", 1), ("seif", 2), ("relocator-hybrid", 3),
+                               ("relocator-breadth-first", 3)):
+            command = services[name]["command"]
+            self.assertEqual(int(services[name]["deploy"]["replicas"]), replicas, name)
+            self.assertEqual(command[command.index("--members") + 1], str(replicas), name)
+            self.assertNotIn("--instance", command, name)  # each names itself (HOSTNAME-PID)
+            self.assertNotIn("container_name", services[name], name)
 
     def check_commands(self, config):
         for name, service in config["services"].items():

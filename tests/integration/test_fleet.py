@@ -74,16 +74,18 @@ class FleetTest(PipelineTestCase):
         self.assertIn(f"of {ROBOTS} robot(s)", source.output())
         self.assert_each_robot_as_alone(out)
 
-    def start_scaled(self, out, instances, settings=PART, stage="hybrid"):
+    def start_scaled(self, out, instances, settings=PART, stage="hybrid", named=True):
         """The pipeline with one stage (the relocator, or `stage`) as `instances` instances
         sharing the robots (each ready once all are live); returns the evaluator and the
-        instances by name."""
+        instances by name. Not `named`: each is told only --members and names itself, as a
+        compose replica does."""
         started = {}
         for p in self.plan(out, SCHEMES, None, ["change.ratio=0.3", *settings]):
             if p["name"] == stage:
                 for name in instances:
                     started[name] = self.start_planned(
-                        p, "--instance", name, "--members", str(len(instances)), name=name)
+                        p, *(("--instance", name) if named else ()),
+                        "--members", str(len(instances)), name=name)
                 continue
             extra = {"source": ("--robots", str(ROBOTS)),
                      "evaluator": ("--timeout-s", "300")}.get(p["name"], ())
@@ -104,12 +106,13 @@ class FleetTest(PipelineTestCase):
         self.instances_share(instances)
         self.assert_each_robot_as_alone(out)
 
-    def killed_mid_run_loses_no_viewpoint(self, stage, names, busy_line):
+    def killed_mid_run_loses_no_viewpoint(self, stage, names, busy_line, named=True):
         """One of two `stage` instances (`names`) killed (SIGKILL) once the second says
         `busy_line`: its robots move to the first and every robot's record completes."""
         out = self.tmp / f"failover-{stage}"
         # The whole paper path (400 viewpoints a robot): the kill lands mid-run.
-        evaluator, instances = self.start_scaled(out, names, settings=(), stage=stage)
+        evaluator, instances = self.start_scaled(out, names, settings=(), stage=stage,
+                                                 named=named)
         instances[names[1]].wait_for_line(busy_line, 120)
         killed_at = time.monotonic()
         instances[names[1]].kill()
@@ -117,6 +120,9 @@ class FleetTest(PipelineTestCase):
             f"instances changed: {ROBOTS} of {ROBOTS} robots here", 30)
         served_after_s = time.monotonic() - killed_at
         self.assertEqual(evaluator.wait(300), 0, self.outputs())
+        if not named:
+            self.assertRegex(instances[names[0]].output(),
+                             rf"instances of '{stage}': \S+-\d+, \S+-\d+")
         for robot in range(1, ROBOTS + 1):
             summary = self.read_json(out / f"robot-{robot}" / "summary.json")
             self.assertTrue(summary["complete"], (robot, summary))
@@ -136,8 +142,9 @@ class FleetTest(PipelineTestCase):
         self.killed_mid_run_loses_no_viewpoint("seif", ("seif-a", "seif-b"), "progress: robot")
 
     def test_a_detector_instance_killed_mid_run_loses_no_viewpoint(self):
+        # Told --members alone, as compose replicas are: each names itself HOSTNAME-PID.
         self.killed_mid_run_loses_no_viewpoint(
-            "landmark-detector", ("detector-a", "detector-b"), "progress: robot")
+            "landmark-detector", ("detector-a", "detector-b"), "progress: robot", named=False)
 
     def test_two_instances_of_one_name_are_logged_and_counted_and_the_run_completes(self):
         out = self.tmp / "twins"

@@ -101,6 +101,42 @@ TEST(PipelinePlan, AStagesInstancesCanBeReplaced) {
   for (const char* bad : {"r", "=a", "r=", "nobody=a", "d=a", "r=a,a", "r=d"}) {
     EXPECT_THROW(SetInstances(&pipeline, bad), ConfigError) << bad;
   }
+  // A refused change leaves the pipeline as it was.
+  EXPECT_EQ(PlanPipeline(pipeline, config::Scenario(), {"", {}, "o"}).process(2).name(),
+            "depth-first");
+}
+
+TEST(PipelinePlan, AStagesProcessesRunAsReplicasThatAcknowledgeAsTheProcess) {
+  auto pipeline = Parse(kSmall);
+  SetReplicas(&pipeline, "r=2");
+  SetReplicas(&pipeline, "d=1");
+  const auto plan = PlanPipeline(pipeline, config::Scenario(), {"", {}, "o"});
+  ASSERT_EQ(plan.process_size(), 7);
+  EXPECT_EQ(plan.process(1).name(), "d");
+  EXPECT_THAT(Args(plan.process(1)), ElementsAre("--exit-when-done"));
+  std::vector<std::string> names, consumers;
+  for (int i = 2; i < 6; ++i) {
+    names.push_back(plan.process(i).name());
+    consumers.push_back(plan.process(i).consumer());
+    EXPECT_EQ(plan.process(i).stage(), "r");
+  }
+  EXPECT_THAT(names, ElementsAre("hybrid-1", "hybrid-2", "exhaustive-1", "exhaustive-2"));
+  EXPECT_THAT(consumers, ElementsAre("hybrid", "hybrid", "exhaustive", "exhaustive"));
+  EXPECT_THAT(Args(plan.process(3)),
+              ElementsAre("--scheme", "hybrid", "--instance", "hybrid-2", "--members", "2"));
+  // The source waits for each process once; the evaluator names the schemes, not the replicas.
+  EXPECT_THAT(Args(plan.process(0)), ElementsAre("--expect", "d,hybrid,exhaustive,e"));
+  EXPECT_THAT(Args(plan.process(6)), ElementsAre("--schemes", "hybrid,exhaustive", "--out", "o/x"));
+  for (const char* bad :
+       {"r", "=2", "r=", "r=0", "r=1025", "r=-1", "r=two", "nobody=2", "source=2"}) {
+    EXPECT_THROW(SetReplicas(&pipeline, bad), ConfigError) << bad;
+  }
+  // A plan has at most 4096 processes: 2 relocators, a detector of 1024 replicas each and a
+  // source make 3073; an evaluator of 1024 more, 4097.
+  SetReplicas(&pipeline, "r=1024");
+  SetReplicas(&pipeline, "d=1024");
+  EXPECT_THROW(SetReplicas(&pipeline, "e=1024"), ConfigError);
+  SetReplicas(&pipeline, "e=1023");
 }
 
 TEST(PipelinePlan, AStageCanBeLeftOutUnlessAnotherNamesIt) {
@@ -192,8 +228,8 @@ TEST(PipelinePlan, EveryShippedPipelineIsValid) {
        std::filesystem::directory_iterator(reloc::testing::SourcePath("pipelines"))) {
     if (entry.path().extension() != ".textproto") continue;
     ++files;
-    EXPECT_NO_THROW(PlanPipeline(ReadPipelineFile(entry.path().string()), config::Scenario(),
-                                 {"", {}, "out"}))
+    EXPECT_NO_THROW(
+        PlanPipeline(ReadPipelineFile(entry.path().string()), config::Scenario(), {"", {}, "out"}))
         << entry.path();
   }
   EXPECT_GE(files, 2);

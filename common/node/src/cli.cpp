@@ -1,5 +1,9 @@
 #include "reloc/node/cli.h"
 
+#include <unistd.h>
+
+#include <array>
+
 #include "reloc/app/logging.h"
 #include "reloc/node/health.h"
 
@@ -81,12 +85,23 @@ void AddStageOptions(CLI::App& app, StageOptions& options) {
 void AddInstanceOptions(CLI::App& app, std::string* instance, std::size_t* members) {
   app.add_option("--instance",
                  *instance,
-                 "Scale out: this instance's name; the stage's instances share the run's robots");
+                 "Scale out: this instance's name; the stage's instances share the run's robots "
+                 "(default with --members above 1: HOSTNAME-PID)");
   app.add_option("--members",
                  *members,
                  "Scale out: send ready once this many instances of the stage are live")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
+  // Replicas started alike (compose --scale, a deployment's replicas) name themselves.
+  app.parse_complete_callback([instance, members] {
+    if (instance->empty() && *members > 1) *instance = DefaultInstanceName();
+  });
+}
+
+std::string DefaultInstanceName() {
+  std::array<char, 256> host{};
+  if (gethostname(host.data(), host.size() - 1) != 0) host[0] = '\0';
+  return std::string(host.data()) + "-" + std::to_string(getpid());
 }
 
 }  // namespace reloc

@@ -1,7 +1,7 @@
 // reloc-plan: the processes a pipeline description starts (pipelines/*.textproto), for the
 // scenario given: what scripts/demo, the integration tests, the soak and the benches run.
 //   reloc-plan [--pipeline F] [--scenario F] [--set FIELD=VALUE]... [--instances STAGE=A,B]
-//              [--without STAGE] [--out DIR] [--format json|shell]
+//              [--replicas STAGE=K] [--without STAGE] [--out DIR] [--format json|shell]
 #include <google/protobuf/util/json_util.h>
 
 #include <iostream>
@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   std::string out;
   std::vector<std::string> instances;
   std::vector<std::string> without;
+  std::vector<std::string> replicas;
   std::string format = "json";
   app.add_option(
       "--pipeline", pipeline_path, "Pipeline file (default: pipelines/default.textproto)");
@@ -43,12 +44,18 @@ int main(int argc, char** argv) {
                  instances,
                  "STAGE=NAME,NAME...: run these instances of a stage instead (e.g. "
                  "ransac-relocator=hybrid); repeatable");
+  app.add_option("--replicas",
+                 replicas,
+                 "STAGE=K: each process of a stage as K replicas sharing a fleet's robots (e.g. "
+                 "seif=2); repeatable");
   app.add_option("--without", without, "Leave this stage out (e.g. evaluator); repeatable");
   app.add_option("--out", out, "The folder {out} stands for (the evaluator's output)");
-  app.add_option("--format",
-                 format,
-                 "json (the processes: name, stage, executable, args, lockstep_consumer), shell "
-                 "(a line a process: NAME EXECUTABLE ARGS..., shell-quoted)")
+  app.add_option(
+         "--format",
+         format,
+         "json (the processes: name, consumer, stage, executable, args, lockstep_consumer), "
+         "shell "
+         "(a line a process: NAME EXECUTABLE ARGS..., shell-quoted)")
       ->check(CLI::IsMember({"json", "shell"}))
       ->capture_default_str();
   return reloc::RunMain("reloc-plan", app, argc, argv, [&] {
@@ -58,6 +65,7 @@ int main(int argc, char** argv) {
     }
     reloc::config::Pipeline pipeline = reloc::ReadPipelineFile(pipeline_path);
     for (const auto& spec : instances) reloc::SetInstances(&pipeline, spec);
+    for (const auto& spec : replicas) reloc::SetReplicas(&pipeline, spec);
     for (const auto& stage : without) reloc::RemoveStage(&pipeline, stage);
     reloc::PlanInputs inputs;
     inputs.scenario_path = scenario.path;

@@ -25,6 +25,11 @@ std::vector<std::string> ValidatePipeline(const config::Pipeline& pipeline);
 // instances.
 void SetInstances(config::Pipeline* pipeline, const std::string& spec);
 
+// Sets how many replicas of a stage's processes share a fleet's robots, "STAGE=K" (e.g.
+// "seif=2"). Throws ConfigError for a malformed spec, a stage the pipeline lacks, the source, or
+// K out of range.
+void SetReplicas(config::Pipeline* pipeline, const std::string& spec);
+
 // Removes a stage (e.g. the evaluator, for a bench). Throws ConfigError for a stage the pipeline
 // lacks, the source, or one that another stage's arguments name ({names:STAGE}).
 void RemoveStage(config::Pipeline* pipeline, const std::string& name);
@@ -39,8 +44,9 @@ struct PlanInputs {
   std::string out;                    // {out}
 };
 
-// The processes in the pipeline's order. The source's arguments end with --expect and every
-// lockstep consumer's name (comma-separated). `scenario` decides the source's executable.
+// The processes in the pipeline's order (a stage's replicas after one another). The source's
+// arguments end with --expect and every lockstep consumer's name (comma-separated; a replicated
+// process once). `scenario` decides the source's executable.
 config::Plan PlanPipeline(const config::Pipeline& pipeline,
                           const config::Scenario& scenario,
                           const PlanInputs& inputs);

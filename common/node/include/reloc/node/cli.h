@@ -49,5 +49,8 @@ struct StageOptions {
 void AddStageOptions(CLI::App& app, StageOptions& options);
 // --instance and --members: a stage scaled out (reloc/node/instance_group.h).
 void AddInstanceOptions(CLI::App& app, std::string* instance, std::size_t* members);
+// HOSTNAME-PID: the instance name of a stage given --members above 1 and no --instance (unique on
+// a host, and across containers, whose host names differ).
+std::string DefaultInstanceName();
 
 }  // namespace reloc
