@@ -2,6 +2,7 @@
 - a live run in lockstep is recorded whole (every topic, the scenario embedded);
 - replayed from the local maps to a new relocator, and from the sensors to a new detector, SEIF
   and relocator, in lockstep, it gives the live run's estimates, viewpoint by viewpoint;
+- a fleet's recording (three robots) replayed either way gives every robot's live estimates;
 - a recording cut short is played up to its last whole viewpoint, the damage's offset named;
   a file that is not a recording is refused with a reason (exit 2), nothing crashes."""
 
@@ -14,14 +15,16 @@ CONFIG_ERROR_EXIT = 2
 
 class RecordingTest(PipelineTestCase):
 
-    def record_live_run(self):
+    def record_live_run(self, source_args=(), settings=()):
         live = self.tmp / "live"
         rec = self.tmp / "rec"
         # Every stage and the recorder with the same --set: the recording embeds the scenario
         # as the stages ran it (its name names the file too).
         renamed = ("--set", "name=paper-set")
+        for setting in settings:
+            renamed += ("--set", setting)
         self.start("sensor-simulator", "--change-ratio", "0.3", "--expect",
-                   "landmark-detector,seif,hybrid,evaluator,recorder", *renamed)
+                   "landmark-detector,seif,hybrid,evaluator,recorder", *renamed, *source_args)
         self.start("landmark-detector", "--exit-when-done", *renamed)
         self.start("seif", "--exit-when-done", *renamed)
         self.start("ransac-relocator", "--scheme", "hybrid", "--exit-when-done", *renamed)
@@ -36,6 +39,8 @@ class RecordingTest(PipelineTestCase):
         self.processes.clear()
         files = list(rec.glob("paper-set-*.relocrec"))
         self.assertEqual(len(files), 1, files)
+        if source_args:
+            return live, files[0]
         return read_viewpoints(live / "viewpoints.csv"), files[0]
 
     def assert_equal_estimates(self, replay, live):
@@ -57,7 +62,7 @@ class RecordingTest(PipelineTestCase):
         for p in self.processes:
             self.assertEqual(p.wait(30), 0, p.output())
         self.processes.clear()
-        return read_viewpoints(out / "viewpoints.csv")
+        return read_viewpoints(out / "viewpoints.csv") if (out / "viewpoints.csv").exists() else out
 
     def test_a_replay_from_the_local_maps_or_the_sensors_gives_the_live_estimates(self):
         live, recording = self.record_live_run()
@@ -91,6 +96,20 @@ class RecordingTest(PipelineTestCase):
         for key, row in played.items():  # what is played is what was recorded
             for column in ESTIMATE_COLUMNS:
                 self.assertEqual(row[column], live[key][column], f"{key} {column}")
+
+    def test_a_fleets_recording_replayed_gives_every_robots_live_estimates(self):
+        robots = 3
+        # 80 m of the paper's path: 160 viewpoints a robot.
+        live, recording = self.record_live_run(
+            ("--robots", str(robots)), ("path.start.y_m=-40", "path.goal.y_m=40"))
+        for start_from, stages in (("local-map", ()), ("sensors", ("landmark-detector", "seif"))):
+            out = self.replay(recording, start_from, self.tmp / f"fleet-from-{start_from}", stages)
+            for robot in range(1, robots + 1):
+                with self.subTest(start_from=start_from, robot=robot):
+                    expected = read_viewpoints(live / f"robot-{robot}" / "viewpoints.csv")
+                    self.assertEqual(len(expected), 160)
+                    self.assert_equal_estimates(
+                        read_viewpoints(out / f"robot-{robot}" / "viewpoints.csv"), expected)
 
     def test_a_file_that_is_not_a_recording_is_refused(self):
         junk = self.tmp / "junk.relocrec"

@@ -21,9 +21,10 @@ std::string TempPath(const std::string& name) {
   return (dir / name).string();
 }
 
-msg::GroundTruth Truth(std::uint64_t seq) {
+msg::GroundTruth Truth(std::uint64_t seq, std::uint32_t robot = 1) {
   msg::GroundTruth t;
   t.header().seq(seq);
+  t.header().robot(robot);
   t.header().run_id(0xabcdef);
   t.robot_in_world().x_m(1.5 * seq);
   t.robot_in_world().y_m(-2.0);
@@ -152,6 +153,7 @@ TEST(Recording, IsReadUpToItsDamageAndRefusedWhenItIsNotOne) {
                        static_cast<std::uint32_t>(scenario.size()));
     for (std::uint64_t seq = 1; seq <= 3; ++seq) {
       writer.Write<msg::GroundTruthPubSubType>(kTagGroundTruth, Truth(seq));
+      if (seq <= 2) writer.Write<msg::GroundTruthPubSubType>(kTagGroundTruth, Truth(seq, 4));
     }
     const unsigned char junk[3] = {1, 2, 3};
     writer.WriteRecord(kTagOdometry, junk, sizeof(junk));  // whole, but not an Odometry
@@ -159,14 +161,18 @@ TEST(Recording, IsReadUpToItsDamageAndRefusedWhenItIsNotOne) {
   }
   Recording whole = ReadRecording(path);
   EXPECT_EQ(whole.scenario_text, "name: \"x\"\n");
-  EXPECT_EQ(whole.viewpoints.size(), 3u);
+  // Each robot's viewpoints apart (a fleet's recording).
+  ASSERT_EQ(whole.robots.size(), 2u);
+  EXPECT_EQ(whole.robots.at(1).size(), 3u);
+  EXPECT_EQ(whole.robots.at(4).size(), 2u);
+  EXPECT_DOUBLE_EQ(whole.robots.at(4).at(2).truth->robot_in_world().x_m(), 3.0);
   EXPECT_EQ(whole.undecodable, 1u);
   EXPECT_EQ(whole.unknown_tags, 1u);
   EXPECT_EQ(whole.damage, "");
 
   std::filesystem::resize_file(path, std::filesystem::file_size(path) - 30);
   const Recording cut = ReadRecording(path);
-  EXPECT_EQ(cut.viewpoints.size(), 2u);
+  EXPECT_EQ(cut.robots.at(1).size(), 2u);
   EXPECT_NE(cut.damage.find("at offset"), std::string::npos) << cut.damage;
 
   {

@@ -67,41 +67,41 @@ Recording ReadRecording(const std::string& path) {
       case kTagOdometry: {
         msg::Odometry s;
         if (Decode<msg::OdometryPubSubType>(record, &s, &out)) {
-          out.viewpoints[s.header().seq()].odometry = s;
+          out.robots[s.header().robot()][s.header().seq()].odometry = s;
         }
         break;
       }
       case kTagScan: {
         msg::Scan s;
         if (Decode<msg::ScanPubSubType>(record, &s, &out))
-          out.viewpoints[s.header().seq()].scan = s;
+          out.robots[s.header().robot()][s.header().seq()].scan = s;
         break;
       }
       case kTagGroundTruth: {
         msg::GroundTruth s;
         if (Decode<msg::GroundTruthPubSubType>(record, &s, &out)) {
-          out.viewpoints[s.header().seq()].truth = s;
+          out.robots[s.header().robot()][s.header().seq()].truth = s;
         }
         break;
       }
       case kTagFeatures: {
         msg::Features s;
         if (Decode<msg::FeaturesPubSubType>(record, &s, &out)) {
-          out.viewpoints[s.header().seq()].features = s;
+          out.robots[s.header().robot()][s.header().seq()].features = s;
         }
         break;
       }
       case kTagLocalMap: {
         msg::LocalMap s;
         if (Decode<msg::LocalMapPubSubType>(record, &s, &out)) {
-          out.viewpoints[s.header().seq()].local_map = s;
+          out.robots[s.header().robot()][s.header().seq()].local_map = s;
         }
         break;
       }
       case kTagEstimate: {
         msg::Estimate s;
         if (Decode<msg::EstimatePubSubType>(record, &s, &out)) {
-          out.viewpoints[s.header().seq()].estimates[s.scheme()] = s;
+          out.robots[s.header().robot()][s.header().seq()].estimates[s.scheme()] = s;
         }
         break;
       }
@@ -113,12 +113,6 @@ Recording ReadRecording(const std::string& path) {
     // Damage before the format record leaves nothing that says this is a recording.
     throw ConfigError(path + (reader.error().empty() ? ": an empty recording"
                                                      : ": not a recording: " + reader.error()));
-  }
-  // Viewpoints are collated by seq: a fleet's recording (several robots) would mix its robots.
-  if (out.run_info && out.run_info->robots().size() > 1) {
-    throw ConfigError(path + ": a recording of " + std::to_string(out.run_info->robots().size()) +
-                      " robots; reading a fleet's recording is not supported yet (the file "
-                      "holds every sample, each naming its robot)");
   }
   out.damage = reader.error();
   return out;

@@ -8,6 +8,7 @@
 // In lockstep (the default) it waits for every --expect consumer per viewpoint, as a source
 // does; replayed in lockstep, the stages downstream give the live run's results. A recording
 // damaged or cut short is played up to its last whole viewpoint (the damage's offset is logged).
+// A fleet's recording plays every robot of it (each up to its own last whole viewpoint).
 // --print-scenario writes the embedded scenario, for the stages' --scenario.
 #include <spdlog/spdlog.h>
 
@@ -35,33 +36,59 @@
 namespace reloc {
 namespace {
 
-// The viewpoints 1..n that hold `has` (consecutive from the first: a recording cut short ends
-// at its last whole viewpoint).
+using RecordedRobot = std::map<std::uint64_t, dds::RecordedViewpoint>;
+
+// The viewpoints 1..n of a robot that hold `has` (consecutive from the first: a recording cut
+// short ends at its last whole viewpoint).
 template <class Has>
-std::uint32_t WholeViewpoints(const dds::Recording& r, const Has& has) {
+std::uint32_t WholeViewpoints(const RecordedRobot& viewpoints, const Has& has) {
   std::uint32_t n = 0;
   for (std::uint64_t seq = 1;; ++seq) {
-    const auto it = r.viewpoints.find(seq);
-    if (it == r.viewpoints.end() || !has(it->second)) break;
+    const auto it = viewpoints.find(seq);
+    if (it == viewpoints.end() || !has(it->second)) break;
     n = static_cast<std::uint32_t>(seq);
   }
   return n;
 }
 
-// The recorded sensors as a source: the source node publishes them as the simulator would.
+// The run's robots (run_info's) and each one's whole viewpoints; a robot without any is left out
+// (logged).
+template <class Has>
+std::map<std::uint32_t, std::uint32_t> PlayableRobots(const dds::Recording& r, const Has& has) {
+  std::map<std::uint32_t, std::uint32_t> playable;
+  for (const auto& run : r.run_info->robots()) {
+    const auto it = r.robots.find(run.robot());
+    const std::uint32_t n = it == r.robots.end() ? 0 : WholeViewpoints(it->second, has);
+    if (n == 0) {
+      spdlog::warn("robot {}: no whole viewpoint recorded, not played", run.robot());
+      continue;
+    }
+    spdlog::info("robot {}: {} of {} viewpoints whole", run.robot(), n, run.viewpoint_count());
+    playable[run.robot()] = n;
+  }
+  return playable;
+}
+
+// One robot's recorded sensors as a source: the source node publishes them as the simulator
+// would.
 class RecordingSource : public SensorSource {
  public:
-  RecordingSource(const dds::Recording& r, std::uint32_t count, std::uint64_t run_id)
-      : recording_(r), count_(count), run_id_(run_id) {
+  RecordingSource(const dds::Recording& r,
+                  std::uint32_t robot,
+                  std::uint32_t count,
+                  std::uint64_t run_id)
+      : recording_(r),
+        viewpoints_(r.robots.at(robot)),
+        robot_(robot),
+        count_(count),
+        run_id_(run_id) {
     poses_.push_back(Pose2());
     for (std::uint64_t seq = 1; seq <= count_; ++seq) {
-      poses_.push_back(FromIdl(recording_.viewpoints.at(seq).truth->robot_in_world()));
+      poses_.push_back(FromIdl(viewpoints_.at(seq).truth->robot_in_world()));
     }
   }
   std::uint64_t run_id() const override { return run_id_; }
-  std::uint32_t robot() const override {
-    return recording_.viewpoints.at(1).odometry->header().robot();
-  }
+  std::uint32_t robot() const override { return robot_; }
   GlobalMap global_map() const override {
     GlobalMap map = *recording_.global_map;
     map.stamp.run_id = run_id_;
@@ -78,7 +105,7 @@ class RecordingSource : public SensorSource {
   std::uint32_t viewpoint_count() const override { return count_; }
   std::uint64_t next_seq() const override { return next_; }
   SensorViewpoint Next() override {
-    const auto& v = recording_.viewpoints.at(next_++);
+    const auto& v = viewpoints_.at(next_++);
     SensorViewpoint out{FromIdl(*v.odometry), FromIdl(*v.scan), FromIdl(*v.truth)};
     out.odometry.stamp.run_id = out.scan.stamp.run_id = out.truth.stamp.run_id = run_id_;
     return out;
@@ -92,14 +119,19 @@ class RecordingSource : public SensorSource {
 
  private:
   const dds::Recording& recording_;
+  const RecordedRobot& viewpoints_;
+  std::uint32_t robot_;
   std::uint32_t count_;
   std::uint64_t run_id_;
   std::vector<Pose2> poses_;
   std::uint64_t next_ = 1;
 };
 
-// --from local-map: the relocators' inputs, viewpoint by viewpoint, in lockstep.
-int PlayLocalMaps(const dds::Recording& r, std::uint32_t count, const SourceNodeOptions& options) {
+// --from local-map: the relocators' inputs, viewpoint by viewpoint, in lockstep: every robot's
+// viewpoint seq (robots in turn), then all of them acknowledged, then seq + 1.
+int PlayLocalMaps(const dds::Recording& r,
+                  const std::map<std::uint32_t, std::uint32_t>& robots,
+                  const SourceNodeOptions& options) {
   dds::Participant participant("player", options.common.domain, DdsSettingsOf(options.common));
   dds::Writer<msg::RunInfoPubSubType> run_info(
       participant, topics::kRunInfo, dds::QosPreset::kLatched);
@@ -113,16 +145,21 @@ int PlayLocalMaps(const dds::Recording& r, std::uint32_t count, const SourceNode
       participant, options.lockstep_consumers, options.scenario.timing().lockstep_warn_after_s());
   ShutdownCallback on_shutdown([&] { gate.wakeup().Notify(); });
   const std::uint64_t run_id = NewRandomId();
-  const std::uint32_t robot = r.viewpoints.at(1).local_map->header().robot();
-  gate.set_run(run_id, {{robot, count}});
+  gate.set_run(run_id, robots);
   const auto keep_trying = [] { return !ShutdownRequested(); };
   msg::RunInfo info = *r.run_info;
   info.header().run_id(run_id);
+  info.robots().clear();
+  std::uint32_t count = 0, last = 0;
+  for (const auto& [robot, n] : robots) {
+    msg::RobotRun played;
+    played.robot(robot);
+    played.viewpoint_count(n);
+    info.robots().push_back(played);
+    count += n;
+    last = std::max(last, n);
+  }
   info.viewpoint_count(count);
-  msg::RobotRun played;
-  played.robot(robot);
-  played.viewpoint_count(count);
-  info.robots().assign(1, played);
   info.finished(false);
   GlobalMap map = *r.global_map;
   map.stamp.run_id = run_id;
@@ -135,14 +172,19 @@ int PlayLocalMaps(const dds::Recording& r, std::uint32_t count, const SourceNode
                count,
                fmt::join(gate.book().expected(), ", "));
   if (!gate.AwaitReady()) return 1;
-  for (std::uint64_t seq = 1; seq <= count; ++seq) {
-    auto v = r.viewpoints.at(seq);
-    v.truth->header().run_id(run_id);
-    v.local_map->header().run_id(run_id);
-    if (!truth.Write(*v.truth, keep_trying) || !local_map.Write(*v.local_map, keep_trying))
-      return 1;
-    if (seq % 50 == 0 || seq == count) spdlog::info("viewpoint {}/{} published", seq, count);
-    if (!gate.Await(robot, seq)) return 1;
+  for (std::uint64_t seq = 1; seq <= last; ++seq) {
+    for (const auto& [robot, n] : robots) {
+      if (seq > n) continue;
+      auto v = r.robots.at(robot).at(seq);
+      v.truth->header().run_id(run_id);
+      v.local_map->header().run_id(run_id);
+      if (!truth.Write(*v.truth, keep_trying) || !local_map.Write(*v.local_map, keep_trying))
+        return 1;
+    }
+    if (seq % 50 == 0 || seq == last) spdlog::info("viewpoint {}/{} published", seq, last);
+    for (const auto& [robot, n] : robots) {
+      if (seq <= n && !gate.Await(robot, seq)) return 1;
+    }
   }
   info.finished(true);
   run_info.Write(info, keep_trying);
@@ -200,27 +242,29 @@ int main(int argc, char** argv) {
     if ((lockstep || from == "local-map") && expect.empty()) {
       throw reloc::ConfigError("lockstep needs the consumers to wait for: --expect NAME,...");
     }
-    const std::uint32_t recorded = recording.run_info->viewpoint_count();
-    std::uint32_t count = 0;
-    if (from == "sensors") {
-      count = reloc::WholeViewpoints(recording, [](const reloc::dds::RecordedViewpoint& v) {
-        return v.odometry && v.scan && v.truth;
-      });
-    } else {
-      count = reloc::WholeViewpoints(
-          recording, [](const reloc::dds::RecordedViewpoint& v) { return v.local_map && v.truth; });
-    }
-    spdlog::info("{}: {} records, {} of {} viewpoints whole for --from {}",
+    spdlog::info("{}: {} records of {} robot(s), for --from {}",
                  path,
                  recording.records,
-                 count,
-                 recorded,
+                 recording.run_info->robots().size(),
                  from);
-    if (count == 0) throw reloc::ConfigError(path + ": no whole viewpoint to play from " + from);
-    if (from == "local-map") return reloc::PlayLocalMaps(recording, count, options);
+    const auto robots =
+        from == "sensors"
+            ? reloc::PlayableRobots(recording,
+                                    [](const reloc::dds::RecordedViewpoint& v) {
+                                      return v.odometry && v.scan && v.truth;
+                                    })
+            : reloc::PlayableRobots(recording, [](const reloc::dds::RecordedViewpoint& v) {
+                return v.local_map && v.truth;
+              });
+    if (robots.empty()) {
+      throw reloc::ConfigError(path + ": no whole viewpoint to play from " + from);
+    }
+    if (from == "local-map") return reloc::PlayLocalMaps(recording, robots, options);
     return reloc::RunSourceNode(options, [&](std::uint64_t run_id) {
       reloc::Fleet fleet;
-      fleet.push_back(std::make_unique<reloc::RecordingSource>(recording, count, run_id));
+      for (const auto& [robot, count] : robots) {
+        fleet.push_back(std::make_unique<reloc::RecordingSource>(recording, robot, count, run_id));
+      }
       return fleet;
     });
   });

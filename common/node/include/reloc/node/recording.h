@@ -44,7 +44,7 @@ enum RecordingTag : std::uint32_t {
 };
 inline constexpr const char* kRecordingFormat = "reloc-recording 3";
 
-// One viewpoint's samples, by what was recorded of it.
+// One viewpoint of one robot: its samples, by what was recorded of it.
 struct RecordedViewpoint {
   std::optional<msg::Odometry> odometry;
   std::optional<msg::Scan> scan;
@@ -59,7 +59,8 @@ struct Recording {
   std::optional<msg::RunInfo> run_info;  // the last one recorded (finished, when it was)
   std::optional<GlobalMap> global_map;   // whole (from its parts), or none
   std::uint64_t refused_map_parts = 0;   // parts that contradict their map (MapAssembler)
-  std::map<std::uint64_t, RecordedViewpoint> viewpoints;  // by seq
+  // Every robot's viewpoints (a fleet's recording holds several robots), by robot then seq.
+  std::map<std::uint32_t, std::map<std::uint64_t, RecordedViewpoint>> robots;
   std::string damage;  // empty, or where and why reading stopped (names the offset)
   std::uint64_t records = 0;
   std::uint64_t undecodable = 0;  // whole records whose bytes are not their tag's type (skipped)
@@ -67,8 +68,7 @@ struct Recording {
 };
 
 // Reads a recording up to its end or its first damage (Recording::damage). Throws ConfigError
-// when the file cannot be opened, is not a sample file, is not a recording (no format record), or
-// is a recording of several robots (not read yet).
+// when the file cannot be opened, is not a sample file, or is not a recording (no format record).
 Recording ReadRecording(const std::string& path);
 
 }  // namespace reloc::dds
