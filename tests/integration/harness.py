@@ -41,10 +41,12 @@ ESTIMATE_COLUMNS = (
     "group_sizes", "group_draws", "error_m", "true_x_m", "true_y_m")
 
 
-def read_viewpoints(path):
-    """An evaluator's or reloc-eval's viewpoints.csv: {(scheme, seq): row}."""
+def read_viewpoints(path, robot=None):
+    """An evaluator's or reloc-eval's viewpoints.csv: {(scheme, seq): row} (reloc-eval's with
+    --robots: `robot`'s rows)."""
     with open(path) as f:
-        return {(r["scheme"], int(r["seq"])): r for r in csv.DictReader(f)}
+        return {(r["scheme"], int(r["seq"])): r for r in csv.DictReader(f)
+                if robot is None or int(r["robot"]) == robot}
 
 
 class Process:
@@ -235,18 +237,27 @@ class PipelineTestCase(unittest.TestCase):
                                                prefix=prefixes.get(name, ()))
         return started["evaluator"]
 
-    def in_process_estimates(self, ratio, schemes=SCHEMES, scenario=None, settings=()):
+    def in_process_estimates(self, ratio, schemes=SCHEMES, scenario=None, settings=(),
+                             robots=None):
         """reloc-eval's estimates of a scenario (default: the default one) at `ratio` with the
-        `settings` (FIELD=VALUE): {(scheme, seq): row}."""
-        single = self.tmp / ("single-" + "-".join([ratio, *settings]))
+        `settings` (FIELD=VALUE): {(scheme, seq): row}; with `robots` (its --robots: "all"),
+        every robot of the fleet, each run as it lives in the fleet: {robot: {(scheme, seq):
+        row}}."""
+        single = self.tmp / ("single-" + "-".join([ratio, *settings, robots or ""]))
         scenario_args = ("--scenario", scenario) if scenario else ()
         for setting in settings:
             scenario_args += ("--set", setting)
+        if robots:
+            scenario_args += ("--robots", robots)
         code, text = self.run_tool("reloc-eval", "--ratios", ratio, "--schemes", ",".join(schemes),
-                                   "--jobs", "1", "--viewpoints", "--out", single, *scenario_args,
-                                   timeout_s=120)
+                                   "--jobs", "2" if robots else "1", "--viewpoints", "--out",
+                                   single, *scenario_args, timeout_s=300)
         self.assertEqual(code, 0, text)
-        return read_viewpoints(single / "viewpoints.csv")
+        if not robots:
+            return read_viewpoints(single / "viewpoints.csv")
+        with open(single / "viewpoints.csv") as f:
+            ran = sorted({int(r["robot"]) for r in csv.DictReader(f)})
+        return {robot: read_viewpoints(single / "viewpoints.csv", robot) for robot in ran}
 
     def assert_same_estimates(self, multi_rows, single_rows, schemes=SCHEMES, viewpoints=400):
         self.assertEqual(len(single_rows), viewpoints * len(schemes))

@@ -1,8 +1,8 @@
 """Several robots in one run (a fleet), through one multi-process pipeline (one process per
 stage, each keeping every robot's state apart): the simulator's fleet of 16 robots in the paper's
 world, each among the others' moving objects. Every robot's estimates equal, viewpoint by
-viewpoint, its run alone in-process (reloc-eval with fleet.robot set: the same robot seeing the
-same fleet), also with the relocator stage, or SEIF, as two instances sharing the robots; one of
+viewpoint, its run in-process (reloc-eval --robots all: each robot seeing the same fleet, a run
+of its own), also with the relocator stage, or SEIF, as two instances sharing the robots; one of
 two relocator, SEIF or detector instances killed mid-run (SIGKILL): its robots move to the other
 and no viewpoint is lost; two processes under one instance name: logged, counted, and the run completes; a robot
 whose source stops mid-run (a scripted source): the others complete, every stage ends its run
@@ -44,14 +44,16 @@ def disappearing_robot_script():
 class FleetTest(PipelineTestCase):
 
     def assert_each_robot_as_alone(self, out):
-        """Every robot's record in `out` equals its run alone in-process."""
+        """Every robot's record in `out` equals its run in-process (reloc-eval --robots all:
+        each robot of the fleet a run of its own, the others among its moving objects)."""
+        fleet = self.in_process_estimates("0.3", SCHEMES, settings=(*PART, f"fleet.robots={ROBOTS}"),
+                                          robots="all")
+        self.assertEqual(sorted(fleet), list(range(1, ROBOTS + 1)))
         for robot in range(1, ROBOTS + 1):
-            single = self.in_process_estimates(
-                "0.3", SCHEMES, settings=(*PART, f"fleet.robots={ROBOTS}", f"fleet.robot={robot}"))
             with self.subTest(robot=robot):
                 self.assert_same_estimates(
-                    read_viewpoints(out / f"robot-{robot}" / "viewpoints.csv"), single, SCHEMES,
-                    viewpoints=160)
+                    read_viewpoints(out / f"robot-{robot}" / "viewpoints.csv"), fleet[robot],
+                    SCHEMES, viewpoints=160)
 
     def instances_share(self, instances):
         """The robots each of the exited `instances` handled when it said it was ready add up to

@@ -1,7 +1,8 @@
 // reloc-eval: runs the in-process pipeline (simulator, detector, SEIF, relocators: the cores of
-// the DDS services, no DDS) over change ratios x seeds x pair budgets, every scheme on the same
-// local maps, and scores each scheme's estimate against ground truth. Writes DIR/results.csv
-// (one row per run) and, with --viewpoints, DIR/viewpoints.csv (one row per run and viewpoint).
+// the DDS services, no DDS) over change ratios x seeds x pair budgets (x a fleet's robots, with
+// --robots), every scheme on the same local maps, and scores each scheme's estimate against
+// ground truth. Writes DIR/results.csv (one row per run) and, with --viewpoints,
+// DIR/viewpoints.csv (one row per run and viewpoint).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -35,7 +36,48 @@ struct RunSpec {
   double change_ratio;
   std::uint64_t seed;
   std::uint32_t np;
+  std::uint32_t robot;  // of a fleet (simulated or a dataset's): the robot this run is
 };
+
+// The scenario's robot: fleet.robot, or dataset.robot for a dataset.
+std::uint32_t ScenarioRobot(const reloc::config::Scenario& scenario) {
+  return scenario.has_dataset() ? scenario.dataset().robot() : scenario.fleet().robot();
+}
+
+// `scenario` run as robot `robot` of its fleet (each robot's run is what it lives in the fleet).
+void SetRobot(reloc::config::Scenario* scenario, std::uint32_t robot) {
+  reloc::ApplySetting(scenario,
+                      std::string(scenario->has_dataset() ? "dataset.robot=" : "fleet.robot=") +
+                          std::to_string(robot));
+}
+
+// --robots: "all" (fleet.robots' 1 to N, or dataset.robots), a list, or none (the scenario's
+// robot). Each is checked as the scenario would be with it set.
+std::vector<std::uint32_t> RobotsToRun(const reloc::config::Scenario& scenario,
+                                       const std::vector<std::string>& args) {
+  std::vector<std::uint32_t> robots;
+  if (args.size() == 1 && args[0] == "all") {
+    if (scenario.has_dataset()) {
+      robots.assign(scenario.dataset().robots().begin(), scenario.dataset().robots().end());
+      if (robots.empty()) robots.push_back(scenario.dataset().robot());
+    } else {
+      for (std::uint32_t r = 1; r <= scenario.fleet().robots(); ++r) robots.push_back(r);
+    }
+    return robots;
+  }
+  for (const auto& a : args) {
+    if (a.empty() || a.size() > 9 || a.find_first_not_of("0123456789") != std::string::npos) {
+      throw reloc::ConfigError("--robots: '" + a + "' is not a robot (a number, or all)");
+    }
+    const auto robot = static_cast<std::uint32_t>(std::stoul(a));
+    reloc::config::Scenario with = scenario;
+    SetRobot(&with, robot);
+    reloc::CheckScenario(with, "--robots " + a);
+    robots.push_back(robot);
+  }
+  if (robots.empty()) robots.push_back(ScenarioRobot(scenario));
+  return robots;
+}
 
 // One relocator configuration of a run: a scheme and the choices that differ from the scenario.
 struct Variant {
@@ -79,6 +121,7 @@ RunResult Run(const reloc::config::Scenario& base,
               const reloc::pipeline::Oracles& oracles,
               bool keep_viewpoints) {
   reloc::config::Scenario scenario = base;
+  if (spec.robot != ScenarioRobot(base)) SetRobot(&scenario, spec.robot);
   scenario.set_seed(spec.seed);
   scenario.mutable_change()->set_ratio(spec.change_ratio);
   reloc::pipeline::InProcessPipeline pipeline(
@@ -111,7 +154,7 @@ RunResult Run(const reloc::config::Scenario& base,
   if (keep_viewpoints) {
     std::ostringstream prefix;
     prefix << std::setprecision(10) << spec.change_ratio << ',' << spec.seed << ',' << spec.np
-           << ',';
+           << ',' << spec.robot << ',';
     std::ostringstream rows;
     for (const auto& row : record.Rows()) {
       rows << reloc::evaluation::RunRecord::CsvLine(prefix.str(), row) << '\n';
@@ -272,6 +315,11 @@ int main(int argc, char** argv) {
                  "Hybrid feature choices to compare: cursor, nearest (default: the scenario's)");
   app.add_option("--seeds", seed_args, "Seeds (default: the scenario's)");
   app.add_option("--np", np_args, "Pairs per viewpoint N_p, one or more (default: the scenario's)");
+  std::vector<std::string> robot_args;
+  app.add_option("--robots",
+                 robot_args,
+                 "A fleet's robots, each a run of its own: all (fleet.robots, or dataset.robots) "
+                 "or a list (default: the scenario's robot, fleet.robot or dataset.robot)");
   app.add_option("--out", out_dir, "Output folder for results.csv (default: none, table only)");
   app.add_option("--jobs", jobs, "Runs in parallel (default: all cores)");
   app.add_flag("--viewpoints", viewpoints, "Also write DIR/viewpoints.csv (every viewpoint)");
@@ -351,12 +399,15 @@ int main(int argc, char** argv) {
       if (!(r >= 0.0 && r <= 1.0)) throw reloc::ConfigError("--ratios: each must be in [0, 1]");
     }
 
+    const std::vector<std::uint32_t> robots = RobotsToRun(base, SplitList(robot_args));
+
     if (bench) return Bench(base, variants);
 
     std::vector<RunSpec> specs;
     for (const double r : ratios)
       for (const auto seed : seeds)
-        for (const auto np : nps) specs.push_back({r, seed, np});
+        for (const auto np : nps)
+          for (const auto robot : robots) specs.push_back({r, seed, np, robot});
     std::vector<RunResult> results(specs.size());
     std::atomic<std::size_t> next{0}, finished{0};
     std::mutex print;
@@ -387,10 +438,10 @@ int main(int argc, char** argv) {
         "relocated_at_viewpoint,"
         "state_relocated_at_viewpoint,final_state,mean_ransac_ms,p99_ransac_ms,"
         "mean_generation_ms,mean_seif_ms,hypotheses_final,features_final,pairs_total,"
-        "relocated_at_s,error_after_median_m,error_after_p90_m";
+        "relocated_at_s,error_after_median_m,error_after_p90_m,robot";
     std::ostringstream csv;
     csv << std::setprecision(10) << header << '\n';
-    std::printf("%6s %5s %22s %7s %9s %8s %8s %15s %8s %8s %9s\n",
+    std::printf("%6s %5s %22s %7s %9s %8s %8s %15s %8s %8s %9s %5s\n",
                 "ratio",
                 "seed",
                 "scheme",
@@ -401,7 +452,8 @@ int main(int argc, char** argv) {
                 "final_state",
                 "mean_ms",
                 "p99_ms",
-                "hyps");
+                "hyps",
+                "robot");
     for (const auto& run : results) {
       for (const auto& scheme : run.schemes) {
         const auto& r = scheme.summary;
@@ -412,8 +464,8 @@ int main(int argc, char** argv) {
             << ',' << state << ',' << r.mean_ms << ',' << r.p99_ms << ',' << r.mean_generation_ms
             << ',' << run.mean_seif_ms << ',' << r.hypotheses_final << ',' << r.features_final
             << ',' << r.pairs_total << ',' << r.relocated_at_s << ',' << r.error_after_median_m
-            << ',' << r.error_after_p90_m << '\n';
-        std::printf("%6.2f %5llu %22s %7u %9.3f %8lld %8lld %15s %8.3f %8.3f %9llu\n",
+            << ',' << r.error_after_p90_m << ',' << run.spec.robot << '\n';
+        std::printf("%6.2f %5llu %22s %7u %9.3f %8lld %8lld %15s %8.3f %8.3f %9llu %5u\n",
                     run.spec.change_ratio,
                     static_cast<unsigned long long>(run.spec.seed),
                     r.scheme.c_str(),
@@ -424,7 +476,8 @@ int main(int argc, char** argv) {
                     state,
                     r.mean_ms,
                     r.p99_ms,
-                    static_cast<unsigned long long>(r.hypotheses_final));
+                    static_cast<unsigned long long>(r.hypotheses_final),
+                    run.spec.robot);
       }
     }
     if (!out_dir.empty()) {
@@ -433,13 +486,13 @@ int main(int argc, char** argv) {
       WriteSummary(out_dir + "/summary.md", results, argc, argv);
       if (viewpoints) {
         std::ofstream v(out_dir + "/viewpoints.csv");
-        v << reloc::evaluation::RunRecord::CsvHeader("change_ratio,seed,np,") << '\n';
+        v << reloc::evaluation::RunRecord::CsvHeader("change_ratio,seed,np,robot,") << '\n';
         for (const auto& run : results) v << run.viewpoint_rows;
       }
       // The figure is the plotting script's (scripts/sweep runs both).
       std::cerr << "reloc-eval: " << out_dir << "/results.csv, summary.md"
-                << (viewpoints ? ", viewpoints.csv" : "") << " (the figure: tools/plots/plot_sweep.py "
-                << out_dir << ")\n";
+                << (viewpoints ? ", viewpoints.csv" : "")
+                << " (the figure: tools/plots/plot_sweep.py " << out_dir << ")\n";
     }
     return 0;
   });
