@@ -40,6 +40,7 @@ add_library(reloc_node
     node/src/map_parts.cpp
     node/src/ack_sender.cpp
     node/src/instance_group.cpp
+    node/src/keyframe_request.cpp
     node/src/pairing_counters.cpp
     node/src/shutdown.cpp
     node/src/health.cpp

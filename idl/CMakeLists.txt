@@ -11,7 +11,8 @@ set(RELOC_MSG_IDL
     LocalMap.idl
     Estimate.idl
     Ack.idl
-    Member.idl)
+    Member.idl
+    KeyframeRequest.idl)
 set(msg_out ${CMAKE_BINARY_DIR}/generated/msg)
 reloc_fastddsgen(msg_sources ${CMAKE_CURRENT_SOURCE_DIR} ${msg_out} ${RELOC_MSG_IDL})
 

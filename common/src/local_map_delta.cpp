@@ -37,8 +37,10 @@ LocalMap Frame(const LocalMap& map) {
 void LocalMapEncoder::Encode(LocalMap whole, LocalMap* sent, LocalMapDelta* delta) {
   *delta = LocalMapDelta();
   const bool ordered = OrderedById(whole.features);
+  const bool periodic = keyframe_every_ > 0 && since_keyframe_ + 1 >= keyframe_every_;
   const bool keyframe =
-      !last_ || last_->map_id != whole.map_id || since_keyframe_ + 1 >= keyframe_every_ || !ordered;
+      !last_ || last_->map_id != whole.map_id || periodic || requested_ || !ordered;
+  requested_ = false;
   if (!keyframe) {
     *sent = Frame(whole);
     // Both maps are ordered by id: one merge pass.

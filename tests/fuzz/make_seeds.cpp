@@ -10,6 +10,7 @@
 #include <string>
 
 #include "AckPubSubTypes.h"
+#include "KeyframeRequestPubSubTypes.h"
 #include "MemberPubSubTypes.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/map_parts.h"
@@ -159,6 +160,14 @@ int main(int argc, char** argv) {
   member.run_id(0x1234abcd);
   member.robots({1, 4, 9});
   WriteTopicSeed<msg::MemberPubSubType>(topics, "member", 10, member);
+  msg::KeyframeRequest request;
+  request.header().run_id(0x1234abcd);
+  request.header().robot(2);
+  request.header().seq(57);
+  request.header().stamp_ns(28500000000);
+  request.map_id(0x5eed);
+  request.consumer("hybrid");
+  WriteTopicSeed<msg::KeyframeRequestPubSubType>(topics, "keyframe_request", 11, request);
   const auto parts = reloc::dds::SplitMap(reloc::FromIdl(s.global_map));
   WriteTopicSeed<msg::GlobalMapPartPubSubType>(topics, "global_map_part", 9, parts.front());
 

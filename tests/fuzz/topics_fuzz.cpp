@@ -1,10 +1,10 @@
 // Fuzz target: every topic type's deserialization from bytes off the wire (what a DataReader does
 // with a peer's payload) and its conversion to the core type (reloc/node/convert.h and the
 // relocator's estimate conversion; a global map part through the assembler, map_parts.h; a member
-// heartbeat through the membership, reloc/common/membership.h). The first byte picks the type,
-// the rest is the payload (encapsulation header, then CDR). A payload that is not a sample must be
-// refused, not crash or exhaust memory; a sample must convert, and its conversion must convert
-// back and serialize.
+// heartbeat through the membership, reloc/common/membership.h; a keyframe request as it is). The
+// first byte picks the type, the rest is the payload (encapsulation header, then CDR). A payload
+// that is not a sample must be refused, not crash or exhaust memory; a sample must convert, and its
+// conversion must convert back and serialize.
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <cstdint>
@@ -15,6 +15,7 @@
 #include "FeaturesPubSubTypes.h"
 #include "GlobalMapPubSubTypes.h"
 #include "GroundTruthPubSubTypes.h"
+#include "KeyframeRequestPubSubTypes.h"
 #include "LocalMapPubSubTypes.h"
 #include "MemberPubSubTypes.h"
 #include "OdometryPubSubTypes.h"
@@ -61,7 +62,7 @@ void Check(const std::uint8_t* data, std::size_t size, const Convert& convert) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  const std::uint8_t which = data[0] % 11;
+  const std::uint8_t which = data[0] % 12;
   ++data;
   --size;
   namespace msg = reloc::msg;
@@ -120,6 +121,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
         return s;
       });
+      break;
+    case 11:
+      Check<msg::KeyframeRequestPubSubType>(
+          data, size, [](const msg::KeyframeRequest& s) { return s; });
       break;
     default:
       Check<msg::AckPubSubType>(data, size, [](const msg::Ack& s) { return s; });

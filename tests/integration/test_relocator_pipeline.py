@@ -5,6 +5,7 @@ one process (reloc-eval, same scenario and seed), and a relocator killed mid-run
 resumes from the latched map and the local maps that follow."""
 
 import csv
+import re
 import signal
 import time
 import unittest
@@ -82,6 +83,13 @@ class RelocatorPipelineTest(PipelineTestCase):
         self.assertEqual(e["seq"], 400)
         self.assertEqual(e["state"], "relocated")
         self.assertLess(e["error_m"], 2.0)
+        # It could not use the deltas of the writer's history (32) and asked SEIF for a whole
+        # local map: the next live one was whole (a period would have left up to 15 more).
+        seif = next(p for p in self.processes if p.name == "seif")
+        self.assertIn("'hybrid' could not use local_map", seif.output())
+        undecoded = int(re.search(r"(\d+) local maps without their base",
+                                  second.wait_for_line("done:", 1)).group(1))
+        self.assertLessEqual(undecoded, 32 + 2, second.output())
 
 
 if __name__ == "__main__":

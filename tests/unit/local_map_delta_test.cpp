@@ -110,6 +110,27 @@ TEST(LocalMapDelta, ALateDecoderWaitsForTheNextKeyframe) {
   EXPECT_EQ(results[6], LocalMapDecoder::Result::kApplied);
 }
 
+TEST(LocalMapDelta, WithoutAPeriodAKeyframeGoesOutFirstAndWhenAsked) {
+  LocalMapEncoder encoder(0);
+  LocalMapDecoder late;
+  const auto maps = MapSequence(60, 4);
+  std::vector<std::size_t> keyframes;
+  for (std::size_t k = 0; k < maps.size(); ++k) {
+    LocalMap sent, decoded;
+    LocalMapDelta delta;
+    encoder.Encode(maps[k], &sent, &delta);
+    if (!delta.delta) keyframes.push_back(k);
+    if (k < 20) continue;  // the late consumer is not there yet
+    const auto result = late.Apply(sent, delta, &decoded);
+    // It asks when it cannot use what it gets; the next map is whole.
+    if (result == LocalMapDecoder::Result::kNoBase) encoder.RequestKeyframe();
+    if (LocalMapDecoder::Whole(result)) ExpectIdentical(decoded, maps[k]);
+  }
+  EXPECT_EQ(keyframes, (std::vector<std::size_t>{0, 21}));
+  ASSERT_NE(late.held(), nullptr);
+  ExpectIdentical(*late.held(), maps.back());
+}
+
 TEST(LocalMapDelta, ADeltaThatDoesNotFitIsRefusedUntilTheNextKeyframe) {
   LocalMapEncoder encoder(100);
   LocalMapDecoder decoder;

@@ -19,6 +19,7 @@
 #include "reloc/node/endpoints.h"
 #include "reloc/node/health.h"
 #include "reloc/node/instance_group.h"
+#include "reloc/node/keyframe_request.h"
 #include "reloc/node/map_parts.h"
 #include "reloc/node/run_follower.h"
 #include "reloc/node/shutdown.h"
@@ -44,6 +45,7 @@ class RelocatorStage {
         global_map_(participant_, topics::kGlobalMap, QosPreset::kLatched, &wakeup_),
         local_map_(participant_, topics::kLocalMap, QosPreset::kStream, &wakeup_),
         estimate_(participant_, topics::kEstimate, QosPreset::kStream),
+        keyframes_(participant_, options.name),
         acks_(participant_, options.name),
         group_(participant_, options.name, options.instance, &wakeup_),
         on_shutdown_([this] { wakeup_.Notify(); }) {}
@@ -209,6 +211,12 @@ class RelocatorStage {
     // restarted SEIF replays its new map's first viewpoints, and the deltas after them need them.
     LocalMap whole;
     const auto decoded = lane.decoder.Apply(FromIdl(m), DeltaOf(m), lane.owned ? &whole : nullptr);
+    // A map it cannot use: SEIF is asked for the robot's next one whole.
+    if (LocalMapDecoder::Whole(decoded)) {
+      keyframes_.Used(robot);
+    } else {
+      keyframes_.CannotUse(m);
+    }
     switch (lane.tracker.Observe(seq)) {
       case SequenceTracker::Verdict::kDuplicate:
       case SequenceTracker::Verdict::kStale:
@@ -232,8 +240,8 @@ class RelocatorStage {
       // no-hypothesis, so that every consumer still gets one, until a whole map comes.
       if (lane.undecoded++ == 0) {
         spdlog::warn(
-            "{}local map {}: {}; estimates say no-hypothesis until a whole map comes (further "
-            "ones counted)",
+            "{}local map {}: {}; asked for a whole one, estimates say no-hypothesis until it "
+            "comes (further ones counted)",
             run_.RobotPrefix(robot),
             seq,
             decoded == LocalMapDecoder::Result::kNoBase ? "a delta on a map not held"
@@ -278,9 +286,8 @@ class RelocatorStage {
   // the instance that had it may have died before acknowledging it).
   void OnMembersChanged(const char* when = "instances changed") {
     if (!run_.run_id()) return;
-    group_.Share(when, *run_.run_id(), lanes_, [this](auto robot, Lane& lane) {
-      TakeOver(robot, lane);
-    });
+    group_.Share(
+        when, *run_.run_id(), lanes_, [this](auto robot, Lane& lane) { TakeOver(robot, lane); });
   }
 
   void TakeOver(std::uint32_t robot, Lane& lane) {
@@ -343,6 +350,7 @@ class RelocatorStage {
   Reader<msg::GlobalMapPartPubSubType> global_map_;
   Reader<msg::LocalMapPubSubType> local_map_;
   Writer<msg::EstimatePubSubType> estimate_;
+  KeyframeAsker keyframes_;
   AckSender acks_;
   InstanceGroup group_;
   RunFollower run_;

@@ -53,17 +53,24 @@ class SeifCore : public dds::PairedCore<Features, msg::LocalMap> {
     return ToIdl(sent, delta);
   }
 
+  void RequestWhole() override {
+    encoder_.RequestKeyframe();
+    ++requested_;
+  }
+
   std::string Stats() const override {
     const auto& s = mapper_.stats();
     return fmt::format(
         "{} landmarks; {} associations, {} landmarks created, {} provisional dropped, {} lost "
-        "steps; local maps sent {} whole, {} as deltas; rejected: {} returns, {} odometry",
+        "steps; local maps sent {} whole ({} asked for), {} as deltas; rejected: {} returns, {} "
+        "odometry",
         mapper_.filter().landmark_count(),
         s.associations,
         s.landmarks_created,
         s.provisional_dropped,
         s.lost_steps,
         keyframes_,
+        requested_,
         deltas_,
         s.rejected_returns,
         s.rejected_odometry);
@@ -74,7 +81,7 @@ class SeifCore : public dds::PairedCore<Features, msg::LocalMap> {
   LocalMapper mapper_;
   std::uint64_t map_id_ = NewRandomId();  // new whenever this process starts a map
   LocalMapEncoder encoder_;
-  std::uint64_t keyframes_ = 0, deltas_ = 0;
+  std::uint64_t keyframes_ = 0, deltas_ = 0, requested_ = 0;
 };
 
 }  // namespace
@@ -87,7 +94,12 @@ int RunSeifNode(const SeifNodeOptions& options) {
   dds::PairedStage<msg::FeaturesPubSubType, Features, msg::LocalMapPubSubType> stage(
       options.stage,
       options.common,
-      {topics::kFeatures, "features", topics::kLocalMap, "local maps", dds::kLocalMapWriterHistory},
+      {topics::kFeatures,
+       "features",
+       topics::kLocalMap,
+       "local maps",
+       dds::kLocalMapWriterHistory,
+       true},
       [&](std::uint32_t robot) {
         return std::make_unique<SeifCore>(options.scenario, options.keyframe_every, robot);
       });
@@ -99,9 +111,9 @@ void AddSeifOptions(CLI::App& app, SeifCli& cli) {
   AddStageOptions(app, cli.node.stage);
   app.add_option("--keyframe-every",
                  cli.node.keyframe_every,
-                 "Send the local map whole every N viewpoints, what changed in between (1: always "
-                 "whole)")
-      ->check(CLI::PositiveNumber)
+                 "Also send the local map whole every N viewpoints (1: always whole; 0: only at a "
+                 "map's start and when a consumer asks, keyframe_request)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   AddCommonOptions(app, cli.node.common);
 }

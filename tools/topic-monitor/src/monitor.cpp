@@ -24,6 +24,7 @@
 #include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
 #include "reloc/node/health.h"
+#include "reloc/node/keyframe_request.h"
 #include "reloc/node/map_parts.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
@@ -100,6 +101,7 @@ class Monitor {
       local_map_ = std::make_unique<dds::Reader<msg::LocalMapPubSubType>>(
           participant_, topics::kLocalMap, dds::QosPreset::kStream, &wakeup_);
       local_map_->set_latency_log(&latency_["local_map"]);
+      keyframes_ = std::make_unique<dds::KeyframeAsker>(participant_, options.name);
     }
     if (options.ack) {
       acks_ = std::make_unique<dds::AckSender>(participant_, options.name);
@@ -299,6 +301,11 @@ class Monitor {
   void AddLocalMap(msg::LocalMap& m) {
     LocalMap whole;
     const auto result = local_map_decoder_.Apply(FromIdl(m), DeltaOf(m), &whole);
+    if (LocalMapDecoder::Whole(result)) {
+      keyframes_->Used(m.header().robot());
+    } else {
+      keyframes_->CannotUse(m);  // joined late: SEIF is asked for a whole one
+    }
     // -1: a delta on a map not held (joined late).
     last_local_map_features_ =
         LocalMapDecoder::Whole(result) ? static_cast<long long>(whole.features.size()) : -1;
@@ -306,8 +313,7 @@ class Monitor {
     const std::uint64_t bytes = type.getSerializedSizeProvider(&m)();
     local_map_bytes_total_ += bytes;
     local_map_bytes_max_ = std::max(local_map_bytes_max_, bytes);
-    // Per viewpoint around 50, 400 and 5000: the mean over the 16 viewpoints up to each (a
-    // keyframe cycle of SEIF's default).
+    // Per viewpoint around 50, 400 and 5000: the mean over the 16 viewpoints up to each.
     for (const std::uint64_t at : {50, 400, 5000}) {
       if (m.header().seq() + 16 > at && m.header().seq() <= at) {
         local_map_bytes_at_[at].first += bytes;
@@ -466,6 +472,7 @@ class Monitor {
   dds::Reader<msg::GroundTruthPubSubType> ground_truth_;
   std::unique_ptr<dds::Reader<msg::FeaturesPubSubType>> features_;
   std::unique_ptr<dds::Reader<msg::LocalMapPubSubType>> local_map_;
+  std::unique_ptr<dds::KeyframeAsker> keyframes_;  // with local_map_
   std::unique_ptr<dds::AckSender> acks_;
   ShutdownCallback on_shutdown_;
 

@@ -3,9 +3,10 @@
 // keyframe (the whole map) or a delta against the previous one (the features new or moved since,
 // bit for bit, and the ids of those that left), and a consumer's LocalMapDecoder puts the whole
 // map back together, identical to the one encoded. A keyframe goes out first, whenever the map
-// starts over (another map_id), every `keyframe_every` maps (so that a consumer that joins late
-// or restarts resumes within that many), when a map's features are not ordered by id (a delta
-// rebuilds the map in id order), and whenever a delta would carry as much as the map.
+// starts over (another map_id), when a consumer asked for one (RequestKeyframe: it joined late or
+// restarted; KeyframeRequest.idl), every `keyframe_every` maps if that is not 0, when a map's
+// features are not ordered by id (a delta rebuilds the map in id order), and whenever a delta
+// would carry as much as the map.
 
 #include <cstdint>
 #include <optional>
@@ -24,6 +25,7 @@ struct LocalMapDelta {
 
 class LocalMapEncoder {
  public:
+  // `keyframe_every`: a keyframe every that many maps besides the others (0: none).
   explicit LocalMapEncoder(std::uint32_t keyframe_every) : keyframe_every_(keyframe_every) {}
 
   // What to send for `whole` (kept as the next delta's base: pass it moved when done with it):
@@ -32,10 +34,13 @@ class LocalMapEncoder {
   void Encode(LocalMap whole, LocalMap* sent, LocalMapDelta* delta);
   // Forget the previous map: the next one is a keyframe.
   void Reset() { last_.reset(); }
+  // The next map goes out whole (a consumer holds no base for the deltas).
+  void RequestKeyframe() { requested_ = true; }
 
  private:
   std::uint32_t keyframe_every_;
   std::uint32_t since_keyframe_ = 0;
+  bool requested_ = false;
   std::optional<LocalMap> last_;
 };
 

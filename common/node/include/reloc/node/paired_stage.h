@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "KeyframeRequestPubSubTypes.h"
 #include "OdometryPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
 #include "reloc/common/viewpoint_pairer.h"
@@ -56,6 +57,9 @@ class PairedCore {
   virtual std::optional<Output> Handle(const Paired& viewpoint) = 0;
   // The core's part of the statistics line, e.g. "returns 10 -> static 8; rejected: 0 empty".
   virtual std::string Stats() const = 0;
+  // A consumer asked for the next output whole (PairedStageStreams::keyframe_requests: SEIF's
+  // local map as a keyframe, idl/KeyframeRequest.idl).
+  virtual void RequestWhole() {}
 };
 
 // What a paired stage reads and writes besides odometry.
@@ -65,6 +69,8 @@ struct PairedStageStreams {
   const char* output;        // topic, e.g. topics::kFeatures
   const char* outputs;       // what the statistics call the outputs: "viewpoints", "local maps"
   int output_history = kStreamWriterHistory;  // samples the output writer keeps
+  // It reads keyframe_request and hands each request for a robot it handles to that robot's core.
+  bool keyframe_requests = false;
 };
 
 template <class ObservationPubSub, class Observation, class OutputPubSub>
@@ -90,7 +96,12 @@ class PairedStage {
         output_(participant_, streams.output, QosPreset::kStream, streams.output_history),
         acks_(participant_, stage.name),
         group_(participant_, stage.name, stage.instance, &wakeup_),
-        on_shutdown_([this] { wakeup_.Notify(); }) {}
+        on_shutdown_([this] { wakeup_.Notify(); }) {
+    if (streams.keyframe_requests) {
+      requests_ = std::make_unique<Reader<msg::KeyframeRequestPubSubType>>(
+          participant_, topics::kKeyframeRequest, QosPreset::kStream, &wakeup_);
+    }
+  }
 
   int Run() {
     return RunStageLoop(wakeup_,
@@ -143,6 +154,7 @@ class PairedStage {
     for (const auto& info : infos) OnRunInfo(info);
     if (!run_.run_id()) return;  // samples wait in the readers until the run is known
     MaybeSendReady();
+    TakeRequests();  // before the viewpoints: a request is for the next output
     std::vector<msg::Odometry> odometry;
     odometry_.Take(&odometry);
     for (const auto& o : odometry) {
@@ -164,12 +176,40 @@ class PairedStage {
     }
   }
 
+  // Requests for a robot's next output whole: its core's, if this instance handles the robot
+  // (another instance's otherwise); one of another run or robot is counted and dropped.
+  void TakeRequests() {
+    if (!requests_) return;
+    std::vector<msg::KeyframeRequest> requests;
+    requests_->Take(&requests);
+    for (const auto& r : requests) {
+      const auto lane = lanes_.find(r.header().robot());
+      if (!run_.run_id() || r.header().run_id() != *run_.run_id() || lane == lanes_.end()) {
+        if (requests_refused_++ == 0) {
+          spdlog::warn(
+              "a request of '{}' for robot {} of run {:016x}: not a robot of this run "
+              "(further ones counted)",
+              r.consumer(),
+              r.header().robot(),
+              r.header().run_id());
+        }
+        continue;
+      }
+      if (!lane->second.owned) continue;
+      lane->second.core->RequestWhole();
+      spdlog::info("{}'{}' could not use {} {}: the next one goes out whole",
+                   run_.RobotPrefix(lane->first),
+                   r.consumer(),
+                   streams_.output,
+                   r.header().seq());
+    }
+  }
+
   // The live instances of this stage changed: robots move to or from this one.
   void OnMembersChanged(const char* when = "instances changed") {
     if (!run_.run_id()) return;
-    group_.Share(when, *run_.run_id(), lanes_, [this](auto robot, Lane& lane) {
-      TakeOver(robot, lane);
-    });
+    group_.Share(
+        when, *run_.run_id(), lanes_, [this](auto robot, Lane& lane) { TakeOver(robot, lane); });
   }
 
   void TakeOver(std::uint32_t robot, Lane& lane) {
@@ -290,6 +330,8 @@ class PairedStage {
   AckSender acks_;
   InstanceGroup group_;
   ShutdownCallback on_shutdown_;
+  std::unique_ptr<Reader<msg::KeyframeRequestPubSubType>> requests_;
+  std::uint64_t requests_refused_ = 0;
   RunFollower run_;
   std::uint64_t taken_over_ = 0;
   std::map<std::uint32_t, Lane> lanes_;  // by robot, for the current run

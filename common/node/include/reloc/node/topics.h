@@ -13,5 +13,7 @@ inline constexpr const char* kLocalMap = "local_map";        // reloc::msg::Loca
 inline constexpr const char* kEstimate = "estimate";         // reloc::msg::Estimate, stream
 inline constexpr const char* kAck = "ack";                   // reloc::msg::Ack, stream
 inline constexpr const char* kMember = "member";             // reloc::msg::Member, latched
+// reloc::msg::KeyframeRequest, stream
+inline constexpr const char* kKeyframeRequest = "keyframe_request";
 
 }  // namespace reloc::topics

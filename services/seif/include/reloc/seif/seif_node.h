@@ -18,10 +18,10 @@ struct SeifNodeOptions {
   CommonOptions common;
   config::Scenario scenario;  // seif and laser sections are used
   StageOptions stage{"seif"};
-  // The local map goes out whole every this many viewpoints (1: always), what changed in between
-  // (reloc/common/local_map_delta.h): half the writer's history, so that a relocator that joins
-  // late finds a whole map in it.
-  std::uint32_t keyframe_every = dds::kLocalMapWriterHistory / 2;
+  // The local map goes out as what changed (reloc/common/local_map_delta.h), whole at a map's
+  // start and when a consumer asks (keyframe_request: one that joined late or restarted), and
+  // also every this many viewpoints if not 0 (1: always whole).
+  std::uint32_t keyframe_every = 0;
 };
 
 int RunSeifNode(const SeifNodeOptions& options);
