@@ -14,7 +14,7 @@ import subprocess
 import unittest
 import unittest.mock
 
-from harness import SOURCE_DIR, PipelineTestCase, read_viewpoints, skip_unless
+from harness import SOURCE_DIR, PipelineTestCase, read_viewpoints, restart_profile, skip_unless
 
 MAKE_KEYSTORE = SOURCE_DIR / "scripts" / "make-keystore"
 WHY_NOT = "openssl is not installed (scripts/setup installs it)" if shutil.which("openssl") is None \
@@ -45,6 +45,12 @@ class SecurityTest(PipelineTestCase):
                           *args, name=name), summary
 
     def test_the_secure_pipeline_gives_the_in_process_estimates(self):
+        # Over UDP only, as the restart tests: on the default profile (shared memory and UDP) a
+        # secure run under a full suite's load stalled before its first viewpoint in about 1 of
+        # 7 suites, one pair of stages never matched (a relocator's local_map reader and SEIF's
+        # writer; once SEIF's inputs), as shared memory in Fast DDS 2.9 at times never matches a
+        # restarted participant (docs/operations.md). Issue 22 tracks the cause.
+        restart_profile(self)
         self.secure(self.make_keystore("keystore"))
         out = self.tmp / "secure"
         evaluator = self.start_pipeline("0.3", out, schemes=SCHEMES)
