@@ -306,6 +306,9 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
   const auto& timing = s.timing();
   if (timing.mode() == config::Timing::REALTIME) p.Positive(timing.rate_hz(), "timing.rate_hz");
   p.Positive(timing.lockstep_warn_after_s(), "timing.lockstep_warn_after_s");
+  p.Require(timing.lockstep_window() >= 1 && timing.lockstep_window() <= 32,
+            "timing.lockstep_window",
+            "is " + std::to_string(timing.lockstep_window()) + ", must be in [1, 32]");
   for (int i = 0; i < timing.lockstep_consumers_size(); ++i) {
     p.Require(!timing.lockstep_consumers(i).empty(),
               "timing.lockstep_consumers[" + std::to_string(i) + "]",

@@ -175,6 +175,16 @@ TEST(Scenario, TheTimeBetweenViewpointsAndObjectSpeedsAreBounded) {
               HasSubstr("detector.track_lifetime_s"));
 }
 
+TEST(Scenario, TheLockstepWindowIsOneToThirtyTwoViewpoints) {
+  for (const std::uint32_t w : {0u, 33u}) {
+    EXPECT_THAT(ProblemsAfter([w](auto& s) { s.mutable_timing()->set_lockstep_window(w); }),
+                HasSubstr("timing.lockstep_window: is " + std::to_string(w)));
+  }
+  for (const std::uint32_t w : {1u, 4u, 32u}) {
+    EXPECT_EQ(ProblemsAfter([w](auto& s) { s.mutable_timing()->set_lockstep_window(w); }), "");
+  }
+}
+
 TEST(Scenario, TheSeifAndRelocatorSectionsAreValidated) {
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_lost_step_rotation_sigma_rad(0); }),
               HasSubstr("seif.lost_step_rotation_sigma_rad: is 0, allowed (0, inf)"));

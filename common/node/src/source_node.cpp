@@ -68,14 +68,17 @@ class SourceNode {
     const RunInfo info = FleetRunInfo(fleet_, false);
     spdlog::info(
         "run {:016x}: scenario '{}', seed {}, change ratio {}, {} viewpoints of {} robot(s), "
-        "mode {}",
+        "mode {}{}",
         info.stamp.run_id,
         options_.scenario.name(),
         options_.scenario.seed(),
         options_.scenario.change().ratio(),
         info.viewpoint_count,
         fleet_.size(),
-        TimingModeName(timing.mode()));
+        TimingModeName(timing.mode()),
+        timing.mode() == config::Timing::LOCKSTEP && timing.lockstep_window() > 1
+            ? fmt::format(" ({} viewpoints in flight a robot)", timing.lockstep_window())
+            : std::string());
     for (const auto& source : fleet_)
       spdlog::info("robot {}: {}", source->robot(), source->Describe());
     spdlog::info("DDS profile: {}", participant_.profile_path());
@@ -164,8 +167,16 @@ class SourceNode {
     return true;
   }
 
-  // Each robot's next viewpoint once its last one is acknowledged by every consumer, robots in
-  // turn; false on shutdown.
+  // The viewpoint of `source` whose acknowledgement by every consumer lets its next one out: its
+  // last one, or with a window of W viewpoints in flight (timing.lockstep_window) the one W - 1
+  // before it; 0 (ready) for its first W.
+  std::uint64_t Needed(const SensorSource& source) const {
+    const std::uint64_t window = options_.scenario.timing().lockstep_window();
+    return source.next_seq() > window ? source.next_seq() - window : 0;
+  }
+
+  // Each robot's next viewpoint once its viewpoint Needed is acknowledged by every consumer,
+  // robots in turn; false on shutdown.
   bool PublishLockstep() {
     const auto all_done = [this] {
       return std::all_of(fleet_.begin(), fleet_.end(), [](const auto& s) { return s->done(); });
@@ -175,8 +186,7 @@ class SourceNode {
       if (ShutdownRequested()) return false;
       bool any = false;
       for (auto& source : fleet_) {
-        const std::uint64_t last = source->next_seq() - 1;
-        if (source->done() || !gate_.Acknowledged(source->robot(), last)) continue;
+        if (source->done() || !gate_.Acknowledged(source->robot(), Needed(*source))) continue;
         if (!Publish(*source)) return false;
         any = true;
       }
@@ -184,19 +194,19 @@ class SourceNode {
       const bool moved = gate_.AwaitUntil(
           [&] {
             return std::any_of(fleet_.begin(), fleet_.end(), [this](const auto& s) {
-              return !s->done() && gate_.Acknowledged(s->robot(), s->next_seq() - 1);
+              return !s->done() && gate_.Acknowledged(s->robot(), Needed(*s));
             });
           },
           [&] {
             std::string waits;
             for (const auto& s : fleet_) {
               if (s->done()) continue;
-              const auto last = s->next_seq() - 1;
+              const auto needed = Needed(*s);
               waits += fmt::format("{}robot {} viewpoint {} still waits for: {}",
                                    waits.empty() ? "" : "; ",
                                    s->robot(),
-                                   last,
-                                   Join(gate_.book().Missing(s->robot(), last)));
+                                   needed,
+                                   Join(gate_.book().Missing(s->robot(), needed)));
             }
             return waits;
           });
