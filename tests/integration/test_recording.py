@@ -4,7 +4,8 @@
   and relocator, in lockstep, it gives the live run's estimates, viewpoint by viewpoint;
 - a fleet's recording (three robots) replayed either way gives every robot's live estimates;
 - a recording cut short is played up to its last whole viewpoint, the damage's offset named;
-  a file that is not a recording is refused with a reason (exit 2), nothing crashes."""
+  a file that is not a recording is refused with a reason (exit 2), nothing crashes;
+- a recorder that joins a run late asks SEIF for a whole local map."""
 
 import unittest
 
@@ -110,6 +111,23 @@ class RecordingTest(PipelineTestCase):
                     self.assertEqual(len(expected), 160)
                     self.assert_equal_estimates(
                         read_viewpoints(out / f"robot-{robot}" / "viewpoints.csv"), expected)
+
+    def test_a_recorder_that_joins_late_asks_for_a_whole_local_map(self):
+        # Not a lockstep consumer: it joins a run under way, where the local map writer's history
+        # holds only deltas; SEIF sends it a whole one.
+        self.start("sensor-simulator", "--change-ratio", "0.3", "--expect",
+                   "landmark-detector,seif,hybrid")
+        self.start("landmark-detector", "--exit-when-done")
+        seif = self.start("seif", "--exit-when-done")
+        relocator = self.start("ransac-relocator", "--scheme", "hybrid", "--exit-when-done")
+        relocator.wait_for_line("viewpoint 100:", 120)
+        recorder = self.start("recorder", "--out", self.tmp / "late", "--timeout-s", "120")
+        self.assertEqual(relocator.wait(180), 0, relocator.output())
+        seif.wait(30)
+        recorder.wait(150)
+        self.assertRegex(seif.output(), r"'recorder/recorder' could not use local_map \d+: the next one "
+                                        r"goes out whole")
+        self.assertRegex(seif.wait_for_line("done:", 1), r"whole \([1-9]\d* asked for\)")
 
     def test_a_file_that_is_not_a_recording_is_refused(self):
         junk = self.tmp / "junk.relocrec"

@@ -18,9 +18,12 @@
 
 #include "reloc/app/logging.h"
 #include "reloc/common/config_error.h"
+#include "reloc/common/local_map_delta.h"
 #include "reloc/common/scenario.h"
 #include "reloc/node/cli.h"
 #include "reloc/node/collector.h"
+#include "reloc/node/convert.h"
+#include "reloc/node/keyframe_request.h"
 #include "reloc/node/recording.h"
 #include "reloc/node/sample_file.h"
 #include "reloc/node/shutdown.h"
@@ -72,7 +75,8 @@ class Recorder {
     Follow<msg::ScanPubSubType>(topics::kScan, &scan_, true);
     Follow<msg::GroundTruthPubSubType>(topics::kGroundTruth, &truth_);
     Follow<msg::FeaturesPubSubType>(topics::kFeatures, &features_);
-    Follow<msg::LocalMapPubSubType>(topics::kLocalMap, &local_map_);
+    Follow<msg::LocalMapPubSubType>(
+        topics::kLocalMap, &local_map_, false, [this](const msg::LocalMap& m) { Check(m); });
     stage_.Follow<msg::EstimatePubSubType>(
         topics::kEstimate, dds::QosPreset::kStream, [this](const msg::Estimate& e) {
           Record<msg::EstimatePubSubType>(dds::kTagEstimate, e);
@@ -99,19 +103,35 @@ class Recorder {
   }
 
  private:
+  // `also`: what else to do with each sample once it is recorded.
   template <class PubSubType>
-  void Follow(const char* topic, StreamProgress* stream, bool needed_for_ready = false) {
+  void Follow(const char* topic,
+              StreamProgress* stream,
+              bool needed_for_ready = false,
+              std::function<void(const typename PubSubType::type&)> also = nullptr) {
     const auto& reader = stage_.Follow<PubSubType>(
         topic,
         dds::QosPreset::kStream,
-        [this, stream](const typename PubSubType::type& s) {
+        [this, stream, also](const typename PubSubType::type& s) {
           Record<PubSubType>(stream->tag, s);
+          if (also) also(s);
           stream->seen = true;
           auto& last = stream->last_seq[s.header().robot()];
           last = std::max(last, std::uint64_t{s.header().seq()});
         },
         needed_for_ready);
     stream->matched = [&reader] { return reader.matched(); };
+  }
+
+  // A recording replays from its local maps only from a whole one of each robot on: a recorder
+  // that joined late (the deltas of the writer's history) asks SEIF for one.
+  void Check(const msg::LocalMap& m) {
+    auto& decoder = local_maps_[m.header().robot()];
+    if (LocalMapDecoder::Whole(decoder.Apply(FromIdl(m), DeltaOf(m), nullptr))) {
+      keyframes_.Used(m.header().robot());
+    } else {
+      keyframes_.CannotUse(m);
+    }
   }
 
   template <class PubSubType>
@@ -145,6 +165,7 @@ class Recorder {
     name << options_.out_dir << "/" << info.scenario_name() << "-" << std::hex
          << info.header().run_id() << ".relocrec";
     path_ = name.str();
+    local_maps_.clear();
     file_ = std::make_unique<dds::SampleFileWriter>(path_, false);
     if (!file_->ok()) throw ConfigError(file_->error());
     const std::string format = dds::kRecordingFormat;
@@ -193,6 +214,8 @@ class Recorder {
   StreamProgress features_{dds::kTagFeatures};
   StreamProgress local_map_{dds::kTagLocalMap};
   std::map<std::string, std::map<std::uint32_t, std::uint64_t>> last_estimate_;  // by robot
+  std::map<std::uint32_t, LocalMapDecoder> local_maps_;  // by robot, of the run recorded
+  dds::KeyframeAsker keyframes_{stage_.participant(), "recorder/" + options_.name};
   std::string scenario_text_;
   std::string path_;
   std::unique_ptr<dds::SampleFileWriter> file_;

@@ -76,6 +76,8 @@ class Collector {
   void Flush() { acks_.WaitForAcknowledgments(std::chrono::milliseconds(2000)); }
 
   const RunFollower& run() const { return run_; }
+  // For endpoints of the collector's own (e.g. a KeyframeAsker).
+  Participant& participant() { return participant_; }
 
  private:
   struct Stream {
