@@ -2,7 +2,8 @@
 (harness.RESTART_PROFILE: the shared-memory transport does not always rematch a restarted
 participant in Fast DDS 2.9):
 - a simulator restarted with --resume continues the run its consumers are on: the estimates are
-  identical, viewpoint by viewpoint, to the in-process run (nothing lost, nothing different);
+  identical, viewpoint by viewpoint, to the in-process run (nothing lost, nothing different),
+  also with four viewpoints in flight (timing.lockstep_window);
 - a restarted detector rebuilds its tracks from the scans its readers' history still holds;
 - a restarted SEIF starts a new local map (new map id): the relocators start over with it and
   relocate again; the evaluator's record has every viewpoint;
@@ -28,10 +29,12 @@ class FaultsTest(PipelineTestCase):
     # Beyond the plan: a source that resumes its consumers' run, an evaluator that gives up.
     EXTRA = {"source": ("--resume", "--resume-wait-s", "2"), "evaluator": ("--timeout-s", "150")}
 
-    def start_all(self, out, schemes=SCHEMES):
-        """The default pipeline (reloc-plan) at RATIO; returns {name: process}, the evaluator and
-        a function that starts a process of the plan again under another name."""
-        plan = {p["name"]: p for p in self.plan(out, schemes, settings=[f"change.ratio={RATIO}"])}
+    def start_all(self, out, schemes=SCHEMES, settings=()):
+        """The default pipeline (reloc-plan) at RATIO with `settings`; returns {name: process},
+        the evaluator and a function that starts a process of the plan again under another
+        name."""
+        plan = {p["name"]: p
+                for p in self.plan(out, schemes, settings=[f"change.ratio={RATIO}", *settings])}
 
         def restart(name, new_name):
             return self.start_planned(plan[name], *self.EXTRA.get(name, ()), name=new_name)
@@ -53,8 +56,16 @@ class FaultsTest(PipelineTestCase):
         self.evaluator.signal(signal.SIGCONT)
 
     def test_a_killed_simulator_resumes_the_run_and_nothing_differs(self):
+        self.simulator_resumes()
+
+    def test_with_four_viewpoints_in_flight_too(self):
+        # The consumers are up to four viewpoints apart when the source dies: those ahead drop
+        # what the resumed source publishes again.
+        self.simulator_resumes(("timing.lockstep_window=4",))
+
+    def simulator_resumes(self, settings=()):
         out = self.tmp / "multi"
-        stages, evaluator, restart = self.start_all(out)
+        stages, evaluator, restart = self.start_all(out, settings=settings)
         self.kill_at(stages, "source", 150)
         second = restart("source", "source-2")
         self.assertEqual(evaluator.wait(180), 0, self.outputs())
