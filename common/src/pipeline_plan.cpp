@@ -145,17 +145,40 @@ config::Pipeline ReadPipelineFile(const std::string& path) {
   return pipeline;
 }
 
-void SetInstances(config::Pipeline* pipeline, const std::string& spec) {
-  const auto equals = spec.find('=');
-  if (equals == std::string::npos || equals == 0 || equals + 1 == spec.size()) {
-    throw ConfigError("--instances '" + spec + "': expected STAGE=NAME,NAME,...");
-  }
-  const std::string name = spec.substr(0, equals);
-  config::Pipeline changed = *pipeline;  // left as it was when the change is refused
+namespace {
+
+// Applies `edit` to the stage named `name` in a copy of `pipeline`, which replaces it if still
+// valid; the pipeline is left as it was when the change is refused. `what` (the option and its
+// value, e.g. "--replicas 'seif=2'") begins every error.
+template <class Edit>
+void EditStage(config::Pipeline* pipeline,
+               const std::string& name,
+               const std::string& what,
+               const Edit& edit) {
+  config::Pipeline changed = *pipeline;
   for (auto& stage : *changed.mutable_stage()) {
     if (stage.name() != name) continue;
+    edit(stage);
+    const auto problems = ValidatePipeline(changed);
+    if (!problems.empty()) throw ConfigError(what + ": " + problems.front());
+    *pipeline = std::move(changed);
+    return;
+  }
+  throw ConfigError(what + ": the pipeline has no stage " + name);
+}
+
+}  // namespace
+
+void SetInstances(config::Pipeline* pipeline, const std::string& spec) {
+  const std::string what = "--instances '" + spec + "'";
+  const auto equals = spec.find('=');
+  if (equals == std::string::npos || equals == 0 || equals + 1 == spec.size()) {
+    throw ConfigError(what + ": expected STAGE=NAME,NAME,...");
+  }
+  const std::string name = spec.substr(0, equals);
+  EditStage(pipeline, name, what, [&](config::PipelineStage& stage) {
     if (stage.instances_size() == 0) {
-      throw ConfigError("--instances '" + spec + "': stage " + name + " has no instances");
+      throw ConfigError(what + ": stage " + name + " has no instances");
     }
     stage.clear_instances();
     std::size_t at = equals + 1;
@@ -165,32 +188,21 @@ void SetInstances(config::Pipeline* pipeline, const std::string& spec) {
       if (comma == std::string::npos) break;
       at = comma + 1;
     }
-    const auto problems = ValidatePipeline(changed);
-    if (!problems.empty()) throw ConfigError("--instances '" + spec + "': " + problems.front());
-    *pipeline = std::move(changed);
-    return;
-  }
-  throw ConfigError("--instances '" + spec + "': the pipeline has no stage " + name);
+  });
 }
 
 void SetReplicas(config::Pipeline* pipeline, const std::string& spec) {
+  const std::string what = "--replicas '" + spec + "'";
   const auto equals = spec.find('=');
   const std::string name = spec.substr(0, equals == std::string::npos ? 0 : equals);
   const std::string count = equals == std::string::npos ? "" : spec.substr(equals + 1);
   if (name.empty() || count.empty() || count.size() > 4 ||
       count.find_first_not_of("0123456789") != std::string::npos) {
-    throw ConfigError("--replicas '" + spec + "': expected STAGE=K");
+    throw ConfigError(what + ": expected STAGE=K");
   }
-  config::Pipeline changed = *pipeline;  // left as it was when the change is refused
-  for (auto& stage : *changed.mutable_stage()) {
-    if (stage.name() != name) continue;
+  EditStage(pipeline, name, what, [&](config::PipelineStage& stage) {
     stage.set_replicas(static_cast<std::uint32_t>(std::stoul(count)));
-    const auto problems = ValidatePipeline(changed);
-    if (!problems.empty()) throw ConfigError("--replicas '" + spec + "': " + problems.front());
-    *pipeline = std::move(changed);
-    return;
-  }
-  throw ConfigError("--replicas '" + spec + "': the pipeline has no stage " + name);
+  });
 }
 
 void RemoveStage(config::Pipeline* pipeline, const std::string& name) {

@@ -1,7 +1,5 @@
 #include "reloc/node/keyframe_request.h"
 
-#include <spdlog/spdlog.h>
-
 #include <chrono>
 #include <utility>
 
