@@ -18,6 +18,17 @@ target_include_directories(reloc_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(reloc_common PUBLIC Eigen3::Eigen reloc::config_proto PRIVATE nanoflann::nanoflann)
 reloc_no_dds(reloc_common)
 
+# reloc::mcap: MCAP files (reloc/common/mcap.h), the recordings' format. No DDS.
+find_package(PkgConfig REQUIRED)
+find_package(ZLIB REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+add_library(reloc_mcap src/mcap.cpp)
+add_library(reloc::mcap ALIAS reloc_mcap)
+reloc_target_defaults(reloc_mcap)
+target_include_directories(reloc_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(reloc_mcap PRIVATE ZLIB::ZLIB PkgConfig::ZSTD)
+reloc_no_dds(reloc_mcap)
+
 # reloc::app: what every executable shares, DDS or not: the command line (exit codes, RunMain,
 # --scenario and --set), logging, the project's shipped files. The in-process tools link this and
 # no DDS.
@@ -46,6 +57,7 @@ add_library(reloc_node
     node/src/health.cpp
     node/src/sample_file.cpp
     node/src/recording.cpp
+    node/src/idl_schema.cpp
     node/src/lockstep_gate.cpp
     node/src/source_node.cpp
     node/src/source_cli.cpp
@@ -56,7 +68,7 @@ add_library(reloc_node
 add_library(reloc::node ALIAS reloc_node)
 reloc_target_defaults(reloc_node)
 target_include_directories(reloc_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node/include)
-target_link_libraries(reloc_node PUBLIC reloc::app reloc::msgs Threads::Threads)
+target_link_libraries(reloc_node PUBLIC reloc::app reloc::msgs reloc::mcap Threads::Threads)
 
 # Profiles, scenarios and pipelines travel with the executables: build/share/reloc/
 # (FindProjectFile, reloc/app/project_files.h).

@@ -24,7 +24,8 @@ endfunction()
 reloc_unit_test(common_test
   SOURCES unit/se2_test.cpp unit/rng_test.cpp unit/sequence_test.cpp unit/lockstep_test.cpp
           unit/membership_test.cpp unit/point_index_test.cpp unit/scenario_test.cpp unit/viewpoint_pairer_test.cpp
-          unit/pipeline_plan_test.cpp unit/local_map_delta_test.cpp)
+          unit/pipeline_plan_test.cpp unit/local_map_delta_test.cpp unit/mcap_test.cpp)
+target_link_libraries(common_test PRIVATE reloc::mcap)
 reloc_unit_test(app_test SOURCES unit/app_test.cpp LIBS reloc::app)
 reloc_unit_test(node_test SOURCES unit/convert_test.cpp unit/convert_estimate_test.cpp
           unit/dds_settings_test.cpp unit/qos_test.cpp

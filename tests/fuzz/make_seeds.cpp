@@ -193,6 +193,25 @@ int main(int argc, char** argv) {
     out.Write<msg::EstimatePubSubType>(dds::kTagEstimate, s.estimate);
     if (!out.Flush()) return 1;
   }
+  // The recorder's format today: MCAP, uncompressed (what a mutation can reach into) and zstd.
+  for (const auto compression :
+       {reloc::mcap::Compression::kNone, reloc::mcap::Compression::kZstd}) {
+    reloc::mcap::WriterOptions options;
+    options.compression = compression;
+    options.chunk_bytes = 2048;
+    const char* name = compression == reloc::mcap::Compression::kNone ? "one-viewpoint.mcap"
+                                                                      : "one-viewpoint-zstd.mcap";
+    dds::RecordingWriter out((recordings / name).string(), "name: \"seed\" seed: 1\n", options);
+    out.Write<msg::RunInfoPubSubType>(dds::kTagRunInfo, s.run_info);
+    out.Write<msg::GlobalMapPartPubSubType>(dds::kTagGlobalMapPart, parts.front());
+    out.Write<msg::OdometryPubSubType>(dds::kTagOdometry, s.odometry);
+    out.Write<msg::ScanPubSubType>(dds::kTagScan, s.scan);
+    out.Write<msg::GroundTruthPubSubType>(dds::kTagGroundTruth, s.truth);
+    out.Write<msg::FeaturesPubSubType>(dds::kTagFeatures, s.features);
+    out.Write<msg::LocalMapPubSubType>(dds::kTagLocalMap, s.local_map);
+    out.Write<msg::EstimatePubSubType>(dds::kTagEstimate, s.estimate);
+    if (!out.Close()) return 1;
+  }
   {
     dds::SampleFileWriter out((recordings / "format-only.relocrec").string(), false);
     const std::string format = dds::kRecordingFormat;

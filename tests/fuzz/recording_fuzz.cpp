@@ -1,5 +1,6 @@
-// Fuzz target: the recording reader (reloc/node/recording.h) and under it the sample-file reader
-// (reloc/node/sample_file.h), on a file of arbitrary bytes. A file that is not a recording must
+// Fuzz target: the recording reader (reloc/node/recording.h) and under it the MCAP reader
+// (reloc/common/mcap.h) and the sample-file reader (reloc/node/sample_file.h), on a file of
+// arbitrary bytes. A file that is not a recording must
 // be a ConfigError; a damaged one must be read up to its damage; nothing may crash or hold more
 // memory than the file's size calls for.
 #include <unistd.h>

@@ -133,6 +133,26 @@ def skip_unless(why_not):
     return decorate
 
 
+JS_DIR = SOURCE_DIR / "tests" / "js"
+
+
+def js_missing():
+    """Why the npm reference implementations (tests/js, installed by scripts/setup) cannot run,
+    or None."""
+    if not (JS_DIR / "node_modules" / "@mcap" / "core").is_dir():
+        return f"{JS_DIR}/node_modules is not installed (scripts/setup installs it)"
+    if subprocess.run(["node", "--version"], capture_output=True).returncode != 0:
+        return "node is not installed"
+    return None
+
+
+def run_js(script, *args, timeout_s=120):
+    """Runs tests/js/SCRIPT with node; returns (exit code, stdout, stderr)."""
+    done = subprocess.run(["node", str(JS_DIR / script), *map(str, args)], capture_output=True,
+                          text=True, timeout=timeout_s, cwd=JS_DIR)
+    return done.returncode, done.stdout, done.stderr
+
+
 class PipelineTestCase(unittest.TestCase):
     """Starts executables on this test's domain and kills any left running at the end."""
 

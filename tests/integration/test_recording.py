@@ -5,11 +5,16 @@
 - a fleet's recording (three robots) replayed either way gives every robot's live estimates;
 - a recording cut short is played up to its last whole viewpoint, the damage's offset named;
   a file that is not a recording is refused with a reason (exit 2), nothing crashes;
-- a recorder that joins a run late asks SEIF for a whole local map."""
+- a recorder that joins a run late asks SEIF for a whole local map;
+- the recording is MCAP that the reference reader (@mcap/core, tests/js) reads whole: every
+  message in the summary's statistics and decoded against its channel's IDL schema, one per
+  viewpoint on each stream."""
 
+import json
 import unittest
 
-from harness import ESTIMATE_COLUMNS, PipelineTestCase, read_viewpoints
+from harness import (ESTIMATE_COLUMNS, PipelineTestCase, js_missing, read_viewpoints, run_js,
+                     skip_unless)
 
 CONFIG_ERROR_EXIT = 2
 
@@ -38,7 +43,7 @@ class RecordingTest(PipelineTestCase):
         for p in self.processes:
             p.wait(30)
         self.processes.clear()
-        files = list(rec.glob("paper-set-*.relocrec"))
+        files = list(rec.glob("paper-set-*.mcap"))
         self.assertEqual(len(files), 1, files)
         if source_args:
             return live, files[0]
@@ -80,7 +85,7 @@ class RecordingTest(PipelineTestCase):
 
         # Cut short in the middle: played up to the last whole viewpoint, the offset named.
         data = recording.read_bytes()
-        cut = self.tmp / "cut.relocrec"
+        cut = self.tmp / "cut.mcap"
         cut.write_bytes(data[:len(data) // 2])
         player = self.start("player", "--recording", cut, "--from", "local-map", "--expect",
                             "hybrid,evaluator")
@@ -97,6 +102,26 @@ class RecordingTest(PipelineTestCase):
         for key, row in played.items():  # what is played is what was recorded
             for column in ESTIMATE_COLUMNS:
                 self.assertEqual(row[column], live[key][column], f"{key} {column}")
+
+    def test_the_recording_is_mcap_that_the_reference_reader_reads_whole(self):
+        live, recording = self.record_live_run()
+        code, out, err = run_js("check_mcap.mjs", recording)
+        self.assertEqual(code, 0, out + err)
+        report = json.loads(out)
+        self.assertEqual(report["errors"], [])
+        topics = report["topics"]
+        for topic in ("odometry", "scan", "ground_truth", "features", "local_map", "estimate"):
+            with self.subTest(topic=topic):
+                # One sample a viewpoint, each decoded, each of its own viewpoint.
+                self.assertEqual(topics[topic]["messages"], len(live))
+                self.assertEqual(topics[topic]["decoded"], len(live))
+                self.assertEqual(topics[topic]["headers"], len(live))
+                self.assertEqual(report["statistics"]["byTopic"][topic], len(live))
+        self.assertGreaterEqual(topics["run_info"]["decoded"], 1)
+        self.assertGreaterEqual(topics["global_map"]["decoded"], 1)
+        self.assertGreater(report["statistics"]["chunks"], 0)
+        self.assertEqual(report["metadata"]["reloc-recording"]["format"], "reloc-recording 3")
+        self.assertEqual([a["name"] for a in report["attachments"]], ["scenario.textproto"])
 
     def test_a_fleets_recording_replayed_gives_every_robots_live_estimates(self):
         robots = 3
@@ -140,6 +165,12 @@ class RecordingTest(PipelineTestCase):
         code, text = self.run_tool("player", "--recording", junk, "--expect", "x")
         self.assertEqual(code, CONFIG_ERROR_EXIT, text)
         self.assertIn("not a sample file", text)
+        # MCAP, but not a recording: a Header record, then nothing that says it is one.
+        header = b"\x01" + (8).to_bytes(8, "little") + b"\x00" * 8
+        junk.write_bytes(b"\x89MCAP0\r\n" + header)
+        code, text = self.run_tool("player", "--recording", junk, "--expect", "x")
+        self.assertEqual(code, CONFIG_ERROR_EXIT, text)
+        self.assertIn("not a recording", text)
 
 
 if __name__ == "__main__":

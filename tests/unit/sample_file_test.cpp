@@ -239,5 +239,111 @@ TEST(Recording, TheMapIsAssembledFromItsPartsAndAWholeOneOfFormatOneIsRead) {
   std::filesystem::remove(path);
 }
 
+// What the recorder writes today: MCAP (RecordingWriter), read back by the same ReadRecording.
+TEST(Recording, AnMcapRecordingIsReadBackUpToItsLastWholeChunk) {
+  const std::string path = TempPath("run.mcap");
+  GlobalMap map;
+  map.stamp = StampedSeq{5, 0, 0, 0};
+  for (int i = 0; i < 9; ++i) map.landmarks.emplace_back(i, 9 - i);
+  mcap::WriterOptions options;
+  options.chunk_bytes = 200;  // several chunks
+  {
+    RecordingWriter writer(path, "name: \"m\"\n", options);
+    for (const auto& part : SplitMap(map, 4)) {
+      ASSERT_TRUE(writer.Write<msg::GlobalMapPartPubSubType>(kTagGlobalMapPart, part));
+    }
+    for (std::uint64_t seq = 1; seq <= 30; ++seq) {
+      ASSERT_TRUE(writer.Write<msg::GroundTruthPubSubType>(kTagGroundTruth, Truth(seq)));
+      ASSERT_TRUE(writer.Write<msg::GroundTruthPubSubType>(kTagGroundTruth, Truth(seq, 2)));
+    }
+    EXPECT_EQ(writer.samples(), 63u);
+    ASSERT_TRUE(writer.Close()) << writer.error();
+  }
+  const Recording whole = ReadRecording(path);
+  EXPECT_EQ(whole.scenario_text, "name: \"m\"\n");
+  ASSERT_TRUE(whole.global_map.has_value());
+  EXPECT_EQ(whole.global_map->landmarks, map.landmarks);
+  ASSERT_EQ(whole.robots.size(), 2u);
+  EXPECT_EQ(whole.robots.at(2).size(), 30u);
+  EXPECT_DOUBLE_EQ(whole.robots.at(1).at(7).truth->robot_in_world().x_m(), 10.5);
+  EXPECT_EQ(whole.damage, "");
+
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) / 2);
+  const Recording cut = ReadRecording(path);
+  EXPECT_GT(cut.robots.at(1).size(), 3u);
+  EXPECT_LT(cut.robots.at(1).size(), 30u);
+  EXPECT_NE(cut.damage.find("at offset"), std::string::npos) << cut.damage;
+  std::filesystem::remove(path);
+}
+
+TEST(Recording, AnMcapFileOfAnotherFormatIsRefusedNamingIt) {
+  const std::string path = TempPath("other.mcap");
+  {
+    mcap::Writer writer(path, {});
+    writer.WriteMetadata({"reloc-recording", {{"format", "reloc-recording 2"}}});
+  }
+  try {
+    ReadRecording(path);
+    ADD_FAILURE() << "read as a recording";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("in format \"reloc-recording 2\""), std::string::npos)
+        << e.what();
+  }
+  {
+    mcap::Writer writer(path, {});
+    writer.WriteMetadata({"something", {}});
+  }
+  EXPECT_THROW(ReadRecording(path), ConfigError);
+  std::filesystem::remove(path);
+}
+
+TEST(Recording, AnOlderRecordingConvertedToMcapReadsTheSame) {
+  const std::string old_path = TempPath("old.relocrec");
+  const std::string new_path = TempPath("old.mcap");
+  {
+    SampleFileWriter writer(old_path, false);
+    WriteFormat(writer);
+    const std::string scenario = "name: \"old\"\n";
+    writer.WriteRecord(kTagScenario,
+                       reinterpret_cast<const unsigned char*>(scenario.data()),
+                       static_cast<std::uint32_t>(scenario.size()));
+    for (std::uint64_t seq = 1; seq <= 5; ++seq) {
+      auto t = Truth(seq, 3);
+      t.header().stamp_ns(static_cast<std::int64_t>(seq) * 100'000'000);
+      writer.Write<msg::GroundTruthPubSubType>(kTagGroundTruth, t);
+    }
+    const unsigned char junk[3] = {1, 2, 3};
+    writer.WriteRecord(kTagOdometry, junk, sizeof(junk));  // not an Odometry: left out
+    writer.WriteRecord(999, junk, sizeof(junk));           // unknown: left out
+  }
+  const auto report = ConvertToMcap(old_path, new_path, {});
+  EXPECT_EQ(report.samples, 5u);
+  EXPECT_EQ(report.undecodable, 1u);
+  EXPECT_EQ(report.unknown_tags, 1u);
+  EXPECT_EQ(report.damage, "");
+  const Recording before = ReadRecording(old_path);
+  const Recording after = ReadRecording(new_path);
+  EXPECT_EQ(after.scenario_text, before.scenario_text);
+  ASSERT_EQ(after.robots.size(), 1u);
+  ASSERT_EQ(after.robots.at(3).size(), 5u);
+  for (std::uint64_t seq = 1; seq <= 5; ++seq) {
+    EXPECT_EQ(after.robots.at(3).at(seq).truth->robot_in_world().x_m(),
+              before.robots.at(3).at(seq).truth->robot_in_world().x_m());
+  }
+  // The log times are the stamps.
+  mcap::Reader reader(new_path);
+  mcap::Reader::Item item;
+  std::vector<std::uint64_t> times;
+  while (reader.Next(&item)) {
+    if (item.kind == mcap::Reader::Item::Kind::kMessage) times.push_back(item.message.log_time);
+  }
+  EXPECT_EQ(times,
+            (std::vector<std::uint64_t>{
+                100'000'000, 200'000'000, 300'000'000, 400'000'000, 500'000'000}));
+  EXPECT_THROW(ConvertToMcap(new_path, TempPath("x.mcap"), {}), ConfigError);  // not a sample file
+  std::filesystem::remove(old_path);
+  std::filesystem::remove(new_path);
+}
+
 }  // namespace
 }  // namespace reloc::dds

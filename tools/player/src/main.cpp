@@ -205,7 +205,7 @@ int main(int argc, char** argv) {
   bool print_scenario = false;
   reloc::SourceNodeOptions options;
   options.participant_name = "player";
-  app.add_option("--recording", path, "The recording (recorder's .relocrec file)")->required();
+  app.add_option("--recording", path, "The recording (the recorder's .mcap file, or an older .relocrec)")->required();
   app.add_option(
          "--from", from, "sensors (the source's topics) or local-map (a relocator's inputs)")
       ->check(CLI::IsMember({"sensors", "local-map"}))

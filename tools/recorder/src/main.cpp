@@ -1,7 +1,8 @@
-// recorder: writes every sample of a run of the pipeline to one file (reloc/node/recording.h;
+// recorder: writes every sample of a run of the pipeline to one MCAP file (reloc/node/recording.h;
 // docs/recording.md), with the scenario the stages ran with embedded. A lockstep
 // consumer (--name, default "recorder"): it acknowledges a viewpoint once that viewpoint's
-// odometry, scan and ground truth are on disk, so that the source waits for it; the other
+// odometry, scan and ground truth are in the recording, so that the source waits for it (a
+// chunk goes to disk once it holds --chunk-kib or has been open for a second); the other
 // streams are reliable and follow. It closes the file once the run's last viewpoint is recorded
 // on every stream it has seen a writer of (and, with --schemes, those schemes' estimates), on a
 // signal, or after --timeout-s.
@@ -9,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -25,7 +27,6 @@
 #include "reloc/node/convert.h"
 #include "reloc/node/keyframe_request.h"
 #include "reloc/node/recording.h"
-#include "reloc/node/sample_file.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
 
@@ -39,7 +40,12 @@ struct RecorderOptions {
   std::string name = "recorder";
   std::vector<std::string> schemes;
   double timeout_s = 0.0;
+  std::string compression = "zstd";
+  std::size_t chunk_kib = 1024;
 };
+
+// A chunk open longer than this is written out: a recorder killed loses at most that much.
+constexpr auto kChunkOpenAtMost = std::chrono::seconds(1);
 
 // What the recorder knows of one stream of the run.
 struct StreamProgress {
@@ -95,8 +101,8 @@ class Recorder {
                                   [this] { return Done(); },
                                   [] { return std::string(); }});
     if (file_) {
-      file_->Flush();
-      spdlog::info("{}: {} records{}", path_, records_, done ? "" : " (the run is not complete)");
+      if (!file_->Close()) spdlog::error("{}", file_->error());
+      spdlog::info("{}: {} samples{}", path_, records_, done ? "" : " (the run is not complete)");
     }
     stage_.Flush();
     return done ? 0 : 1;
@@ -138,22 +144,27 @@ class Recorder {
   void Record(dds::RecordingTag tag, const typename PubSubType::type& sample) {
     if (!file_) return;
     if (!file_->Write<PubSubType>(tag, sample)) {
-      throw std::runtime_error(path_ + ": " + file_->error());
+      throw std::runtime_error(file_->error().empty() ? path_ + ": a sample that does not serialize"
+                                                      : file_->error());
     }
     ++records_;
+    if (std::chrono::steady_clock::now() - chunk_opened_ >= kChunkOpenAtMost) CloseChunk();
   }
 
-  // Acknowledges what is on disk: each robot's sensor streams of every viewpoint up to `done`.
+  void CloseChunk() {
+    if (!file_->CloseChunk()) throw std::runtime_error(file_->error());
+    chunk_opened_ = std::chrono::steady_clock::now();
+  }
+
+  // Acknowledges what is recorded: each robot's sensor streams of every viewpoint up to `done`.
   void Acknowledge() {
-    bool flushed = false;
+    if (!file_) return;
     for (const auto& [robot, count] : stage_.run().robots()) {
       const std::uint64_t done = std::min({odometry_.Last(robot),
                                            scan_.Last(robot),
                                            truth_.seen ? truth_.Last(robot) : scan_.Last(robot)});
       auto& acked = acked_[robot];
       if (done <= acked) continue;
-      if (!flushed) file_->Flush();
-      flushed = true;
       for (std::uint64_t seq = acked + 1; seq <= done; ++seq) stage_.Acknowledge(robot, seq);
       acked = done;
     }
@@ -163,18 +174,17 @@ class Recorder {
     std::filesystem::create_directories(options_.out_dir);
     std::ostringstream name;
     name << options_.out_dir << "/" << info.scenario_name() << "-" << std::hex
-         << info.header().run_id() << ".relocrec";
+         << info.header().run_id() << ".mcap";
     path_ = name.str();
     local_maps_.clear();
-    file_ = std::make_unique<dds::SampleFileWriter>(path_, false);
+    if (file_ && !file_->Close()) spdlog::error("{}", file_->error());
+    mcap::WriterOptions mcap_options;
+    mcap_options.library = "reloc recorder";
+    mcap_options.compression = *mcap::ParseCompression(options_.compression);
+    mcap_options.chunk_bytes = options_.chunk_kib * 1024;
+    file_ = std::make_unique<dds::RecordingWriter>(path_, scenario_text_, mcap_options);
     if (!file_->ok()) throw ConfigError(file_->error());
-    const std::string format = dds::kRecordingFormat;
-    file_->WriteRecord(dds::kTagFormat,
-                       reinterpret_cast<const unsigned char*>(format.data()),
-                       static_cast<std::uint32_t>(format.size()));
-    file_->WriteRecord(dds::kTagScenario,
-                       reinterpret_cast<const unsigned char*>(scenario_text_.data()),
-                       static_cast<std::uint32_t>(scenario_text_.size()));
+    chunk_opened_ = std::chrono::steady_clock::now();
     records_ = 0;
     acked_.clear();
     last_estimate_.clear();
@@ -218,7 +228,8 @@ class Recorder {
   dds::KeyframeAsker keyframes_{stage_.participant(), "recorder/" + options_.name};
   std::string scenario_text_;
   std::string path_;
-  std::unique_ptr<dds::SampleFileWriter> file_;
+  std::unique_ptr<dds::RecordingWriter> file_;
+  std::chrono::steady_clock::time_point chunk_opened_;
   std::uint64_t records_ = 0;
   std::map<std::uint32_t, std::uint64_t> acked_;  // by robot
 };
@@ -230,8 +241,16 @@ int main(int argc, char** argv) {
   reloc::InstallShutdownHandler();
   CLI::App app{"recorder: every sample of a pipeline run to one file, the scenario embedded"};
   reloc::RecorderOptions options;
-  app.add_option("--out", options.out_dir, "Folder for the recording (SCENARIO-RUNID.relocrec)")
+  app.add_option("--out", options.out_dir, "Folder for the recording (SCENARIO-RUNID.mcap)")
       ->required();
+  app.add_option("--compression", options.compression, "Chunk compression")
+      ->check(CLI::IsMember({"zstd", "none"}))
+      ->capture_default_str();
+  app.add_option("--chunk-kib",
+                 options.chunk_kib,
+                 "Write a chunk once it holds this many KiB (before compression)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 20))
+      ->capture_default_str();
   reloc::AddScenarioOptions(
       app, options.scenario, " the stages run with, embedded in the recording");
   app.add_option("--name", options.name, "Lockstep consumer name")->capture_default_str();

@@ -1,15 +1,19 @@
 #pragma once
-// A recording of one run of the pipeline (tools/recorder writes it, tools/player plays it back):
-// a sample file (sample_file.h: "RELOCSF1", then records {u32 tag, u32 size, bytes}) whose
-// records are, in this order:
-//   kTagFormat    "reloc-recording 3" (UTF-8; 2: local maps may be deltas, LocalMap.idl; 3: every
-//                 header names its robot, run_info lists the robots)
-//   kTagScenario  the scenario's text (the textproto the stages ran with; UTF-8)
-//   then every sample as it arrived, serialized as on the wire (encapsulation + CDR) of its IDL
-//   type (idl/*.idl): kTagRunInfo, kTagGlobalMapPart (the global map's parts; recorders before
-//   the map came in parts wrote it whole, kTagGlobalMap), kTagOdometry, kTagScan,
-//   kTagGroundTruth, kTagFeatures, kTagLocalMap, kTagEstimate.
-// docs/recording.md has the schema and how to read a recording without this code.
+// A recording of one run of the pipeline (tools/recorder writes it, tools/player plays it back).
+//
+// Written as MCAP (reloc/common/mcap.h; docs/recording.md): a Metadata record "reloc-recording"
+// whose "format" is kRecordingFormat ("reloc-recording 3": local maps may be deltas,
+// LocalMap.idl; every header names its robot, run_info lists the robots), the scenario the stages
+// ran with as the attachment "scenario.textproto", then one channel per topic (the DDS topic's
+// name; schema encoding "omgidl", the IDL text of idl/ with what it includes; message encoding
+// "cdr"), each sample as the DDS wire carries it (encapsulation + CDR), its log and publish time
+// the sample's header stamp (the simulated or recorded time of its viewpoint).
+//
+// Read from MCAP, and from the older sample files (sample_file.h: "RELOCSF1", then records
+// {u32 tag, u32 size, bytes}: kTagFormat, kTagScenario, then every sample by its tag), which
+// tools/recording-convert turns into MCAP.
+
+#include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <cstdint>
 #include <map>
@@ -25,6 +29,7 @@
 #include "OdometryPubSubTypes.h"
 #include "RunInfoPubSubTypes.h"
 #include "ScanPubSubTypes.h"
+#include "reloc/common/mcap.h"
 #include "reloc/common/types.h"
 
 namespace reloc::dds {
@@ -67,8 +72,66 @@ struct Recording {
   std::uint64_t unknown_tags = 0;
 };
 
-// Reads a recording up to its end or its first damage (Recording::damage). Throws ConfigError
-// when the file cannot be opened, is not a sample file, or is not a recording (no format record).
+// Reads a recording (MCAP, or an older sample file) up to its end or its first damage
+// (Recording::damage). Throws ConfigError when the file cannot be opened, is neither format, or
+// is not a recording (no format record first, or one of another format).
 Recording ReadRecording(const std::string& path);
+
+// Converts an older recording (a sample file) into MCAP, record by record in the file's order;
+// the log time of a sample is its header stamp, as the recorder writes it. Throws ConfigError
+// when `in` is not a recording of this format (ReadRecording's reasons) or `out` cannot be
+// written.
+struct ConversionReport {
+  std::uint64_t samples = 0;       // written
+  std::uint64_t undecodable = 0;   // records whose bytes are not their tag's type: left out
+  std::uint64_t unknown_tags = 0;  // left out
+  std::string damage;              // where reading `in` stopped early, or empty
+};
+ConversionReport ConvertToMcap(const std::string& in,
+                               const std::string& out,
+                               const mcap::WriterOptions& options);
+
+// The topic and the IDL type of a sample tag (kTagRunInfo ... kTagGlobalMapPart); nullptr for
+// another tag.
+struct RecordedTopic {
+  RecordingTag tag;
+  const char* topic;
+  const char* type;      // fully qualified, as the MCAP schema names it
+  const char* idl_file;  // in idl/
+};
+const RecordedTopic* RecordedTopicOf(RecordingTag tag);
+
+// Writes a recording as MCAP (the layout above). Every Write* is a sample of the run; what is
+// written is on disk once its chunk is (mcap::WriterOptions::chunk_bytes, or CloseChunk()).
+class RecordingWriter {
+ public:
+  RecordingWriter(const std::string& path,
+                  const std::string& scenario_text,
+                  const mcap::WriterOptions& options);
+  bool ok() const { return writer_.ok(); }
+  const std::string& error() const { return writer_.error(); }
+
+  template <class PubSubType>
+  bool Write(RecordingTag tag, const typename PubSubType::type& sample) {
+    PubSubType type;
+    auto* data = const_cast<typename PubSubType::type*>(&sample);
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(data)());
+    if (!type.serialize(data, &payload)) return false;
+    return WriteSerialized(tag, payload.data, payload.length, sample.header().stamp_ns());
+  }
+  // The bytes as the wire carries them (encapsulation + CDR of the tag's type).
+  bool WriteSerialized(RecordingTag tag,
+                       const unsigned char* data,
+                       std::size_t size,
+                       std::int64_t stamp_ns);
+  bool CloseChunk() { return writer_.CloseChunk(); }
+  bool Close() { return writer_.Close(); }
+  std::uint64_t samples() const { return writer_.messages(); }
+
+ private:
+  mcap::Writer writer_;
+  std::map<RecordingTag, std::uint16_t> channels_;
+  std::map<RecordingTag, std::uint32_t> sequence_;
+};
 
 }  // namespace reloc::dds
