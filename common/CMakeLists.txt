@@ -29,6 +29,14 @@ target_include_directories(reloc_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(reloc_mcap PRIVATE ZLIB::ZLIB PkgConfig::ZSTD)
 reloc_no_dds(reloc_mcap)
 
+# reloc::viz: a run in Foxglove's message schemas (reloc/viz/scene.h). No DDS.
+add_library(reloc_viz src/viz_scene.cpp)
+add_library(reloc::viz ALIAS reloc_viz)
+reloc_target_defaults(reloc_viz)
+target_include_directories(reloc_viz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(reloc_viz PUBLIC reloc::common reloc::foxglove_proto)
+reloc_no_dds(reloc_viz)
+
 # reloc::app: what every executable shares, DDS or not: the command line (exit codes, RunMain,
 # --scenario and --set), logging, the project's shipped files. The in-process tools link this and
 # no DDS.
@@ -68,7 +76,7 @@ add_library(reloc_node
 add_library(reloc::node ALIAS reloc_node)
 reloc_target_defaults(reloc_node)
 target_include_directories(reloc_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node/include)
-target_link_libraries(reloc_node PUBLIC reloc::app reloc::msgs reloc::mcap Threads::Threads)
+target_link_libraries(reloc_node PUBLIC reloc::app reloc::msgs reloc::mcap reloc::viz Threads::Threads)
 
 # Profiles, scenarios and pipelines travel with the executables: build/share/reloc/
 # (FindProjectFile, reloc/app/project_files.h).

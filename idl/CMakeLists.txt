@@ -50,3 +50,12 @@ protobuf_generate(TARGET reloc_config_proto LANGUAGE cpp PROTOC_OUT_DIR ${proto_
 target_compile_features(reloc_config_proto PUBLIC cxx_std_17)
 target_include_directories(reloc_config_proto SYSTEM PUBLIC ${proto_out})
 target_link_libraries(reloc_config_proto PUBLIC protobuf::libprotobuf)
+
+# Foxglove's visualization messages (idl/foxglove.proto; reloc/viz/scene.h).
+add_library(reloc_foxglove_proto STATIC foxglove.proto)
+add_library(reloc::foxglove_proto ALIAS reloc_foxglove_proto)
+protobuf_generate(TARGET reloc_foxglove_proto LANGUAGE cpp PROTOC_OUT_DIR ${proto_out}
+                  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(reloc_foxglove_proto PUBLIC cxx_std_17)
+target_include_directories(reloc_foxglove_proto SYSTEM PUBLIC ${proto_out})
+target_link_libraries(reloc_foxglove_proto PUBLIC protobuf::libprotobuf)

@@ -27,6 +27,7 @@ reloc_unit_test(common_test
           unit/pipeline_plan_test.cpp unit/local_map_delta_test.cpp unit/mcap_test.cpp)
 target_link_libraries(common_test PRIVATE reloc::mcap)
 reloc_unit_test(app_test SOURCES unit/app_test.cpp LIBS reloc::app)
+reloc_unit_test(viz_test SOURCES unit/viz_scene_test.cpp LIBS reloc::viz)
 reloc_unit_test(node_test SOURCES unit/convert_test.cpp unit/convert_estimate_test.cpp
           unit/dds_settings_test.cpp unit/qos_test.cpp
           unit/latency_log_test.cpp unit/map_parts_test.cpp unit/sample_file_test.cpp

@@ -7,8 +7,9 @@
   a file that is not a recording is refused with a reason (exit 2), nothing crashes;
 - a recorder that joins a run late asks SEIF for a whole local map;
 - the recording is MCAP that the reference reader (@mcap/core, tests/js) reads whole: every
-  message in the summary's statistics and decoded against its channel's IDL schema, one per
-  viewpoint on each stream."""
+  message in the summary's statistics and decoded against its channel's schema (IDL; the
+  visualization channels protobuf, compared field by field with Foxglove's own schemas), one
+  per viewpoint on each stream."""
 
 import json
 import unittest
@@ -117,6 +118,16 @@ class RecordingTest(PipelineTestCase):
                 self.assertEqual(topics[topic]["decoded"], len(live))
                 self.assertEqual(topics[topic]["headers"], len(live))
                 self.assertEqual(report["statistics"]["byTopic"][topic], len(live))
+        # The visualization channels, in Foxglove's schemas (field by field as Foxglove's own,
+        # or check_mcap reports an error): a map, and every viewpoint's true pose and the
+        # hypothesis panel; the estimated pose, path and placed local map when there is a best
+        # hypothesis.
+        self.assertEqual(topics["/world/global_map"]["decoded"], 1)
+        for topic in ("/robot1/true/pose", "/robot1/hybrid/hypothesis"):
+            self.assertEqual(topics[topic]["decoded"], len(live), topic)
+        for topic in ("/robot1/true/path", "/robot1/hybrid/pose", "/robot1/hybrid/path",
+                      "/robot1/hybrid/local_map"):
+            self.assertGreater(topics[topic]["decoded"], len(live) // 2, topic)
         self.assertGreaterEqual(topics["run_info"]["decoded"], 1)
         self.assertGreaterEqual(topics["global_map"]["decoded"], 1)
         self.assertGreater(report["statistics"]["chunks"], 0)
@@ -139,9 +150,10 @@ class RecordingTest(PipelineTestCase):
 
     def test_a_recorder_that_joins_late_asks_for_a_whole_local_map(self):
         # Not a lockstep consumer: it joins a run under way, where the local map writer's history
-        # holds only deltas; SEIF sends it a whole one.
+        # holds only deltas; SEIF sends it a whole one. At 100 viewpoints a second the run lasts
+        # 3 s after the recorder starts (in lockstep it raced the recorder's start: 1 s).
         self.start("sensor-simulator", "--change-ratio", "0.3", "--expect",
-                   "landmark-detector,seif,hybrid")
+                   "landmark-detector,seif,hybrid", "--mode", "realtime", "--rate", "100")
         self.start("landmark-detector", "--exit-when-done")
         seif = self.start("seif", "--exit-when-done")
         relocator = self.start("ransac-relocator", "--scheme", "hybrid", "--exit-when-done")

@@ -173,8 +173,10 @@ Recording ReadMcap(const std::string& path) {
       continue;
     }
     if (item.kind != mcap::Reader::Item::Kind::kMessage) continue;
-    // The tag of the channel's topic and schema; 0 (unknown) for channels of other topics.
+    // The tag of the channel's topic and schema; 0 (unknown) for channels of other topics. The
+    // visualization channels (not CDR) are for viewers, not samples of the run.
     const auto& channel = reader.channels().at(item.message.channel_id);
+    if (channel.message_encoding != "cdr") continue;
     const auto schema = reader.schemas().find(channel.schema_id);
     record.tag = 0;
     for (const auto& t : kTopics) {
@@ -309,6 +311,24 @@ bool RecordingWriter::WriteSerialized(RecordingTag tag,
   }
   const auto time = static_cast<std::uint64_t>(std::max<std::int64_t>(stamp_ns, 0));
   return writer_.WriteMessage(channel->second, ++sequence_[tag], time, time, data, size);
+}
+
+bool RecordingWriter::WriteViz(const viz::VizMessage& message) {
+  auto channel = viz_channels_.find(message.topic);
+  if (channel == viz_channels_.end()) {
+    const auto schema = writer_.AddSchema(
+        message.schema->full_name(), "protobuf", viz::DescriptorSet(message.schema));
+    channel =
+        viz_channels_.emplace(message.topic, writer_.AddChannel(schema, message.topic, "protobuf"))
+            .first;
+  }
+  const auto time = static_cast<std::uint64_t>(std::max<std::int64_t>(message.stamp_ns, 0));
+  return writer_.WriteMessage(channel->second,
+                              ++viz_sequence_[channel->second],
+                              time,
+                              time,
+                              reinterpret_cast<const unsigned char*>(message.bytes.data()),
+                              message.bytes.size());
 }
 
 }  // namespace reloc::dds

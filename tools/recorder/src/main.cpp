@@ -26,6 +26,7 @@
 #include "reloc/node/collector.h"
 #include "reloc/node/convert.h"
 #include "reloc/node/keyframe_request.h"
+#include "reloc/node/map_parts.h"
 #include "reloc/node/recording.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
@@ -42,6 +43,7 @@ struct RecorderOptions {
   double timeout_s = 0.0;
   std::string compression = "zstd";
   std::size_t chunk_kib = 1024;
+  bool no_viz = false;
 };
 
 // A chunk open longer than this is written out: a recorder killed loses at most that much.
@@ -76,16 +78,24 @@ class Recorder {
     stage_.Follow<msg::GlobalMapPartPubSubType>(
         topics::kGlobalMap, dds::QosPreset::kLatched, [this](const msg::GlobalMapPart& m) {
           Record<msg::GlobalMapPartPubSubType>(dds::kTagGlobalMapPart, m);
+          if (!Viz() || !map_parts_.Add(m).empty()) return;
+          if (auto map = map_parts_.TakeWhole(m.header().run_id())) {
+            RecordViz(scene_.OnGlobalMap(*map));
+          }
         });
     Follow<msg::OdometryPubSubType>(topics::kOdometry, &odometry_, true);
     Follow<msg::ScanPubSubType>(topics::kScan, &scan_, true);
-    Follow<msg::GroundTruthPubSubType>(topics::kGroundTruth, &truth_);
+    Follow<msg::GroundTruthPubSubType>(
+        topics::kGroundTruth, &truth_, false, [this](const msg::GroundTruth& t) {
+          if (Viz()) RecordViz(scene_.OnTruth(FromIdl(t)));
+        });
     Follow<msg::FeaturesPubSubType>(topics::kFeatures, &features_);
     Follow<msg::LocalMapPubSubType>(
         topics::kLocalMap, &local_map_, false, [this](const msg::LocalMap& m) { Check(m); });
     stage_.Follow<msg::EstimatePubSubType>(
         topics::kEstimate, dds::QosPreset::kStream, [this](const msg::Estimate& e) {
           Record<msg::EstimatePubSubType>(dds::kTagEstimate, e);
+          if (Viz()) RecordViz(scene_.OnEstimate(FromIdl(e), e.scheme()));
           auto& last = last_estimate_[e.scheme()][e.header().robot()];
           last = std::max(last, e.header().seq());
         });
@@ -133,7 +143,9 @@ class Recorder {
   // that joined late (the deltas of the writer's history) asks SEIF for one.
   void Check(const msg::LocalMap& m) {
     auto& decoder = local_maps_[m.header().robot()];
-    if (LocalMapDecoder::Whole(decoder.Apply(FromIdl(m), DeltaOf(m), nullptr))) {
+    LocalMap whole;
+    if (LocalMapDecoder::Whole(decoder.Apply(FromIdl(m), DeltaOf(m), Viz() ? &whole : nullptr))) {
+      if (Viz()) scene_.OnLocalMap(whole);
       keyframes_.Used(m.header().robot());
     } else {
       keyframes_.CannotUse(m);
@@ -149,6 +161,13 @@ class Recorder {
     }
     ++records_;
     if (std::chrono::steady_clock::now() - chunk_opened_ >= kChunkOpenAtMost) CloseChunk();
+  }
+
+  bool Viz() const { return file_ && !options_.no_viz; }
+  void RecordViz(const std::vector<viz::VizMessage>& messages) {
+    for (const auto& m : messages) {
+      if (!file_->WriteViz(m)) throw std::runtime_error(file_->error());
+    }
   }
 
   void CloseChunk() {
@@ -177,6 +196,7 @@ class Recorder {
          << info.header().run_id() << ".mcap";
     path_ = name.str();
     local_maps_.clear();
+    scene_.Reset();
     if (file_ && !file_->Close()) spdlog::error("{}", file_->error());
     mcap::WriterOptions mcap_options;
     mcap_options.library = "reloc recorder";
@@ -225,6 +245,8 @@ class Recorder {
   StreamProgress local_map_{dds::kTagLocalMap};
   std::map<std::string, std::map<std::uint32_t, std::uint64_t>> last_estimate_;  // by robot
   std::map<std::uint32_t, LocalMapDecoder> local_maps_;  // by robot, of the run recorded
+  dds::MapAssembler map_parts_;
+  viz::Scene scene_;
   dds::KeyframeAsker keyframes_{stage_.participant(), "recorder/" + options_.name};
   std::string scenario_text_;
   std::string path_;
@@ -246,6 +268,10 @@ int main(int argc, char** argv) {
   app.add_option("--compression", options.compression, "Chunk compression")
       ->check(CLI::IsMember({"zstd", "none"}))
       ->capture_default_str();
+  app.add_flag("--no-viz",
+               options.no_viz,
+               "Leave out the visualization channels (Foxglove's schemas: maps, poses, paths, "
+               "hypotheses; docs/recording.md)");
   app.add_option("--chunk-kib",
                  options.chunk_kib,
                  "Write a chunk once it holds this many KiB (before compression)")

@@ -7,7 +7,9 @@
 // ran with as the attachment "scenario.textproto", then one channel per topic (the DDS topic's
 // name; schema encoding "omgidl", the IDL text of idl/ with what it includes; message encoding
 // "cdr"), each sample as the DDS wire carries it (encapsulation + CDR), its log and publish time
-// the sample's header stamp (the simulated or recorded time of its viewpoint).
+// the sample's header stamp (the simulated or recorded time of its viewpoint); and, for viewers,
+// the visualization channels of reloc/viz/scene.h (encoding "protobuf", Foxglove's schemas),
+// which the player does not read.
 //
 // Read from MCAP, and from the older sample files (sample_file.h: "RELOCSF1", then records
 // {u32 tag, u32 size, bytes}: kTagFormat, kTagScenario, then every sample by its tag), which
@@ -31,6 +33,7 @@
 #include "ScanPubSubTypes.h"
 #include "reloc/common/mcap.h"
 #include "reloc/common/types.h"
+#include "reloc/viz/scene.h"
 
 namespace reloc::dds {
 
@@ -124,6 +127,9 @@ class RecordingWriter {
                        const unsigned char* data,
                        std::size_t size,
                        std::int64_t stamp_ns);
+  // A visualization message (reloc/viz/scene.h), on a channel of its own topic (schema and
+  // message encoding "protobuf"); readers of the recording skip these channels.
+  bool WriteViz(const viz::VizMessage& message);
   bool CloseChunk() { return writer_.CloseChunk(); }
   bool Close() { return writer_.Close(); }
   std::uint64_t samples() const { return writer_.messages(); }
@@ -131,6 +137,8 @@ class RecordingWriter {
  private:
   mcap::Writer writer_;
   std::map<RecordingTag, std::uint16_t> channels_;
+  std::map<std::string, std::uint16_t> viz_channels_;  // by topic
+  std::map<std::uint16_t, std::uint32_t> viz_sequence_;
   std::map<RecordingTag, std::uint32_t> sequence_;
 };
 
