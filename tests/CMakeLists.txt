@@ -113,6 +113,7 @@ reloc_integration_test(integration.flood test_flood 35)
 reloc_integration_test(integration.dds_floor test_dds_floor 37)
 # 38-45: scripts/bench-floor, from the dds_floor test's domain on
 reloc_integration_test(integration.fleet test_fleet 46)
+reloc_integration_test(integration.foxglove_bridge test_foxglove_bridge 47)
 # The shutdown test counts shared-memory files; nothing else may create them meanwhile.
 set_tests_properties(integration.shutdown PROPERTIES RUN_SERIAL TRUE)
 # The soak run checks that no shared-memory segment is left: nothing else may make any meanwhile.

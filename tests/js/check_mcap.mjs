@@ -10,13 +10,10 @@
 // there are errors.
 //   node tests/js/check_mcap.mjs FILE
 import { McapIndexedReader } from "@mcap/core";
-import { parseIDL } from "@foxglove/omgidl-parser";
-import { MessageReader } from "@foxglove/omgidl-serialization";
-import { foxgloveEnumSchemas, foxgloveMessageSchemas, generateProto } from "@foxglove/schemas/internal.js";
 import { decompress } from "fzstd";
 import { open } from "node:fs/promises";
-import protobuf from "protobufjs";
-import descriptor from "protobufjs/ext/descriptor/index.js";
+
+import { makeDecoder } from "./schemas.mjs";
 
 const path = process.argv[2];
 const file = await open(path);
@@ -35,82 +32,21 @@ const reader = await McapIndexedReader.Initialize({
 
 const errors = [];
 
-// Foxglove's definition of foxglove.NAME, as protobufjs types (every message it refers to).
-const official = new Map();
-function officialType(name) {
-  if (!official.has(name)) {
-    const root = new protobuf.Root();
-    for (const file of ["google/protobuf/timestamp.proto", "google/protobuf/duration.proto"]) {
-      root.addJSON(protobuf.common[file].nested);
-    }
-    const pending = [name];
-    const seen = new Set();
-    while (pending.length) {
-      const n = pending.pop();
-      if (seen.has(n) || !foxgloveMessageSchemas[n]) continue;
-      seen.add(n);
-      const enums = Object.values(foxgloveEnumSchemas).filter((e) => e.parentSchemaName === n);
-      const text = generateProto(foxgloveMessageSchemas[n], enums);
-      protobuf.parse(text, root, { keepCase: true });
-      for (const m of text.matchAll(/import "foxglove\/(\w+)\.proto"/g)) pending.push(m[1]);
-    }
-    root.resolveAll();
-    official.set(name, root.lookupType(`foxglove.${name}`));
-  }
-  return official.get(name);
-}
-
-// Every field of `ours` is Foxglove's field of that name, number and type (recursively).
-function compareWithFoxglove(ours, theirs, where, checked = new Set()) {
-  if (checked.has(ours.fullName)) return;
-  checked.add(ours.fullName);
-  for (const field of ours.fieldsArray) {
-    const other = theirs.fields[field.name];
-    if (!other) {
-      errors.push(`${where}: ${ours.fullName}.${field.name} is not a field of Foxglove's`);
-      continue;
-    }
-    if (other.id !== field.id || other.repeated !== field.repeated ||
-        other.type.replace(/^.*\./, "") !== field.type.replace(/^.*\./, "")) {
-      errors.push(`${where}: ${ours.fullName}.${field.name} = ${field.id} ${field.type}` +
-                  ` is Foxglove's ${other.id} ${other.type}`);
-    }
-    if (field.resolvedType instanceof protobuf.Type && other.resolvedType instanceof protobuf.Type) {
-      compareWithFoxglove(field.resolvedType, other.resolvedType, where, checked);
-    }
-  }
-}
-
-const readers = new Map(); // channel id -> { readMessage(bytes) }
+const readers = new Map(); // channel id -> { decode(bytes) }
 for (const [id, channel] of reader.channelsById) {
   const schema = reader.schemasById.get(channel.schemaId);
   if (!schema) {
     errors.push(`channel ${channel.topic}: no schema ${channel.schemaId}`);
     continue;
   }
-  if (schema.encoding === "protobuf" && channel.messageEncoding === "protobuf") {
-    try {
-      const set = descriptor.FileDescriptorSet.decode(schema.data);
-      const type = protobuf.Root.fromDescriptor(set).lookupType(schema.name);
-      if (schema.name.startsWith("foxglove.")) {
-        compareWithFoxglove(type, officialType(schema.name.slice("foxglove.".length)),
-                            channel.topic);
-      }
-      readers.set(id, {
-        readMessage: (bytes) => type.toObject(type.decode(bytes), { longs: String }),
-      });
-    } catch (e) {
-      errors.push(`schema ${schema.name}: ${e.message}`);
-    }
-    continue;
-  }
-  if (schema.encoding !== "omgidl" || channel.messageEncoding !== "cdr") {
-    errors.push(`channel ${channel.topic}: ${schema.encoding} / ${channel.messageEncoding}`);
-    continue;
-  }
   try {
-    const text = new TextDecoder().decode(schema.data);
-    readers.set(id, new MessageReader(schema.name, parseIDL(text)));
+    readers.set(id, makeDecoder({
+      topic: channel.topic,
+      schemaName: schema.name,
+      schemaEncoding: schema.encoding,
+      schemaData: schema.data,
+      messageEncoding: channel.messageEncoding,
+    }, errors));
   } catch (e) {
     errors.push(`schema ${schema.name}: ${e.message}`);
   }
@@ -124,7 +60,7 @@ for await (const message of reader.readMessages({ validateCrcs: true })) {
   const decoder = readers.get(message.channelId);
   if (!decoder) continue;
   try {
-    const sample = decoder.readMessage(message.data);
+    const sample = decoder.decode(message.data);
     t.decoded += 1;
     if (sample.header) t.headers.add(`${sample.header.robot}:${sample.header.seq}`);
     if (sample.header && BigInt(sample.header.stamp_ns) !== message.logTime &&
