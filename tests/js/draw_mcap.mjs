@@ -53,21 +53,24 @@ const prefix = `/robot${robot}/`;
 const schemes = [...new Set(Object.keys(last).filter((t) => t.startsWith(prefix) &&
   !t.startsWith(prefix + "true/")).map((t) => t.split("/")[2]))].sort();
 const truePath = poses(last[prefix + "true/path"]);
-const allPaths = [truePath, ...schemes.map((s) => poses(last[`${prefix}${s}/path`]))].flat();
-if (!allPaths.length) throw new Error(`no paths of robot ${robot} in ${path}`);
-const margin = 15;
-const xs = allPaths.map((p) => p[0]), ys = allPaths.map((p) => p[1]);
+if (!truePath.length) throw new Error(`no true path of robot ${robot} in ${path}`);
+// Around the true path: an estimated path's early stretches (before relocation, the best
+// hypothesis anywhere in the world) are cut at the frame.
+const margin = 40;
+const xs = truePath.map((p) => p[0]), ys = truePath.map((p) => p[1]);
 const box = { x0: Math.min(...xs) - margin, x1: Math.max(...xs) + margin,
   y0: Math.min(...ys) - margin, y1: Math.max(...ys) + margin };
 // Landscape: the world's y runs left to right.
 const scale = 1100 / (box.y1 - box.y0);
-const W = 1100, H = Math.round((box.x1 - box.x0) * scale) + 60;
+const legend = 30 + 18 * schemes.length;
+const W = 1100, H = Math.round((box.x1 - box.x0) * scale) + legend;
 const X = ([x, y]) => ((y - box.y0) * scale).toFixed(1);
-const Y = ([x, y]) => (H - 60 - (x - box.x0) * scale).toFixed(1);
+const Y = ([x, y]) => (H - legend - (x - box.x0) * scale).toFixed(1);
 const inBox = ([x, y]) => x >= box.x0 && x <= box.x1 && y >= box.y0 && y <= box.y1;
 const colors = ["#1f9e4a", "#d9730d", "#3b6fd4", "#a23bd4"];
 const svg = [`<svg xmlns="http://www.w3.org/2000/svg" width="${W}" height="${H}" ` +
-  `font-family="sans-serif" font-size="13"><rect width="100%" height="100%" fill="#15171c"/>`];
+  `font-family="sans-serif" font-size="13"><rect width="100%" height="100%" fill="#15171c"/>`,
+  `<clipPath id="frame"><rect width="${W}" height="${H - legend}"/></clipPath><g clip-path="url(#frame)">`];
 for (const p of points(last["/world/global_map"] ?? { data: "", point_stride: 12 }).filter(inBox)) {
   svg.push(`<circle cx="${X(p)}" cy="${Y(p)}" r="1.6" fill="#8a8f99"/>`);
 }
@@ -77,20 +80,20 @@ const line = (ps, color, width, dash = "") => svg.push(`<polyline fill="none" st
 line(truePath, "#f2f2f2", 2.5);
 schemes.forEach((s, i) => {
   const c = colors[i % colors.length];
-  line(poses(last[`${prefix}${s}/path`]), c, 1.8, "6 3");
+  line(poses(last[`${prefix}${s}/path`]), c, 1.2, "5 3");
   const local = last[`${prefix}${s}/local_map`];
   if (local) for (const p of points(local).filter(inBox)) {
     svg.push(`<circle cx="${X(p)}" cy="${Y(p)}" r="3" fill="none" stroke="${c}" stroke-width="1.2"/>`);
   }
 });
+svg.push("</g>");
 // Labels: each scheme's hypothesis text, as the SceneUpdate carries it.
 schemes.forEach((s, i) => {
   const text = last[`${prefix}${s}/hypothesis`]?.entities?.[0]?.texts?.[0]?.text ?? s;
-  svg.push(`<text x="12" y="${H - 40 + 16 * i - 16 * (schemes.length - 1)}" fill="${colors[i % colors.length]}">` +
+  svg.push(`<text x="12" y="${H - legend + 20 + 18 * i}" fill="${colors[i % colors.length]}">` +
     `${text.replace(/&/g, "&amp;").replace(/</g, "&lt;")}</text>`);
 });
-svg.push(`<text x="12" y="${H - 8}" fill="#f2f2f2">white: true path; dashed: estimated paths; ` +
-  `grey: global map; rings: the last local map placed by each scheme's psi (robot ${robot}, ` +
-  `from the recording's visualization channels)</text></svg>`);
+svg.push(`<text x="12" y="${H - 8}" fill="#f2f2f2">robot ${robot}. white: true path; dashed: ` +
+  `estimated paths; grey: global map; rings: the last local map placed by each psi</text></svg>`);
 await writeFile(out, svg.join("\n"));
 console.log(JSON.stringify({ out, schemes, errors }));
