@@ -133,6 +133,12 @@ class RecordingTest(PipelineTestCase):
         self.assertGreater(report["statistics"]["chunks"], 0)
         self.assertEqual(report["metadata"]["reloc-recording"]["format"], "reloc-recording 3")
         self.assertEqual([a["name"] for a in report["attachments"]], ["scenario.textproto"])
+        # The README's picture is drawn from these channels.
+        picture = self.tmp / "channels.svg"
+        code, out, err = run_js("draw_mcap.mjs", recording, picture)
+        self.assertEqual(code, 0, out + err)
+        self.assertEqual(json.loads(out)["schemes"], ["hybrid"])
+        self.assertIn("<polyline", picture.read_text())
 
     def test_a_fleets_recording_replayed_gives_every_robots_live_estimates(self):
         robots = 3
