@@ -9,6 +9,7 @@ RUN apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --
       build-essential cmake ninja-build pkg-config python3 \
       libfastrtps-dev libfastcdr-dev fastddsgen libeigen3-dev libprotobuf-dev protobuf-compiler \
       libspdlog-dev libcli11-dev libnanoflann-dev libgtest-dev libgmock-dev libbenchmark-dev \
+      libzstd-dev zlib1g-dev libwebsocketpp-dev libboost-dev nlohmann-json3-dev \
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
@@ -19,7 +20,7 @@ RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DRELOC_BUILD_TESTS
 
 FROM debian:bookworm-slim AS runtime
 RUN apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
-      libfastrtps2.9 libfastcdr1 libprotobuf32 libspdlog1.10 fastdds-tools \
+      libfastrtps2.9 libfastcdr1 libprotobuf32 libspdlog1.10 libzstd1 zlib1g fastdds-tools \
     && rm -rf /var/lib/apt/lists/*
 COPY --from=build /opt/reloc /opt/reloc
 ENV PATH=/opt/reloc/bin:$PATH

@@ -108,6 +108,23 @@ class ComposeFileTest(PipelineTestCase):
         self.assertEqual(config["services"]["relocator-exhaustive"]["healthcheck"],
                          config["services"]["relocator-hybrid"]["healthcheck"])
 
+    def test_the_foxglove_override_adds_the_bridge_published_on_loopback_only(self):
+        config = compose_config(SOURCE_DIR / "docker" / "compose.foxglove.yml",
+                                RELOC_FOXGLOVE_PORT="18765")
+        self.check_commands(config)
+        bridge = config["services"]["foxglove-bridge"]
+        self.assertEqual(bridge["command"][0], "foxglove-bridge")
+        self.assertEqual(bridge["healthcheck"], config["services"]["seif"]["healthcheck"])
+        ports = bridge["ports"]
+        self.assertEqual(len(ports), 1)
+        port = ports[0]
+        # docker-compose 1.x prints "127.0.0.1:18765:8765/tcp"; later ones a mapping.
+        if isinstance(port, dict):
+            self.assertEqual((port["host_ip"], str(port["published"]), port["target"]),
+                             ("127.0.0.1", "18765", 8765))
+        else:
+            self.assertRegex(port, r"^127\.0\.0\.1:18765:8765")
+
     def test_the_lan_override_puts_every_stage_on_its_hosts_network_with_the_lan_profile(self):
         config = compose_config(COMPOSE_LAN, RELOC_DDS_INTERFACE="192.0.2.7")
         self.check_commands(config)
