@@ -19,7 +19,8 @@ import struct
 import time
 import unittest
 
-from harness import JS_DIR, PipelineTestCase, js_missing, read_viewpoints, skip_unless
+from harness import (BIN_DIR, DOMAIN, JS_DIR, SOURCE_DIR, PipelineTestCase, js_missing,
+                     read_viewpoints, skip_unless)
 
 SCHEMES = ("hybrid",)
 
@@ -128,6 +129,32 @@ class FoxgloveBridgeTest(PipelineTestCase):
         self.assertEqual(bridge.wait(30), 0, bridge.output())
         line = bridge.wait_for_line("done:", 1)
         self.assertRegex(line, r"[1-9]\d* dropped for clients whose buffer was full")
+
+    def test_the_demo_with_foxglove_serves_its_run_live_and_afterwards(self):
+        self.port = free_port()
+        out = self.tmp / "demo"
+        demo = self.start_command(
+            [SOURCE_DIR / "scripts" / "demo", "--no-build", f"--foxglove={self.port}", "--out", out],
+            "demo", env={**os.environ, "RELOC_DOMAIN": DOMAIN,
+                         "RELOC_BUILD_DIR": str(BIN_DIR.parent)})
+        line = demo.wait_for_line("demo: Foxglove: open", 60)
+        self.assertIn(f"ws://127.0.0.1:{self.port}", line)
+        subscriber = self.client("subscribe", "120")
+        demo.wait_for_line("serves the run's last state", 120)
+        self.assertEqual(subscriber.wait(60), 0, subscriber.output())
+        report = json.loads(subscriber.output()[subscriber.output().index("{"):])
+        self.assertEqual(report["errors"], [])
+        for scheme in ("hybrid", "depth-first", "breadth-first"):
+            self.assertGreater(report["topics"][f"/robot1/{scheme}/hypothesis"]["decoded"], 0)
+        # After the run, a new viewer still gets the run's last state (each channel's newest).
+        late = self.client("subscribe", "3")
+        late.wait(30)
+        topics = json.loads(late.output()[late.output().index("{"):])["topics"]
+        self.assertEqual(topics["/world/global_map"]["decoded"], 1)
+        self.assertEqual(topics["/robot1/hybrid/local_map"]["decoded"], 1)
+        demo.signal(2)
+        demo.wait(30)
+        self.assertIn("done:", (out / "foxglove-bridge.log").read_text())
 
     def test_malformed_and_oversized_client_messages_are_answered_and_survived(self):
         bridge = self.start_bridge()
