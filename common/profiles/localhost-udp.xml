@@ -1,8 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  UDPv4 on 127.0.0.1 only, no shared memory: for processes that share no /dev/shm (separate
-  containers or users on one host), and for tests that must cross the UDP path, where a global
-  map larger than one datagram (64 KB) is fragmented and reassembled.
+  The project's default Fast DDS profile: UDPv4 on 127.0.0.1 only, no shared memory, so no
+  discovery or data packet leaves the machine, and a stage killed and restarted rejoins (20 of 20
+  restarts of every stage, scripts/bench-restarts; with shared memory, the localhost profile,
+  4 to 18 of 20). Wider profiles (LAN, discovery server) are opt-in: pass dds-profile on the
+  command line, or set RELOC_DDS_PROFILE. Any profile file must define the participant profile
+  "reloc_participant".
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

@@ -1,9 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  The project's default Fast DDS profile: every participant talks over shared memory and over
-  UDPv4 bound to 127.0.0.1 only, so no discovery or data packet leaves the machine. Wider
-  profiles (LAN, discovery server) are opt-in: pass dds-profile on the command line, or set
-  RELOC_DDS_PROFILE. Any profile file must define the participant profile "reloc_participant".
+  Shared memory and UDPv4 bound to 127.0.0.1 only, so no discovery or data packet leaves the
+  machine. Opt-in (dds-profile localhost): the default is localhost-udp, because with Fast DDS
+  2.9's shared-memory transport a stage killed and restarted was at times never matched again
+  (scripts/bench-restarts; docs/operations.md), and shared memory is no faster than UDP loopback
+  on these machines (scripts/bench-floor). Any profile file must define the participant profile
+  "reloc_participant".
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

@@ -172,6 +172,16 @@ int main(int argc, char** argv) {
   WriteTopicSeed<msg::GlobalMapPartPubSubType>(topics, "global_map_part", 9, parts.front());
 
   namespace dds = reloc::dds;
+  // One viewpoint's samples of every stream (and a map part), into either recording format.
+  auto write_viewpoint = [&](auto& out) {
+    out.template Write<msg::GlobalMapPartPubSubType>(dds::kTagGlobalMapPart, parts.front());
+    out.template Write<msg::OdometryPubSubType>(dds::kTagOdometry, s.odometry);
+    out.template Write<msg::ScanPubSubType>(dds::kTagScan, s.scan);
+    out.template Write<msg::GroundTruthPubSubType>(dds::kTagGroundTruth, s.truth);
+    out.template Write<msg::FeaturesPubSubType>(dds::kTagFeatures, s.features);
+    out.template Write<msg::LocalMapPubSubType>(dds::kTagLocalMap, s.local_map);
+    out.template Write<msg::EstimatePubSubType>(dds::kTagEstimate, s.estimate);
+  };
   {
     dds::SampleFileWriter out((recordings / "one-viewpoint.relocrec").string(), false);
     const std::string format = dds::kRecordingFormat;
@@ -184,13 +194,7 @@ int main(int argc, char** argv) {
                     static_cast<std::uint32_t>(scenario.size()));
     out.Write<msg::RunInfoPubSubType>(dds::kTagRunInfo, s.run_info);
     out.Write<msg::GlobalMapPubSubType>(dds::kTagGlobalMap, s.global_map);  // format 1's
-    out.Write<msg::GlobalMapPartPubSubType>(dds::kTagGlobalMapPart, parts.front());
-    out.Write<msg::OdometryPubSubType>(dds::kTagOdometry, s.odometry);
-    out.Write<msg::ScanPubSubType>(dds::kTagScan, s.scan);
-    out.Write<msg::GroundTruthPubSubType>(dds::kTagGroundTruth, s.truth);
-    out.Write<msg::FeaturesPubSubType>(dds::kTagFeatures, s.features);
-    out.Write<msg::LocalMapPubSubType>(dds::kTagLocalMap, s.local_map);
-    out.Write<msg::EstimatePubSubType>(dds::kTagEstimate, s.estimate);
+    write_viewpoint(out);
     if (!out.Flush()) return 1;
   }
   // The recorder's format today: MCAP, uncompressed (what a mutation can reach into) and zstd.
@@ -203,13 +207,7 @@ int main(int argc, char** argv) {
                                                                       : "one-viewpoint-zstd.mcap";
     dds::RecordingWriter out((recordings / name).string(), "name: \"seed\" seed: 1\n", options);
     out.Write<msg::RunInfoPubSubType>(dds::kTagRunInfo, s.run_info);
-    out.Write<msg::GlobalMapPartPubSubType>(dds::kTagGlobalMapPart, parts.front());
-    out.Write<msg::OdometryPubSubType>(dds::kTagOdometry, s.odometry);
-    out.Write<msg::ScanPubSubType>(dds::kTagScan, s.scan);
-    out.Write<msg::GroundTruthPubSubType>(dds::kTagGroundTruth, s.truth);
-    out.Write<msg::FeaturesPubSubType>(dds::kTagFeatures, s.features);
-    out.Write<msg::LocalMapPubSubType>(dds::kTagLocalMap, s.local_map);
-    out.Write<msg::EstimatePubSubType>(dds::kTagEstimate, s.estimate);
+    write_viewpoint(out);
     if (!out.Close()) return 1;
   }
   {

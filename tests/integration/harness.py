@@ -21,10 +21,11 @@ DOMAIN = os.environ.get("RELOC_TEST_DOMAIN", "42")
 
 SCHEMES = ("hybrid", "depth-first", "breadth-first")
 # Tests that kill and restart a stage on loopback run over UDP only (the localhost-udp profile,
-# given to every process by RELOC_DDS_PROFILE) and restart after the lease (3 s). With the
-# shared-memory transport (Fast DDS 2.9) a restarted participant was at times never matched again
-# by some of the others: within the lease (2 of 6 runs), at 3.5 s once under a full suite's load,
-# at 6 s in 2 of 3 runs (docs/operations.md). UDP showed no such failure.
+# now the default; given to every process by RELOC_DDS_PROFILE all the same, so that a test never
+# depends on the default) and restart after the lease (3 s). With the shared-memory transport
+# (Fast DDS 2.9, the localhost profile) a restarted participant was at times never matched again
+# by some of the others (scripts/bench-restarts: 4 to 18 of 20 restarts in a row rejoined,
+# against 20 of 20 over UDP; docs/operations.md).
 RESTART_PROFILE = "localhost-udp"
 RESTART_DELAY_S = 3.5
 
@@ -192,10 +193,34 @@ class PipelineTestCase(unittest.TestCase):
         """A discovery server (id 0) listening on address:port, once it is up: the executable
         behind `fastdds discovery` (fastdds-tools), without its Python wrapper, which does not
         pass a signal on: the server then dies by SIGKILL and leaves its shared-memory segments.
-        Stop it with SIGINT (it cleans up; on SIGTERM it does not)."""
-        server = self.start_command(
-            [*prefix, "fast-discovery-server", "-i", "0", "-l", address, "-p", port],
-            "discovery-server")
+        Stop it with SIGINT (it cleans up; on SIGTERM it does not).
+
+        The server's UDP transport is restricted to its own address (an XML profile, -x): the
+        clients whitelist their interface, and a server on the same machine without a whitelist
+        at times died on an assertion in Fast DDS 2.9's statistics code
+        (OutputTrafficManager::set_statistics_message_data, `it != collection_.end()`: the soak,
+        once in four runs), eProsima/Fast-DDS#3285, whose workaround this is (fixed upstream
+        after 2.9)."""
+        profile = self.tmp / f"discovery-server-{address}-{port}.xml"
+        profile.write_text(
+            '<?xml version="1.0" encoding="UTF-8"?>\n'
+            '<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>\n'
+            '  <transport_descriptors><transport_descriptor>\n'
+            '    <transport_id>server_udp</transport_id><type>UDPv4</type>\n'
+            f'    <interfaceWhiteList><address>{address}</address></interfaceWhiteList>\n'
+            '  </transport_descriptor></transport_descriptors>\n'
+            '  <participant profile_name="discovery_server" is_default_profile="true"><rtps>\n'
+            '    <prefix>44.53.00.5f.45.50.52.4f.53.49.4d.41</prefix>\n'
+            '    <useBuiltinTransports>false</useBuiltinTransports>\n'
+            '    <userTransports><transport_id>server_udp</transport_id></userTransports>\n'
+            '    <builtin><discovery_config><discoveryProtocol>SERVER</discoveryProtocol>\n'
+            '    </discovery_config><metatrafficUnicastLocatorList><locator><udpv4>\n'
+            f'      <address>{address}</address><port>{port}</port>\n'
+            '    </udpv4></locator></metatrafficUnicastLocatorList></builtin>\n'
+            '  </rtps></participant>\n'
+            '</profiles></dds>\n')
+        server = self.start_command([*prefix, "fast-discovery-server", "-x", profile],
+                                    "discovery-server")
         server.wait_for_line("Server is running", 20)
         return server
 

@@ -43,6 +43,14 @@ def zigzag_scenario(legs):
     return text.replace('name: "paper"', f'name: "soak-{legs}-legs"')
 
 
+def mrclam_scenario(robot):
+    """A real robot as the source: scenarios/mrclam6-robot1.textproto with dataset.robot set
+    (the dataset-player plays UTIAS MR.CLAM Dataset 6 from the shared data folder)."""
+    text = (SOURCE_DIR / "scenarios" / "mrclam6-robot1.textproto").read_text()
+    text = re.sub(r"(?m)^(\s*robot:) 1$", rf"\1 {robot}", text, count=1)
+    return re.sub(r'(?m)^name: "mrclam6-robot1"', f'name: "mrclam6-robot{robot}"', text, count=1)
+
+
 def rss_kb(pid):
     try:
         with open(f"/proc/{pid}/status") as f:
@@ -61,9 +69,11 @@ def shm_entries():
 class Soak:
     """One soak run inside `testcase` (a PipelineTestCase, for process bookkeeping)."""
 
-    def __init__(self, testcase, tag, subnet, legs, drops, kills, cut_s, seed):
+    def __init__(self, testcase, tag, subnet, legs, drops, kills, cut_s, seed, scenario=None):
+        """`scenario`: the scenario's text (default: the paper's on a zig-zag of `legs`)."""
         self.t = testcase
         self.legs = legs
+        self.scenario = scenario
         self.drops = list(drops)  # packet-drop shares, one phase each
         self.kills = kills        # how many kill+restart rounds over every stage
         self.cut_s = cut_s
@@ -100,7 +110,7 @@ class Soak:
     def run(self, out):
         self.out = str(out)
         self.scenario_path = str(pathlib.Path(out).parent / "soak.textproto")
-        pathlib.Path(self.scenario_path).write_text(zigzag_scenario(self.legs))
+        pathlib.Path(self.scenario_path).write_text(self.scenario or zigzag_scenario(self.legs))
         self.plan = {p["name"]: p for p in self.t.plan(self.out, SCHEMES, self.scenario_path)}
         assert sorted(self.plan) == sorted(STAGES), sorted(self.plan)
         pathlib.Path(out).mkdir(parents=True, exist_ok=True)

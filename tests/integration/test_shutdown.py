@@ -4,6 +4,7 @@ shared-memory segment left behind in /dev/shm."""
 import os
 import signal
 import unittest
+import unittest.mock
 
 from harness import PipelineTestCase
 
@@ -13,6 +14,14 @@ def shm_files():
 
 
 class ShutdownTest(PipelineTestCase):
+
+    def setUp(self):
+        super().setUp()
+        # The shared-memory profile (opt-in since the default is UDP only): what is checked is
+        # that a clean stop removes its segments.
+        patch = unittest.mock.patch.dict(os.environ, {"RELOC_DDS_PROFILE": "localhost"})
+        patch.start()
+        self.addCleanup(patch.stop)
 
     def check_clean_stop(self, sig):
         before = shm_files()

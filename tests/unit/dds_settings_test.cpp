@@ -52,7 +52,7 @@ constexpr int kDomain = 229;
 
 TEST_F(DdsSettingsTest, TheDefaultIsTheLocalhostProfile) {
   const DdsSettings s = ResolveDdsSettings("", "", "");
-  EXPECT_THAT(s.profile_path, EndsWith("localhost.xml"));
+  EXPECT_THAT(s.profile_path, EndsWith("localhost-udp.xml"));
   EXPECT_TRUE(std::filesystem::exists(s.profile_path));
   EXPECT_TRUE(s.interface_address.empty());
   EXPECT_TRUE(s.discovery_servers.empty());

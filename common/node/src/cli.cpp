@@ -19,7 +19,7 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options) {
   app.add_option("--dds-profile",
                  options.dds_profile,
                  "Fast DDS profile: localhost, localhost-udp, lan, discovery-server, or an XML "
-                 "file (default: $RELOC_DDS_PROFILE, else localhost: nothing leaves the host)");
+                 "file (default: $RELOC_DDS_PROFILE, else localhost-udp: nothing leaves the host)");
   app.add_option("--dds-interface",
                  options.dds_interface,
                  "Address of the interface UDP uses (the lan profile needs it; default: "

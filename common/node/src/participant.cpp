@@ -53,7 +53,10 @@ DdsSettings ResolveDdsSettings(const std::string& profile,
   };
   DdsSettings settings;
   std::string chosen = pick(profile, "RELOC_DDS_PROFILE");
-  if (chosen.empty()) chosen = "localhost";
+  // The default: UDP on 127.0.0.1, no shared memory. With Fast DDS 2.9's shared-memory transport
+  // a stage killed and restarted was at times never matched again (scripts/bench-restarts: 4 to
+  // 18 of 20 restarts rejoined, against 20 of 20 over UDP; docs/operations.md).
+  if (chosen.empty()) chosen = "localhost-udp";
   const auto& names = ProfileNames();
   if (std::find(names.begin(), names.end(), chosen) != names.end()) {
     settings.profile_path =

@@ -2,7 +2,7 @@
 // Which Fast DDS profile a process uses, and the deployment values a profile leaves open.
 //
 // One selection for every service and tool (docs/deployment.md):
-//   --dds-profile NAME|FILE       $RELOC_DDS_PROFILE       default: localhost
+//   --dds-profile NAME|FILE       $RELOC_DDS_PROFILE       default: localhost-udp
 //   --dds-interface ADDRESS       $RELOC_DDS_INTERFACE     the LAN profile's interface
 //   --dds-discovery-server LIST   $RELOC_DDS_DISCOVERY_SERVER
 //                                 the discovery servers, "host:port;host:port" (position = server
@@ -12,8 +12,10 @@
 //   --dds-identity NAME           $RELOC_DDS_IDENTITY      the keystore identity to run as
 //                                 (default: the executable's, DefaultIdentity)
 // A flag wins over its variable. The project's profiles, by name (common/profiles/NAME.xml):
-//   localhost         shared memory and UDP on 127.0.0.1 (the default: nothing leaves the host)
-//   localhost-udp     UDP on 127.0.0.1 only (no shared memory)
+//   localhost-udp     UDP on 127.0.0.1 only (the default: nothing leaves the host; restarted
+//                     stages rejoin, docs/operations.md)
+//   localhost         shared memory and UDP on 127.0.0.1 (opt-in: a restarted stage is at
+//                     times never matched again with Fast DDS 2.9's shared memory)
 //   lan               shared memory and UDP on one chosen interface, multicast discovery
 //   discovery-server  UDP only, a client of the `fastdds discovery` servers named
 // Any other value is a profile file of the user's; it must define "reloc_participant".
