@@ -73,7 +73,11 @@ struct Server::Impl {
 
   void SendText(const Handle& h, const Json& message) {
     websocketpp::lib::error_code ec;
-    ws.send(h, message.dump(), websocketpp::frame::opcode::text, ec);
+    // Invalid UTF-8 (in an error text, say) is replaced, never thrown on the server's thread.
+    ws.send(h,
+            message.dump(-1, ' ', false, Json::error_handler_t::replace),
+            websocketpp::frame::opcode::text,
+            ec);
   }
 
   void Status(const Handle& h, int level, const std::string& message) {
