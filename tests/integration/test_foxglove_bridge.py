@@ -31,8 +31,11 @@ class StalledViewer:
     the advertisements for `read_s`, subscribes to every channel seen, and never reads again."""
 
     def __init__(self, port, read_s):
-        self.sock = socket.create_connection(("127.0.0.1", port))
+        # The receive buffer is set before connecting: the window the handshake advertises
+        # follows it.
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+        self.sock.connect(("127.0.0.1", port))
         key = base64.b64encode(os.urandom(16)).decode()
         self.sock.sendall((f"GET / HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nUpgrade: websocket\r\n"
                            f"Connection: Upgrade\r\nSec-WebSocket-Key: {key}\r\n"
@@ -41,7 +44,8 @@ class StalledViewer:
         data = b""
         deadline = time.monotonic() + read_s
         self.sock.settimeout(0.2)
-        while time.monotonic() < deadline:
+        # Until the visualization channels of the run are advertised (or read_s is up).
+        while time.monotonic() < deadline and b"/hybrid/local_map" not in data:
             try:
                 data += self.sock.recv(65536)
             except socket.timeout:
@@ -93,9 +97,9 @@ class FoxgloveBridgeTest(PipelineTestCase):
         time.sleep(1.0)  # subscribed before the run starts (at the advertisement)
         out = self.tmp / "run"
         evaluator = self.start_pipeline("0.3", out, SCHEMES)
-        # The stalled viewer reads the first second of the run (the visualization channels'
-        # advertisements), subscribes to everything, and stops reading.
-        stalled = StalledViewer(self.port, 1.0)
+        # The stalled viewer reads until the visualization channels are advertised, subscribes
+        # to everything, and stops reading.
+        stalled = StalledViewer(self.port, 5.0)
         self.addCleanup(stalled.close)
         self.assertGreater(stalled.subscribed, 8)
         self.assertEqual(evaluator.wait(180), 0, self.outputs())
