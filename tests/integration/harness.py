@@ -198,9 +198,9 @@ class PipelineTestCase(unittest.TestCase):
         The server's UDP transport is restricted to its own address (an XML profile, -x): the
         clients whitelist their interface, and a server on the same machine without a whitelist
         at times died on an assertion in Fast DDS 2.9's statistics code
-        (OutputTrafficManager::set_statistics_message_data, `it != collection_.end()`: the soak,
-        once in four runs), eProsima/Fast-DDS#3285, whose workaround this is (fixed upstream
-        after 2.9)."""
+        (OutputTrafficManager::set_statistics_message_data, `it != collection_.end()`: the soak's
+        server, once in a full suite on 2026-12-21), eProsima/Fast-DDS#3285, whose workaround
+        this is (fixed upstream after 2.9)."""
         profile = self.tmp / f"discovery-server-{address}-{port}.xml"
         profile.write_text(
             '<?xml version="1.0" encoding="UTF-8"?>\n'
