@@ -12,6 +12,61 @@ namespace reloc::mcap {
 
 using namespace format;  // NOLINT(google-build-using-namespace): the format's own helpers
 
+namespace {
+
+enum class Taken { kDefinition, kMessage, kSkipped, kMalformed };
+
+// A Schema, Channel or Message record, wherever it stands (in a chunk or not): a definition is
+// kept in `schemas` / `channels`; a message on a known channel is put in `message`, one on a
+// channel never defined counted in `unknown` and skipped.
+Taken TakeRecord(std::uint8_t opcode,
+                 In& body,
+                 std::map<std::uint16_t, Schema>& schemas,
+                 std::map<std::uint16_t, Channel>& channels,
+                 Message* message,
+                 std::uint64_t* unknown) {
+  if (opcode == kSchema) {
+    Schema s;
+    s.id = body.U16();
+    s.name = body.Str();
+    s.encoding = body.Str();
+    s.data = body.Str();
+    if (body.failed()) return Taken::kMalformed;
+    if (s.id != 0) schemas[s.id] = std::move(s);
+    return Taken::kDefinition;
+  }
+  if (opcode == kChannel) {
+    Channel c;
+    c.id = body.U16();
+    c.schema_id = body.U16();
+    c.topic = body.Str();
+    c.message_encoding = body.Str();
+    c.metadata = body.StrMap();
+    if (body.failed()) return Taken::kMalformed;
+    channels[c.id] = std::move(c);
+    return Taken::kDefinition;
+  }
+  Message& m = *message;
+  m.channel_id = body.U16();
+  m.sequence = body.U32();
+  m.log_time = body.U64();
+  m.publish_time = body.U64();
+  if (body.failed()) return Taken::kMalformed;
+  if (channels.count(m.channel_id) == 0) {
+    ++*unknown;
+    return Taken::kSkipped;
+  }
+  const std::string data = body.Rest();
+  m.data.assign(data.begin(), data.end());
+  return Taken::kMessage;
+}
+
+const char* RecordName(std::uint8_t opcode) {
+  return opcode == kSchema ? "Schema" : opcode == kChannel ? "Channel" : "Message";
+}
+
+}  // namespace
+
 Reader::Reader(const std::string& path) : path_(path) {
   in_.open(path, std::ios::binary);
   if (!in_) {
@@ -72,40 +127,19 @@ bool Reader::NextInChunk(Item* item, bool* got) {
     }
     In body(chunk_.data() + chunk_pos_ + kRecordHead, static_cast<std::size_t>(length));
     chunk_pos_ += static_cast<std::size_t>(kRecordHead + length);
-    if (opcode == kSchema) {
-      Schema s;
-      s.id = body.U16();
-      s.name = body.Str();
-      s.encoding = body.Str();
-      s.data = body.Str();
-      if (body.failed()) return Damaged(chunk_offset_, "a malformed Schema record in a chunk");
-      if (s.id != 0) schemas_[s.id] = std::move(s);
-    } else if (opcode == kChannel) {
-      Channel c;
-      c.id = body.U16();
-      c.schema_id = body.U16();
-      c.topic = body.Str();
-      c.message_encoding = body.Str();
-      c.metadata = body.StrMap();
-      if (body.failed()) return Damaged(chunk_offset_, "a malformed Channel record in a chunk");
-      channels_[c.id] = std::move(c);
-    } else if (opcode == kMessage) {
-      Message& m = item->message;
-      m.channel_id = body.U16();
-      m.sequence = body.U32();
-      m.log_time = body.U64();
-      m.publish_time = body.U64();
-      if (body.failed()) return Damaged(chunk_offset_, "a malformed Message record in a chunk");
-      if (channels_.count(m.channel_id) == 0) {
-        ++unknown_channel_;
-        continue;
+    if (opcode == kSchema || opcode == kChannel || opcode == kMessage) {
+      switch (TakeRecord(opcode, body, schemas_, channels_, &item->message, &unknown_channel_)) {
+        case Taken::kMalformed:
+          return Damaged(chunk_offset_,
+                         std::string("a malformed ") + RecordName(opcode) + " record in a chunk");
+        case Taken::kMessage:
+          item->kind = Item::Kind::kMessage;
+          item->offset = chunk_offset_;
+          *got = true;
+          return true;
+        default:
+          continue;
       }
-      const std::string data = body.Rest();
-      m.data.assign(data.begin(), data.end());
-      item->kind = Item::Kind::kMessage;
-      item->offset = chunk_offset_;
-      *got = true;
-      return true;
     }
     // Other records have no place in a chunk: skipped (a later version may add some).
   }
@@ -152,44 +186,20 @@ bool Reader::Next(Item* item) {
         complete_ = true;
         done_ = true;  // the summary follows: not data
         return false;
-      case kSchema: {
-        Schema s;
-        s.id = b.U16();
-        s.name = b.Str();
-        s.encoding = b.Str();
-        s.data = b.Str();
-        if (b.failed()) return Damaged(at, "a malformed Schema record");
-        if (s.id != 0) schemas_[s.id] = std::move(s);
-        break;
-      }
-      case kChannel: {
-        Channel c;
-        c.id = b.U16();
-        c.schema_id = b.U16();
-        c.topic = b.Str();
-        c.message_encoding = b.Str();
-        c.metadata = b.StrMap();
-        if (b.failed()) return Damaged(at, "a malformed Channel record");
-        channels_[c.id] = std::move(c);
-        break;
-      }
-      case kMessage: {
-        Message& m = item->message;
-        m.channel_id = b.U16();
-        m.sequence = b.U32();
-        m.log_time = b.U64();
-        m.publish_time = b.U64();
-        if (b.failed()) return Damaged(at, "a malformed Message record");
-        if (channels_.count(m.channel_id) == 0) {
-          ++unknown_channel_;
-          break;
+      case kSchema:
+      case kChannel:
+      case kMessage:
+        switch (TakeRecord(opcode, b, schemas_, channels_, &item->message, &unknown_channel_)) {
+          case Taken::kMalformed:
+            return Damaged(at, std::string("a malformed ") + RecordName(opcode) + " record");
+          case Taken::kMessage:
+            item->kind = Item::Kind::kMessage;
+            item->offset = at;
+            return true;
+          default:
+            break;
         }
-        const std::string data = b.Rest();
-        m.data.assign(data.begin(), data.end());
-        item->kind = Item::Kind::kMessage;
-        item->offset = at;
-        return true;
-      }
+        break;
       case kChunk: {
         b.U64();  // start and end times
         b.U64();

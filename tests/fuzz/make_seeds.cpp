@@ -36,10 +36,8 @@ void WriteTopicSeed(const fs::path& dir,
                     const std::string& name,
                     unsigned char which,
                     const typename PubSubType::type& sample) {
-  PubSubType type;
-  auto* data = const_cast<typename PubSubType::type*>(&sample);
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(data)());
-  type.serialize(data, &payload);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload;
+  reloc::dds::SerializeSample<PubSubType>(sample, &payload);
   std::ofstream out(dir / name, std::ios::binary);
   out.put(static_cast<char>(which));
   out.write(reinterpret_cast<const char*>(payload.data), payload.length);

@@ -22,6 +22,7 @@
 #include "reloc/node/map_parts.h"
 #include "reloc/node/participant.h"
 #include "reloc/node/recording.h"
+#include "reloc/node/sample_file.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
 #include "reloc/node/wakeup.h"
@@ -43,10 +44,8 @@ struct BridgeOptions {
 // The CDR of a sample, as the wire carries it (encapsulation header, then CDR).
 template <class PubSubType>
 std::string Serialize(const typename PubSubType::type& sample) {
-  PubSubType type;
-  auto* data = const_cast<typename PubSubType::type*>(&sample);
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(data)());
-  if (!type.serialize(data, &payload)) return {};
+  eprosima::fastrtps::rtps::SerializedPayload_t payload;
+  if (!dds::SerializeSample<PubSubType>(sample, &payload)) return {};
   return std::string(reinterpret_cast<const char*>(payload.data), payload.length);
 }
 

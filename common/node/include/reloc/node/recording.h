@@ -33,6 +33,7 @@
 #include "ScanPubSubTypes.h"
 #include "reloc/common/mcap.h"
 #include "reloc/common/types.h"
+#include "reloc/node/sample_file.h"
 #include "reloc/viz/scene.h"
 
 namespace reloc::dds {
@@ -116,10 +117,8 @@ class RecordingWriter {
 
   template <class PubSubType>
   bool Write(RecordingTag tag, const typename PubSubType::type& sample) {
-    PubSubType type;
-    auto* data = const_cast<typename PubSubType::type*>(&sample);
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(data)());
-    if (!type.serialize(data, &payload)) return false;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload;
+    if (!SerializeSample<PubSubType>(sample, &payload)) return false;
     return WriteSerialized(tag, payload.data, payload.length, sample.header().stamp_ns());
   }
   // The bytes as the wire carries them (encapsulation + CDR of the tag's type).

@@ -17,6 +17,17 @@
 
 namespace reloc::dds {
 
+// A sample as a DataWriter sends it (the encapsulation header, then CDR) into *payload; false
+// when it does not serialize. SampleFileReader::Decode is the way back.
+template <class PubSubType>
+bool SerializeSample(const typename PubSubType::type& sample,
+                     eprosima::fastrtps::rtps::SerializedPayload_t* payload) {
+  PubSubType type;
+  auto* data = const_cast<typename PubSubType::type*>(&sample);
+  payload->reserve(type.getSerializedSizeProvider(data)());
+  return type.serialize(data, payload);
+}
+
 struct SampleRecord {
   std::uint32_t tag = 0;
   std::uint64_t offset = 0;  // of the record's first byte in the file
@@ -34,10 +45,8 @@ class SampleFileWriter {
 
   template <class PubSubType>
   bool Write(std::uint32_t tag, const typename PubSubType::type& sample) {
-    PubSubType type;
-    auto* data = const_cast<typename PubSubType::type*>(&sample);
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(data)());
-    if (!type.serialize(data, &payload)) return false;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload;
+    if (!SerializeSample<PubSubType>(sample, &payload)) return false;
     return WriteRecord(tag, payload.data, payload.length);
   }
   bool WriteRecord(std::uint32_t tag, const unsigned char* data, std::uint32_t size);
