@@ -66,6 +66,7 @@ add_library(reloc_node
     node/src/sample_file.cpp
     node/src/recording.cpp
     node/src/idl_schema.cpp
+    node/src/live_scene.cpp
     node/src/lockstep_gate.cpp
     node/src/source_node.cpp
     node/src/source_cli.cpp

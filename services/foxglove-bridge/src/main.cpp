@@ -12,14 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "reloc/common/local_map_delta.h"
 #include "reloc/node/cli.h"
-#include "reloc/node/convert.h"
 #include "reloc/node/endpoints.h"
 #include "reloc/node/health.h"
 #include "reloc/node/idl_schema.h"
-#include "reloc/node/keyframe_request.h"
-#include "reloc/node/map_parts.h"
+#include "reloc/node/live_scene.h"
 #include "reloc/node/participant.h"
 #include "reloc/node/recording.h"
 #include "reloc/node/sample_file.h"
@@ -67,7 +64,7 @@ class Bridge {
         features_(participant_, topics::kFeatures, dds::QosPreset::kStream, &wakeup_),
         local_map_(participant_, topics::kLocalMap, dds::QosPreset::kStream, &wakeup_),
         estimate_(participant_, topics::kEstimate, dds::QosPreset::kStream, &wakeup_),
-        keyframes_(participant_, "foxglove-bridge/" + o.name),
+        live_(participant_, "foxglove-bridge/" + o.name, !o.no_viz),
         on_shutdown_([this] { wakeup_.Notify(); }) {
     for (const auto tag : {dds::kTagRunInfo,
                            dds::kTagGlobalMapPart,
@@ -131,8 +128,7 @@ class Bridge {
     TakeAll(run_info_, dds::kTagRunInfo, [this](const msg::RunInfo& info) {
       if (info.header().run_id() != run_id_) {
         run_id_ = info.header().run_id();
-        scene_.Reset();
-        decoders_.clear();
+        live_.Reset();
         spdlog::info("run {:016x} ('{}', {} viewpoints)",
                      run_id_,
                      info.scenario_name(),
@@ -140,33 +136,24 @@ class Bridge {
       }
     });
     TakeAll(global_map_, dds::kTagGlobalMapPart, [this](const msg::GlobalMapPart& part) {
-      if (!parts_.Add(part).empty()) return;
-      if (auto map = parts_.TakeWhole(part.header().run_id())) Show(scene_.OnGlobalMap(*map));
+      Show(live_.OnMapPart(part));
     });
     TakeAll(odometry_, dds::kTagOdometry, [](const msg::Odometry&) {});
     TakeAll(scan_, dds::kTagScan, [](const msg::Scan&) {});
     TakeAll(features_, dds::kTagFeatures, [](const msg::Features&) {});
     TakeAll(ground_truth_, dds::kTagGroundTruth, [this](const msg::GroundTruth& t) {
-      Show(scene_.OnTruth(FromIdl(t)));
+      Show(live_.OnTruth(t));
     });
     TakeAll(local_map_, dds::kTagLocalMap, [this](const msg::LocalMap& m) {
-      LocalMap whole;
-      auto& decoder = decoders_[m.header().robot()];
-      if (LocalMapDecoder::Whole(decoder.Apply(FromIdl(m), DeltaOf(m), &whole))) {
-        keyframes_.Used(m.header().robot());
-        scene_.OnLocalMap(whole);
-      } else {
-        keyframes_.CannotUse(m);  // joined mid-run: SEIF sends a whole one
-      }
+      live_.OnLocalMap(m);  // joined mid-run: asks SEIF for a whole one
     });
     TakeAll(estimate_, dds::kTagEstimate, [this](const msg::Estimate& e) {
-      Show(scene_.OnEstimate(FromIdl(e), e.scheme()));
+      Show(live_.OnEstimate(e));
     });
   }
 
   // Sends visualization messages, advertising each topic the first time it comes.
   void Show(const std::vector<viz::VizMessage>& messages) {
-    if (options_.no_viz) return;
     for (const auto& m : messages) {
       auto channel = viz_channels_.find(m.topic);
       if (channel == viz_channels_.end()) {
@@ -197,13 +184,10 @@ class Bridge {
   dds::Reader<msg::FeaturesPubSubType> features_;
   dds::Reader<msg::LocalMapPubSubType> local_map_;
   dds::Reader<msg::EstimatePubSubType> estimate_;
-  dds::KeyframeAsker keyframes_;
+  dds::LiveScene live_;  // the local maps, the global map, the visualization
   ShutdownCallback on_shutdown_;
   std::map<dds::RecordingTag, std::uint32_t> topic_channels_;
   std::map<std::string, std::uint32_t> viz_channels_;
-  std::map<std::uint32_t, LocalMapDecoder> decoders_;  // by robot
-  dds::MapAssembler parts_;
-  viz::Scene scene_;
   std::uint64_t run_id_ = 0;
   std::uint64_t samples_ = 0;
   std::uint64_t viz_messages_ = 0;

@@ -20,13 +20,10 @@
 
 #include "reloc/app/logging.h"
 #include "reloc/common/config_error.h"
-#include "reloc/common/local_map_delta.h"
 #include "reloc/common/scenario.h"
 #include "reloc/node/cli.h"
 #include "reloc/node/collector.h"
-#include "reloc/node/convert.h"
-#include "reloc/node/keyframe_request.h"
-#include "reloc/node/map_parts.h"
+#include "reloc/node/live_scene.h"
 #include "reloc/node/recording.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/topics.h"
@@ -78,24 +75,23 @@ class Recorder {
     stage_.Follow<msg::GlobalMapPartPubSubType>(
         topics::kGlobalMap, dds::QosPreset::kLatched, [this](const msg::GlobalMapPart& m) {
           Record<msg::GlobalMapPartPubSubType>(dds::kTagGlobalMapPart, m);
-          if (!Viz() || !map_parts_.Add(m).empty()) return;
-          if (auto map = map_parts_.TakeWhole(m.header().run_id())) {
-            RecordViz(scene_.OnGlobalMap(*map));
-          }
+          RecordViz(live_.OnMapPart(m));
         });
     Follow<msg::OdometryPubSubType>(topics::kOdometry, &odometry_, true);
     Follow<msg::ScanPubSubType>(topics::kScan, &scan_, true);
     Follow<msg::GroundTruthPubSubType>(
         topics::kGroundTruth, &truth_, false, [this](const msg::GroundTruth& t) {
-          if (Viz()) RecordViz(scene_.OnTruth(FromIdl(t)));
+          RecordViz(live_.OnTruth(t));
         });
     Follow<msg::FeaturesPubSubType>(topics::kFeatures, &features_);
     Follow<msg::LocalMapPubSubType>(
-        topics::kLocalMap, &local_map_, false, [this](const msg::LocalMap& m) { Check(m); });
+        topics::kLocalMap, &local_map_, false, [this](const msg::LocalMap& m) {
+          live_.OnLocalMap(m);
+        });
     stage_.Follow<msg::EstimatePubSubType>(
         topics::kEstimate, dds::QosPreset::kStream, [this](const msg::Estimate& e) {
           Record<msg::EstimatePubSubType>(dds::kTagEstimate, e);
-          if (Viz()) RecordViz(scene_.OnEstimate(FromIdl(e), e.scheme()));
+          RecordViz(live_.OnEstimate(e));
           auto& last = last_estimate_[e.scheme()][e.header().robot()];
           last = std::max(last, e.header().seq());
         });
@@ -139,19 +135,6 @@ class Recorder {
     stream->matched = [&reader] { return reader.matched(); };
   }
 
-  // A recording replays from its local maps only from a whole one of each robot on: a recorder
-  // that joined late (the deltas of the writer's history) asks SEIF for one.
-  void Check(const msg::LocalMap& m) {
-    auto& decoder = local_maps_[m.header().robot()];
-    LocalMap whole;
-    if (LocalMapDecoder::Whole(decoder.Apply(FromIdl(m), DeltaOf(m), Viz() ? &whole : nullptr))) {
-      if (Viz()) scene_.OnLocalMap(whole);
-      keyframes_.Used(m.header().robot());
-    } else {
-      keyframes_.CannotUse(m);
-    }
-  }
-
   template <class PubSubType>
   void Record(dds::RecordingTag tag, const typename PubSubType::type& sample) {
     if (!file_) return;
@@ -163,8 +146,8 @@ class Recorder {
     if (std::chrono::steady_clock::now() - chunk_opened_ >= kChunkOpenAtMost) CloseChunk();
   }
 
-  bool Viz() const { return file_ && !options_.no_viz; }
   void RecordViz(const std::vector<viz::VizMessage>& messages) {
+    if (!file_) return;
     for (const auto& m : messages) {
       if (!file_->WriteViz(m)) throw std::runtime_error(file_->error());
     }
@@ -195,8 +178,7 @@ class Recorder {
     name << options_.out_dir << "/" << info.scenario_name() << "-" << std::hex
          << info.header().run_id() << ".mcap";
     path_ = name.str();
-    local_maps_.clear();
-    scene_.Reset();
+    live_.Reset();
     if (file_ && !file_->Close()) spdlog::error("{}", file_->error());
     mcap::WriterOptions mcap_options;
     mcap_options.library = "reloc recorder";
@@ -244,10 +226,9 @@ class Recorder {
   StreamProgress features_{dds::kTagFeatures};
   StreamProgress local_map_{dds::kTagLocalMap};
   std::map<std::string, std::map<std::uint32_t, std::uint64_t>> last_estimate_;  // by robot
-  std::map<std::uint32_t, LocalMapDecoder> local_maps_;  // by robot, of the run recorded
-  dds::MapAssembler map_parts_;
-  viz::Scene scene_;
-  dds::KeyframeAsker keyframes_{stage_.participant(), "recorder/" + options_.name};
+  // The local maps of the run recorded (a recording replays from its local maps only from a whole
+  // one of each robot on: a recorder that joined late asks SEIF for one) and the visualization.
+  dds::LiveScene live_{stage_.participant(), "recorder/" + options_.name, !options_.no_viz};
   std::string scenario_text_;
   std::string path_;
   std::unique_ptr<dds::RecordingWriter> file_;
