@@ -45,6 +45,7 @@ class DdsSettingsTest : public ::testing::Test {
   ScopedEnv profile_{"RELOC_DDS_PROFILE", nullptr};
   ScopedEnv interface_{"RELOC_DDS_INTERFACE", nullptr};
   ScopedEnv servers_{"RELOC_DDS_DISCOVERY_SERVER", nullptr};
+  ScopedEnv peers_{"RELOC_DDS_PEERS", nullptr};
 };
 
 // A domain no integration test uses, so that a participant made here meets nobody.
@@ -104,6 +105,23 @@ TEST_F(DdsSettingsTest, TheDiscoveryServerProfileRefusesToStartWithoutServers) {
   EXPECT_THAT(ErrorOf(ResolveDdsSettings("discovery-server", "", "no port here")),
               HasSubstr("cannot read the discovery servers"));
   EXPECT_EQ(ErrorOf(ResolveDdsSettings("discovery-server", "127.0.0.1", "127.0.0.1:12001")), "");
+}
+
+TEST_F(DdsSettingsTest, ThePeersProfileRefusesToStartWithoutPeers) {
+  EXPECT_THAT(ErrorOf(ResolveDdsSettings("peers", "", "")), HasSubstr("--dds-peers"));
+  EXPECT_EQ(ErrorOf(ResolveDdsSettings("peers", "127.0.0.1", "", "", "", "127.0.0.1")), "");
+  ScopedEnv p("RELOC_DDS_PEERS", "127.0.0.1");
+  EXPECT_EQ(ResolveDdsSettings("peers", "", "").peers, "127.0.0.1");
+  EXPECT_EQ(ResolveDdsSettings("peers", "", "", "", "", "127.0.0.2").peers, "127.0.0.2");
+}
+
+// Names are looked up in /etc/hosts only here (localhost): a test sends no DNS query.
+TEST(ResolvePeers, NamesBecomeTheirAddressesEachOnceInOrder) {
+  std::vector<std::string> unresolved;
+  EXPECT_THAT(ResolvePeers(" 127.0.0.2, localhost,,127.0.0.1 ,127.0.0.2", &unresolved),
+              ::testing::ElementsAre("127.0.0.2", "127.0.0.1"));
+  EXPECT_TRUE(unresolved.empty());
+  EXPECT_TRUE(ResolvePeers("").empty());
 }
 
 TEST_F(DdsSettingsTest, AMissingProfileFileIsNamed) {

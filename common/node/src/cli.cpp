@@ -16,10 +16,11 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options) {
   app.add_option("--domain", options.domain, "DDS domain id")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
-  app.add_option("--dds-profile",
-                 options.dds_profile,
-                 "Fast DDS profile: localhost, localhost-udp, lan, discovery-server, or an XML "
-                 "file (default: $RELOC_DDS_PROFILE, else localhost-udp: nothing leaves the host)");
+  app.add_option(
+      "--dds-profile",
+      options.dds_profile,
+      "Fast DDS profile: localhost, localhost-udp, lan, discovery-server, peers, or an XML "
+      "file (default: $RELOC_DDS_PROFILE, else localhost-udp: nothing leaves the host)");
   app.add_option("--dds-interface",
                  options.dds_interface,
                  "Address of the interface UDP uses (the lan profile needs it; default: "
@@ -28,6 +29,10 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options) {
                  options.dds_discovery_server,
                  "Discovery servers host:port;host:port, position = server id (the "
                  "discovery-server profile needs it; default: $RELOC_DDS_DISCOVERY_SERVER)");
+  app.add_option("--dds-peers",
+                 options.dds_peers,
+                 "Participants to announce to, host,host (the peers profile needs it; default: "
+                 "$RELOC_DDS_PEERS)");
   app.add_option("--dds-security",
                  options.dds_security,
                  "DDS Security keystore (scripts/make-keystore): authenticate, encrypt, enforce "
@@ -60,7 +65,8 @@ dds::DdsSettings DdsSettingsOf(const CommonOptions& options) {
                                                       options.dds_interface,
                                                       options.dds_discovery_server,
                                                       options.dds_security,
-                                                      options.dds_identity);
+                                                      options.dds_identity,
+                                                      options.dds_peers);
   // Under DDS Security a process runs as its executable's identity unless told otherwise.
   if (settings.identity.empty() && !ProgramName().empty()) {
     settings.identity = dds::DefaultIdentity(ProgramName());

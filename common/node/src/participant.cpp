@@ -2,6 +2,8 @@
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,6 +11,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <filesystem>
+#include <sstream>
 
 #include "reloc/app/project_files.h"
 #include "reloc/common/config_error.h"
@@ -20,6 +23,8 @@ using eprosima::fastdds::dds::DomainParticipantFactory;
 using eprosima::fastdds::dds::DomainParticipantQos;
 using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
 using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
 using eprosima::fastrtps::types::ReturnCode_t;
 
 constexpr const char* kParticipantProfile = "reloc_participant";
@@ -28,7 +33,7 @@ constexpr const char* kParticipantProfile = "reloc_participant";
 
 const std::vector<std::string>& ProfileNames() {
   static const std::vector<std::string> names = {
-      "localhost", "localhost-udp", "lan", "discovery-server"};
+      "localhost", "localhost-udp", "lan", "discovery-server", "peers"};
   return names;
 }
 
@@ -45,7 +50,8 @@ DdsSettings ResolveDdsSettings(const std::string& profile,
                                const std::string& interface_address,
                                const std::string& discovery_servers,
                                const std::string& security_dir,
-                               const std::string& identity) {
+                               const std::string& identity,
+                               const std::string& peers) {
   const auto pick = [](const std::string& flag, const char* variable) -> std::string {
     if (!flag.empty()) return flag;
     const char* env = std::getenv(variable);
@@ -68,6 +74,7 @@ DdsSettings ResolveDdsSettings(const std::string& profile,
   settings.discovery_servers = pick(discovery_servers, "RELOC_DDS_DISCOVERY_SERVER");
   settings.security_dir = pick(security_dir, "RELOC_DDS_SECURITY");
   settings.identity = pick(identity, "RELOC_DDS_IDENTITY");
+  settings.peers = pick(peers, "RELOC_DDS_PEERS");
   return settings;
 }
 
@@ -94,6 +101,32 @@ void RestrictToInterface(DomainParticipantQos& qos, const std::string& address) 
 }
 
 }  // namespace
+
+std::vector<std::string> ResolvePeers(const std::string& peers,
+                                      std::vector<std::string>* unresolved) {
+  std::vector<std::string> addresses;
+  std::stringstream list(peers);
+  std::string name;
+  while (std::getline(list, name, ',')) {
+    name.erase(0, name.find_first_not_of(" \t"));
+    name.erase(name.find_last_not_of(" \t") + 1);
+    if (name.empty()) continue;
+    std::vector<std::string> found;
+    if (IPLocator::isIPv4(name)) {
+      found.push_back(name);
+    } else {
+      const auto resolved = IPLocator::resolveNameDNS(name).first;  // every IPv4 address
+      found.assign(resolved.begin(), resolved.end());
+    }
+    if (found.empty() && unresolved != nullptr) unresolved->push_back(name);
+    for (const auto& address : found) {
+      if (std::find(addresses.begin(), addresses.end(), address) == addresses.end()) {
+        addresses.push_back(address);
+      }
+    }
+  }
+  return addresses;
+}
 
 // DDS Security with Fast DDS's builtin plugins (authentication PKI-DH, access control
 // Permissions, cryptography AES-GCM-GMAC) and the keystore's files for this identity.
@@ -168,6 +201,24 @@ Participant::Participant(const std::string& name, int domain, const DdsSettings&
     throw ConfigError(profile_path_ +
                       " needs the discovery servers: --dds-discovery-server HOST:PORT or "
                       "RELOC_DDS_DISCOVERY_SERVER");
+  }
+  if (!settings.peers.empty()) {
+    // Unicast SPDP to every address the names have now (port 0: the domain's well-known ports
+    // of the first participants). A peer not up yet is skipped: SPDP is answered both ways, so
+    // it finds this participant when it starts and resolves this one's name.
+    std::vector<std::string> unresolved;
+    for (const auto& address : ResolvePeers(settings.peers, &unresolved)) {
+      Locator_t peer;
+      peer.kind = LOCATOR_KIND_UDPv4;
+      IPLocator::setIPv4(peer, address);
+      qos.wire_protocol().builtin.initialPeersList.push_back(peer);
+    }
+    for (const auto& peer : unresolved) {
+      spdlog::info("DDS peer '{}' does not resolve (not up yet?): it will announce itself", peer);
+    }
+  } else if (Requires(qos, "peers")) {
+    throw ConfigError(profile_path_ +
+                      " needs the peers to announce to: --dds-peers HOST,HOST or RELOC_DDS_PEERS");
   }
   if (!settings.security_dir.empty()) EnableSecurity(qos, settings, name);
   qos.name(name);

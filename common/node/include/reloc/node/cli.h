@@ -20,6 +20,7 @@ struct CommonOptions {
   std::string dds_profile;
   std::string dds_interface;
   std::string dds_discovery_server;
+  std::string dds_peers;
   std::string dds_security;
   std::string dds_identity;
   std::string health_file;  // health.h; empty: RELOC_HEALTH_FILE, else none

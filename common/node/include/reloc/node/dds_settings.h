@@ -7,6 +7,9 @@
 //   --dds-discovery-server LIST   $RELOC_DDS_DISCOVERY_SERVER
 //                                 the discovery servers, "host:port;host:port" (position = server
 //                                 id, as `fastdds discovery -i ID` numbers them)
+//   --dds-peers LIST              $RELOC_DDS_PEERS         the peers profile's participants to
+//                                 announce to, "host,host" (names resolved at start; one that does
+//                                 not resolve yet is skipped: it finds this one when it starts)
 //   --dds-security KEYSTORE       $RELOC_DDS_SECURITY      DDS Security (docs/security.md): the
 //                                 keystore scripts/make-keystore made; off when empty
 //   --dds-identity NAME           $RELOC_DDS_IDENTITY      the keystore identity to run as
@@ -18,6 +21,9 @@
 //                     times never matched again with Fast DDS 2.9's shared memory)
 //   lan               shared memory and UDP on one chosen interface, multicast discovery
 //   discovery-server  UDP only, a client of the `fastdds discovery` servers named
+//   peers             UDP only, discovery by unicast to the peers named, nothing multicast (a
+//                     container network without a discovery server: DDS Security, whose
+//                     discovery Fast DDS 2.9's discovery server cannot relay)
 // Any other value is a profile file of the user's; it must define "reloc_participant".
 
 #include <string>
@@ -29,6 +35,7 @@ struct DdsSettings {
   std::string profile_path;       // the XML file
   std::string interface_address;  // empty: as the profile says
   std::string discovery_servers;  // empty: as the profile says
+  std::string peers;              // empty: as the profile says
   std::string security_dir;       // empty: no DDS Security
   std::string identity;           // empty: DefaultIdentity(participant name)
 };
@@ -43,12 +50,18 @@ std::string DefaultIdentity(const std::string& participant_name);
 // The project's profile names, in the order of the help text.
 const std::vector<std::string>& ProfileNames();
 
+// The IPv4 addresses of a peers list ("host,host": names or addresses), each once, in order;
+// names that resolve to nothing now are added to `unresolved`.
+std::vector<std::string> ResolvePeers(const std::string& peers,
+                                      std::vector<std::string>* unresolved = nullptr);
+
 // Applies the environment fallbacks and resolves a profile name to the project's file. Never
 // throws; a missing file is reported when the participant is made.
 DdsSettings ResolveDdsSettings(const std::string& profile,
                                const std::string& interface_address,
                                const std::string& discovery_servers,
                                const std::string& security_dir = "",
-                               const std::string& identity = "");
+                               const std::string& identity = "",
+                               const std::string& peers = "");
 
 }  // namespace reloc::dds
