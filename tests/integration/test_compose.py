@@ -8,8 +8,11 @@ seed; the runtime stage of docker/Dockerfile installs the libraries the executab
 Run: every service's command, environment and healthcheck, as the compose file states them, in
 a network namespace of its own named like the service (names resolve as on a compose network),
 over UDP through the discovery service. The pipeline completes, every stage reports healthy
-while it runs, and the estimates equal the in-process layout's. What remains untested: the image
-build itself and Docker's own networking, restart and healthcheck machinery."""
+while it runs, and the estimates equal the in-process layout's. The same with the LAN override
+(multicast, no server) and with the secure override (DDS Security, each service given only its
+own identity's files at the paths it mounts them, discovery by unicast to the named peers).
+What remains untested: the image build itself and Docker's own networking, restart and
+healthcheck machinery."""
 
 import json
 import os
@@ -24,6 +27,15 @@ from harness import BIN_DIR, DOMAIN, SOURCE_DIR, PipelineTestCase, read_viewpoin
 
 COMPOSE = SOURCE_DIR / "docker" / "docker-compose.yml"
 COMPOSE_LAN = SOURCE_DIR / "docker" / "compose.lan.yml"
+COMPOSE_SECURE = SOURCE_DIR / "docker" / "compose.secure.yml"
+MAKE_KEYSTORE = SOURCE_DIR / "scripts" / "make-keystore"
+KEYSTORE_MOUNT = "/etc/reloc/keystore"  # where compose.secure.yml mounts a stage's keystore files
+IDENTITIES = tuple(line.split()[0] for line in
+                   (SOURCE_DIR / "common" / "security" / "identities.txt").read_text().splitlines()
+                   if line.strip() and not line.startswith("#"))
+# The keystore identity an executable runs as (DefaultIdentity, docs/security.md): its own name
+# unless listed here.
+IDENTITY_OF = {"sensor-simulator": "source"}
 DOCKERFILE = SOURCE_DIR / "docker" / "Dockerfile"
 IMAGE_PREFIX = "/opt/reloc"  # where the Dockerfile puts bin/ and share/
 STAGES = ("simulator", "detector", "seif", "relocator-hybrid", "relocator-depth-first",
@@ -50,6 +62,19 @@ def flags(args):
             out[flag] = None
         elif flag is not None:
             out[flag] = frozenset(a.split(",")) if "," in a else a
+    return out
+
+
+def volumes(service):
+    """A service's volumes as (source, target, mode), mode "rw" unless the file says "ro"."""
+    out = []
+    for volume in service.get("volumes", []):
+        if isinstance(volume, str):
+            parts = volume.split(":")
+            out.append((parts[0], parts[1], parts[2] if len(parts) > 2 else "rw"))
+        else:
+            out.append((volume["source"], volume["target"],
+                        "ro" if volume.get("read_only") else "rw"))
     return out
 
 
@@ -143,6 +168,48 @@ class ComposeFileTest(PipelineTestCase):
                               env=env)
         self.assertNotEqual(done.returncode, 0)
         self.assertIn("RELOC_DDS_INTERFACE", done.stderr)
+
+    def test_the_secure_override_mounts_each_stage_its_own_identity_and_the_ca_certificates(self):
+        keystore = "/srv/reloc/keystore"
+        config = compose_config(COMPOSE_SECURE, RELOC_KEYSTORE=keystore)
+        self.check_commands(config)
+        base = compose_config()
+        for name in STAGES:
+            service = config["services"][name]
+            env = service["environment"]
+            identity = IDENTITY_OF.get(service["command"][0], service["command"][0])
+            self.assertIn(identity, IDENTITIES, name)
+            self.assertEqual(env["RELOC_DDS_IDENTITY"], identity, name)
+            self.assertEqual(env["RELOC_DDS_SECURITY"], KEYSTORE_MOUNT, name)
+            # Exactly these keystore files, read-only, at the keystore's layout.
+            from_keystore = {(source, target, mode) for source, target, mode in volumes(service)
+                             if source.startswith(keystore)}
+            self.assertEqual(from_keystore, {
+                (f"{keystore}/ca/identity_ca.pem", f"{KEYSTORE_MOUNT}/ca/identity_ca.pem", "ro"),
+                (f"{keystore}/ca/permissions_ca.pem", f"{KEYSTORE_MOUNT}/ca/permissions_ca.pem",
+                 "ro"),
+                (f"{keystore}/governance.p7s", f"{KEYSTORE_MOUNT}/governance.p7s", "ro"),
+                (f"{keystore}/{identity}", f"{KEYSTORE_MOUNT}/{identity}", "ro")}, name)
+            for source, _, _ in from_keystore:
+                self.assertFalse(source.endswith(".key"), f"{name}: a CA key {source}")
+                self.assertNotIn(source.rsplit("/", 1)[-1], set(IDENTITIES) - {identity}, name)
+            # Nothing else mounted beyond the base file's (the evaluator's results).
+            self.assertEqual(set(volumes(service)) - from_keystore,
+                             set(volumes(base["services"][name])), name)
+            # Discovery without the server (Fast DDS 2.9 has no secure discovery server): unicast
+            # to every stage by its service name.
+            self.assertEqual(env["RELOC_DDS_PROFILE"], "peers", name)
+            self.assertTrue((SOURCE_DIR / "common" / "profiles" / "peers.xml").exists())
+            self.assertEqual(env["RELOC_DDS_DISCOVERY_SERVER"], "", name)
+            self.assertEqual(set(env["RELOC_DDS_PEERS"].split(",")), set(STAGES), name)
+        self.assertEqual(volumes(config["services"]["discovery"]), [])
+        # Without the keystore the file does not resolve.
+        env = {k: v for k, v in os.environ.items() if k != "RELOC_KEYSTORE"}
+        done = subprocess.run(["docker-compose", "-f", str(COMPOSE), "-f", str(COMPOSE_SECURE),
+                               "config", "-q"], capture_output=True, text=True, timeout=60,
+                              env=env)
+        self.assertNotEqual(done.returncode, 0)
+        self.assertIn("RELOC_KEYSTORE", done.stderr)
 
     def test_the_services_start_the_pipeline_descriptions_processes(self):
         """The compose file is held equal to pipelines/default.textproto (reloc-plan): one service
@@ -269,7 +336,8 @@ class ComposeRunTest(PipelineTestCase):
 
     def environment(self, name):
         service = self.config["services"][name]
-        env = {**os.environ, **{k: str(v) for k, v in service.get("environment", {}).items()},
+        env = {**os.environ, **{k: self.host_path(name, str(v))
+                                for k, v in service.get("environment", {}).items()},
                "PATH": f"{BIN_DIR}:{os.environ['PATH']}"}
         env.pop("RELOC_DDS_INTERFACE", None)
         if self.lan:
@@ -280,16 +348,40 @@ class ComposeRunTest(PipelineTestCase):
 
     def command(self, name):
         service = self.config["services"][name]
-        mounts = {}
-        for volume in service.get("volumes", []):
-            source, target = ((volume.split(":")[0], volume.split(":")[1])
-                              if isinstance(volume, str) else (volume["source"], volume["target"]))
-            mounts[target] = source
         argv = []
         for arg in service["command"]:
             arg = in_build(arg) if arg.startswith(IMAGE_PREFIX) else arg
-            argv.append(mounts.get(arg, arg))
+            argv.append(self.host_path(name, arg))
         return argv
+
+    def host_path(self, name, value):
+        """A path in the service's container as this test gives it: a read-write volume's
+        target is its source; a read-only volume's target (or a folder above one) is the copy
+        under the service's own root (container_root); anything else is left as it is."""
+        mounted = volumes(self.config["services"][name])
+        for source, target, mode in mounted:
+            if mode != "ro" and value == target:
+                return source
+        if value.startswith("/") and any(mode == "ro" and (target == value or target.startswith(
+                value.rstrip("/") + "/")) for _, target, mode in mounted):
+            return str(self.container_root(name) / value.lstrip("/"))
+        return value
+
+    def container_root(self, name):
+        """The service's read-only volumes copied to their container paths under a folder of its
+        own: the service reads these files and no other of their sources (no other identity's
+        key, no CA key), as its container would."""
+        root = self.tmp / f"root-{name}"
+        if not root.exists():
+            for source, target, mode in volumes(self.config["services"][name]):
+                if mode == "ro":
+                    copy = root / target.lstrip("/")
+                    copy.parent.mkdir(parents=True, exist_ok=True)
+                    if os.path.isdir(source):
+                        shutil.copytree(source, copy)
+                    else:
+                        shutil.copy2(source, copy)
+        return root
 
     def healthy(self, name):
         test = self.config["services"][name]["healthcheck"]["test"]
@@ -326,6 +418,24 @@ class ComposeRunTest(PipelineTestCase):
         self.lan = True
         self.run_stages()
         self.assertGreater(self.net.sent_bytes("simulator"), 1_000_000)
+
+    def test_with_the_secure_override_they_complete_it_each_with_its_own_identity(self):
+        keystore = self.tmp / "keystore"
+        done = subprocess.run([str(MAKE_KEYSTORE), str(keystore)], capture_output=True, text=True,
+                              timeout=120)
+        self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
+        self.config = compose_config(COMPOSE_SECURE, RELOC_KEYSTORE=str(keystore),
+                                     RELOC_RESULTS=str(self.tmp / "results"))
+        # `up` starts the discovery service too (the stages depend on it); nobody uses it.
+        discovery = self.start_service("discovery")
+        self.assertTrue(self.wait_healthy("discovery", discovery, 20), discovery.output())
+        self.run_stages()
+        for name in STAGES:  # each had its own identity's key and no other
+            keys = sorted(p.relative_to(self.container_root(name)).as_posix()
+                          for p in self.container_root(name).rglob("*")
+                          if p.is_file() and "key" in p.name)
+            identity = self.config["services"][name]["environment"]["RELOC_DDS_IDENTITY"]
+            self.assertEqual(keys, [f"{KEYSTORE_MOUNT.lstrip('/')}/{identity}/key.pem"], name)
 
     def run_stages(self):
         (self.tmp / "results").mkdir()
