@@ -11,11 +11,11 @@
 # make-keystore makes them readable by their owner only).
 #
 # Discovery: Fast DDS 2.9 cannot run a discovery server in a secure domain (secure discovery
-# through a server came with 2.10): a secure client neither trusts an unauthenticated server nor
-# can send its protected endpoint discovery through it. So the stages use the peers profile
-# instead: the standard participant discovery, sent by unicast to the other services by name on
-# the compose network, no server, nothing multicast (docker/README.md). The discovery service of the
-# base file still starts (the stages depend on it) but carries nothing.
+# through a server came with 2.10; secure stages as clients of the plain server never matched,
+# docker/README.md). So the stages use the peers profile instead: the standard participant
+# discovery, sent by unicast to the other services by name on the compose network, no server,
+# nothing multicast. The base file's discovery service still starts (the stages depend on it)
+# but carries nothing.
 x-secure: &secure
   RELOC_DDS_PROFILE: peers
   RELOC_DDS_DISCOVERY_SERVER: ""

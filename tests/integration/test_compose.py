@@ -16,6 +16,7 @@ healthcheck machinery."""
 
 import json
 import os
+import pathlib
 import re
 import shutil
 import subprocess
@@ -426,20 +427,37 @@ class ComposeRunTest(PipelineTestCase):
         self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
         self.config = compose_config(COMPOSE_SECURE, RELOC_KEYSTORE=str(keystore),
                                      RELOC_RESULTS=str(self.tmp / "results"))
+        # As Docker's DNS at `up`: the simulator starts when no other stage's container is up,
+        # so their names do not resolve for it (it skips them); each other stage resolves it
+        # and announces itself.
+        (pathlib.Path("/etc/netns") / self.net.ns("simulator") / "hosts").write_text(
+            f"127.0.0.1 localhost\n{self.net.address('simulator')} simulator\n"
+            f"{self.net.address('discovery')} discovery\n")
         # `up` starts the discovery service too (the stages depend on it); nobody uses it.
         discovery = self.start_service("discovery")
         self.assertTrue(self.wait_healthy("discovery", discovery, 20), discovery.output())
-        self.run_stages()
-        for name in STAGES:  # each had its own identity's key and no other
-            keys = sorted(p.relative_to(self.container_root(name)).as_posix()
-                          for p in self.container_root(name).rglob("*")
-                          if p.is_file() and "key" in p.name)
+        simulator = self.start_service("simulator")
+        simulator.wait_for_line("DDS peer 'evaluator' does not resolve", 20)
+        self.run_stages(started={"simulator": simulator})
+        for name, process in self.processes_by_name().items():
+            if name not in STAGES:
+                continue
+            # Secure, as its own identity, which had its own key and no other.
             identity = self.config["services"][name]["environment"]["RELOC_DDS_IDENTITY"]
+            root = self.container_root(name)
+            self.assertIn(f"DDS Security: identity '{identity}', keystore "
+                          f"{root / KEYSTORE_MOUNT.lstrip('/')}", process.output(), name)
+            keys = sorted(p.relative_to(root).as_posix() for p in root.rglob("*")
+                          if p.is_file() and "key" in p.name)
             self.assertEqual(keys, [f"{KEYSTORE_MOUNT.lstrip('/')}/{identity}/key.pem"], name)
 
-    def run_stages(self):
+    def processes_by_name(self):
+        return {p.name: p for p in self.processes}
+
+    def run_stages(self, started=None):
+        """Starts the stages (but those `started` already) and checks the run."""
         (self.tmp / "results").mkdir()
-        stages = {name: self.start_service(name) for name in STAGES}
+        stages = {name: (started or {}).get(name) or self.start_service(name) for name in STAGES}
         for name in STAGES:
             # Healthy while running (the healthcheck's 10 s window, refreshed every second).
             self.assertTrue(self.wait_healthy(name, stages[name], 20),

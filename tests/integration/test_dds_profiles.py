@@ -35,7 +35,8 @@ class DdsProfilesTest(PipelineTestCase):
 
     def test_a_profile_without_its_deployment_value_refuses_to_start(self):
         for profile, needle in (("lan", "needs the interface"),
-                                ("discovery-server", "needs the discovery servers")):
+                                ("discovery-server", "needs the discovery servers"),
+                                ("peers", "needs the peers")):
             p = self.start("sensor-simulator", "--expect", "x", "--dds-profile", profile)
             self.assertEqual(p.wait(20), 2, p.output())
             self.assertIn(needle, p.output())

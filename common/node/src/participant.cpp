@@ -160,6 +160,7 @@ void Participant::EnableSecurity(DomainParticipantQos& qos,
   props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file(needed[2]));
   props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(needed[5]));
   props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  spdlog::info("DDS Security: identity '{}', keystore {}", security_identity_, ks.string());
 }
 
 Participant::Participant(const std::string& name, int domain, const DdsSettings& settings)
