@@ -438,10 +438,8 @@ class ComposeRunTest(PipelineTestCase):
         self.assertTrue(self.wait_healthy("discovery", discovery, 20), discovery.output())
         simulator = self.start_service("simulator")
         simulator.wait_for_line("DDS peer 'evaluator' does not resolve", 20)
-        self.run_stages(started={"simulator": simulator})
-        for name, process in self.processes_by_name().items():
-            if name not in STAGES:
-                continue
+        stages = self.run_stages(started={"simulator": simulator})
+        for name, process in stages.items():
             # Secure, as its own identity, which had its own key and no other.
             identity = self.config["services"][name]["environment"]["RELOC_DDS_IDENTITY"]
             root = self.container_root(name)
@@ -451,11 +449,8 @@ class ComposeRunTest(PipelineTestCase):
                           if p.is_file() and "key" in p.name)
             self.assertEqual(keys, [f"{KEYSTORE_MOUNT.lstrip('/')}/{identity}/key.pem"], name)
 
-    def processes_by_name(self):
-        return {p.name: p for p in self.processes}
-
     def run_stages(self, started=None):
-        """Starts the stages (but those `started` already) and checks the run."""
+        """Starts the stages (but those `started` already) and checks the run; returns them."""
         (self.tmp / "results").mkdir()
         stages = {name: (started or {}).get(name) or self.start_service(name) for name in STAGES}
         for name in STAGES:
@@ -471,6 +466,7 @@ class ComposeRunTest(PipelineTestCase):
         self.assert_same_estimates(read_viewpoints(self.tmp / "results" / "viewpoints.csv"),
                                    self.in_process_estimates(ratio))
         self.assertTrue((self.tmp / "results" / "summary.json").exists())
+        return stages
 
 
 if __name__ == "__main__":
