@@ -53,6 +53,7 @@ reloc_no_dds(reloc_app)
 # their own folder (node/include), which no core target sees.
 add_library(reloc_node
     node/src/participant.cpp
+    node/src/event_watchdog.cpp
     node/src/qos.cpp
     node/src/endpoints.cpp
     node/src/convert.cpp

@@ -29,7 +29,7 @@ target_link_libraries(common_test PRIVATE reloc::mcap)
 reloc_unit_test(app_test SOURCES unit/app_test.cpp LIBS reloc::app)
 reloc_unit_test(viz_test SOURCES unit/viz_scene_test.cpp LIBS reloc::viz)
 reloc_unit_test(node_test SOURCES unit/convert_test.cpp unit/convert_estimate_test.cpp
-          unit/dds_settings_test.cpp unit/qos_test.cpp
+          unit/dds_settings_test.cpp unit/qos_test.cpp unit/event_watchdog_test.cpp
           unit/latency_log_test.cpp unit/map_parts_test.cpp unit/sample_file_test.cpp
           unit/run_follower_test.cpp
           LIBS reloc::node)

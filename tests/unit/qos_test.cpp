@@ -24,6 +24,19 @@ TEST(Qos, EverySampleIsWrittenInTheCallingThreadUnlessTheEnvironmentSaysAsync) {
   unsetenv("RELOC_DDS_PUBLISH_MODE");
 }
 
+TEST(Qos, AStreamWriterOffersTheWatchdogsDeadlineAndNothingElseAsksForOne) {
+  // An idle stream writer's missed deadline is the event thread's sign of life
+  // (event_watchdog.h); readers request none, so an offered deadline matches them all.
+  const auto stream = MakeWriterQos(QosPreset::kStream, fdds::DataWriterQos());
+  EXPECT_EQ(stream.deadline().period, eprosima::fastrtps::Duration_t(1, 0));
+  EXPECT_EQ(MakeWriterQos(QosPreset::kLatched, fdds::DataWriterQos()).deadline().period,
+            eprosima::fastrtps::c_TimeInfinite);
+  for (const auto preset : {QosPreset::kStream, QosPreset::kLatched}) {
+    EXPECT_EQ(MakeReaderQos(preset, fdds::DataReaderQos()).deadline().period,
+              eprosima::fastrtps::c_TimeInfinite);
+  }
+}
+
 TEST(Qos, BothPresetsAreReliableAndTransientLocal) {
   for (const auto preset : {QosPreset::kStream, QosPreset::kLatched}) {
     const auto w = MakeWriterQos(preset, fdds::DataWriterQos());

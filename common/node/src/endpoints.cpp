@@ -36,8 +36,11 @@ fdds::DataWriter* CreateWriter(Participant& participant,
   // with the square of the run (166 MB over 1300 viewpoints in the soak). Each writer says how
   // many it keeps (kStreamWriterHistory unless it says otherwise).
   BoundUnkeyedStream(participant, topic, preset, stream_history, qos);
-  auto* writer =
-      publisher->create_datawriter(topic, qos, listener, fdds::StatusMask::publication_matched());
+  auto* writer = publisher->create_datawriter(topic,
+                                              qos,
+                                              listener,
+                                              fdds::StatusMask::publication_matched()
+                                                  << fdds::StatusMask::offered_deadline_missed());
   if (writer == nullptr) throw DdsError("cannot create a writer on topic " + topic->get_name());
   return writer;
 }

@@ -241,12 +241,15 @@ Participant::Participant(const std::string& name, int domain, const DdsSettings&
     factory->delete_participant(participant_);
     throw DdsError("cannot create a DDS publisher or subscriber");
   }
+  watchdog_ = std::make_unique<EventWatchdog>(name, EventWatchdog::StallSFromEnvironment());
 }
 
 Participant::~Participant() {
-  // Writers and readers (Writer<>, Reader<>) are owned and deleted by their holders first.
+  // Writers and readers (Writer<>, Reader<>) are owned and deleted by their holders first. The
+  // watchdog outlives the deletion: a deadlocked participant's deletion never returns.
   participant_->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  watchdog_.reset();
 }
 
 eprosima::fastdds::dds::Topic* Participant::GetTopic(

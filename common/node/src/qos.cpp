@@ -1,8 +1,11 @@
 #include "reloc/node/qos.h"
 
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+
+#include "reloc/node/event_watchdog.h"
 
 namespace reloc::dds {
 namespace {
@@ -68,6 +71,13 @@ fdds::DataWriterQos MakeWriterQos(QosPreset preset, const fdds::DataWriterQos& b
   // tuning experiments (scripts/bench-pipeline --net).
   qos.reliable_writer_qos().times.heartbeatPeriod = HeartbeatPeriod();
   qos.publish_mode().kind = PublishMode();
+  // A stream writer idle for this long is reported by the event thread: the watchdog's sign of
+  // life (event_watchdog.h). Readers request no deadline (infinite), so every match still holds.
+  // Not on latched (keyed) writers: a deadline there is timed per instance.
+  if (preset == QosPreset::kStream) {
+    qos.deadline().period =
+        eprosima::fastrtps::Duration_t(std::chrono::duration<double>(kWriterPulsePeriod).count());
+  }
   // How long one write may block on a full history before WriteBlocking checks for shutdown.
   qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 200000000);
   return qos;

@@ -23,6 +23,13 @@ namespace internal {
 
 class WriterListener : public eprosima::fastdds::dds::DataWriterListener {
  public:
+  explicit WriterListener(EventWatchdog* watchdog) : watchdog_(watchdog) {}
+  // The event thread ran this writer's deadline timer: a sign of life (event_watchdog.h).
+  void on_offered_deadline_missed(
+      eprosima::fastdds::dds::DataWriter*,
+      const eprosima::fastdds::dds::OfferedDeadlineMissedStatus&) override {
+    if (watchdog_ != nullptr) watchdog_->Pulse();
+  }
   void on_publication_matched(
       eprosima::fastdds::dds::DataWriter*,
       const eprosima::fastdds::dds::PublicationMatchedStatus& info) override {
@@ -31,6 +38,7 @@ class WriterListener : public eprosima::fastdds::dds::DataWriterListener {
   int matched() const { return matched_; }
 
  private:
+  EventWatchdog* watchdog_;
   std::atomic<int> matched_{0};
 };
 
@@ -94,6 +102,7 @@ class Writer {
          QosPreset preset,
          int stream_history = kStreamWriterHistory)
       : participant_(participant),
+        listener_(&participant.watchdog()),
         writer_(internal::CreateWriter(participant,
                                        participant.GetTopic<PubSubType>(topic),
                                        preset,
@@ -107,7 +116,10 @@ class Writer {
   // before the sample could be written.
   bool Write(
       const Sample& sample, const std::function<bool()>& keep_trying = [] { return true; }) {
-    return internal::WriteBlocking(writer_, const_cast<Sample*>(&sample), keep_trying);
+    const bool written =
+        internal::WriteBlocking(writer_, const_cast<Sample*>(&sample), keep_trying);
+    if (written) participant_.watchdog().Pulse();  // a completed write: a sign of life
+    return written;
   }
 
   // Waits until every matched reader acknowledged every sample written so far.

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "reloc/node/dds_settings.h"
+#include "reloc/node/event_watchdog.h"
 #include "reloc/node/qos.h"
 
 namespace reloc::dds {
@@ -50,6 +51,8 @@ class Participant {
   const std::string& profile_path() const { return profile_path_; }
   // The keystore identity it runs as under DDS Security (empty: security off).
   const std::string& security_identity() const { return security_identity_; }
+  // Signs of life of the participant's event thread (event_watchdog.h): the writers report them.
+  EventWatchdog& watchdog() { return *watchdog_; }
 
  private:
   eprosima::fastdds::dds::Topic* GetTopic(
@@ -66,6 +69,7 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::unique_ptr<EventWatchdog> watchdog_;
 };
 
 }  // namespace reloc::dds
