@@ -1,6 +1,9 @@
 #include "reloc/node/event_watchdog.h"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -42,6 +45,26 @@ TEST(EventWatchdog, IsNotArmedBeforeTheFirstSignOfLife) {
   std::atomic<int> fired{0};
   EventWatchdog watchdog("p", 0.1, [&](double) { ++fired; });
   std::this_thread::sleep_for(400ms);
+  EXPECT_EQ(fired.load(), 0);
+}
+
+TEST(EventWatchdog, APauseOfTheWholeProcessIsNotASilence) {
+  // SIGSTOP stops the watchdog's thread too: on SIGCONT it must not count the pause.
+  std::atomic<int> fired{0};
+  EventWatchdog watchdog("p", 1.5, [&](double) { ++fired; });
+  watchdog.Pulse();
+  const pid_t child = fork();
+  if (child == 0) {
+    // The child has only this thread: nothing to watch. Stop the parent for 3 s.
+    kill(getppid(), SIGSTOP);
+    sleep(3);
+    kill(getppid(), SIGCONT);
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(child, &status, 0);
+  watchdog.Pulse();
+  std::this_thread::sleep_for(300ms);
   EXPECT_EQ(fired.load(), 0);
 }
 

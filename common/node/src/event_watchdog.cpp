@@ -53,9 +53,19 @@ void EventWatchdog::Run() {
   const auto check = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(std::min(1.0, stall_s_ / 4.0)));
   std::unique_lock<std::mutex> lock(mutex_);
+  Clock::time_point checked = Clock::now();
   while (!stop_cv_.wait_for(lock, check, [this] { return stop_; })) {
+    // Woken far later than asked: the whole process was stopped (SIGSTOP, a debugger), not its
+    // event thread alone. The silence is the pause's: start counting again.
+    const Clock::time_point now = Clock::now();
+    const bool paused = now - checked > 3 * check + std::chrono::seconds(1);
+    checked = now;
     const Clock::rep last = last_ns_.load(std::memory_order_relaxed);
     if (last == 0) continue;  // not armed: nothing written yet
+    if (paused) {
+      Pulse();
+      continue;
+    }
     const double silent_s =
         std::chrono::duration<double>(Clock::now().time_since_epoch() - Clock::duration(last))
             .count();
