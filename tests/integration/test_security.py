@@ -1,8 +1,10 @@
 """DDS Security (docs/security.md): a keystore made by scripts/make-keystore (a CA, an identity
 per service, signed governance and permissions), every stage run with --dds-security.
-- the whole secure pipeline gives the in-process estimates, viewpoint by viewpoint;
-- an outsider cannot get in: a participant without a certificate, and one with a certificate
-  from another CA, receive nothing of a secure run on the same domain while it goes on;
+- the whole secure pipeline gives the in-process estimates, viewpoint by viewpoint, while
+  outsiders keep trying to join it throughout (bench_hostile.py: no certificate, another CA,
+  permissions signed by another CA, permissions that grant nothing, a valid peer that joins and
+  is killed again and again), and none of them receives anything of it (scripts/bench-hostile
+  repeats this run 20 times);
 - a valid service publishing a topic its permissions do not grant is refused (the writer is not
   created: exit 1, the topic named);
 - a permissions document re-signed by the wrong key is rejected at start with a clear message
@@ -14,7 +16,8 @@ import subprocess
 import unittest
 import unittest.mock
 
-from harness import SOURCE_DIR, PipelineTestCase, read_viewpoints, restart_profile, skip_unless
+import bench_hostile
+from harness import SOURCE_DIR, PipelineTestCase, skip_unless
 
 MAKE_KEYSTORE = SOURCE_DIR / "scripts" / "make-keystore"
 WHY_NOT = "openssl is not installed (scripts/setup installs it)" if shutil.which("openssl") is None \
@@ -37,43 +40,23 @@ class SecurityTest(PipelineTestCase):
         patch.start()
         self.addCleanup(patch.stop)
 
-    def outsider(self, name, *args):
-        """A topic-monitor that listens to everything of the run for a while."""
-        summary = self.tmp / f"{name}.json"
-        return self.start("topic-monitor", "--name", name, "--features", "--local-map",
-                          "--estimates", "hybrid", "--timeout-s", "12", "--summary", summary,
-                          *args, name=name), summary
-
-    def test_the_secure_pipeline_gives_the_in_process_estimates(self):
-        # Over UDP only, as the restart tests: on the default profile (shared memory and UDP) a
-        # secure run under a full suite's load stalled before its first viewpoint in about 1 of
-        # 7 suites, one pair of stages never matched (a relocator's local_map reader and SEIF's
-        # writer; once SEIF's inputs), as shared memory in Fast DDS 2.9 at times never matches a
-        # restarted participant (docs/operations.md). Issue 22 tracks the cause.
-        restart_profile(self)
-        self.secure(self.make_keystore("keystore"))
-        out = self.tmp / "secure"
-        evaluator = self.start_pipeline("0.3", out, schemes=SCHEMES)
-        self.assertEqual(evaluator.wait(180), 0, self.outputs())
-        self.assert_same_estimates(read_viewpoints(out / "viewpoints.csv"),
-                                   self.in_process_estimates("0.3", SCHEMES), SCHEMES)
-
-    def test_no_outsider_gets_anything_of_a_secure_run(self):
-        keystore = self.make_keystore("keystore")
-        other = self.make_keystore("other-ca")
-        # Outsiders first (no RELOC_DDS_SECURITY in their environment yet): no certificate, and
-        # a certificate of another CA. They listen for 12 s while the secure run goes on.
-        plain, plain_summary = self.outsider("plain")
-        foreign, foreign_summary = self.outsider("foreign", "--dds-security", other,
-                                                 "--dds-identity", "topic-monitor")
-        self.secure(keystore)
-        self.start_pipeline("0.3", self.tmp / "secure", schemes=SCHEMES)
-        for p, summary in ((plain, plain_summary), (foreign, foreign_summary)):
-            p.wait(30)
-            s = self.read_json(summary)
-            self.assertEqual(s["run_id"], 0, s)  # not even the run's description
-            self.assertEqual(s["viewpoints_complete"], 0, s)
-            self.assertEqual(s["returns"], 0, s)
+    def test_the_secure_pipeline_completes_with_hostile_peers_trying_throughout(self):
+        # Every kind of outsider but churn: with peers killed (leases expiring) among peers that
+        # leave cleanly, Fast DDS 2.9.1 can deadlock a stage's participant (eProsima/Fast-DDS#6502),
+        # which the stage's watchdog turns into exit 75 and a restart (scripts/bench-hostile runs
+        # all five kinds, 20 runs). Without churn no lease expires: the run must complete with
+        # nothing restarted and the in-process estimates.
+        keystores = bench_hostile.make_keystores(self.tmp)
+        self.secure(keystores["run"])
+        kinds = tuple(k for k in bench_hostile.OUTSIDERS if k != "churn")
+        report = bench_hostile.run_once(self, keystores, 1, SCHEMES, kinds)
+        self.assertEqual(report["exit"], 0, report["outputs"])
+        self.assertEqual(report["restarts"], {}, report["outputs"])
+        self.assertEqual(sorted(report["tries"]), sorted(kinds))
+        self.assertTrue(all(n >= 1 for n in report["tries"].values()), report["tries"])
+        self.assertEqual(report["leaks"], 0, report)
+        self.assert_same_estimates(report["rows"], self.in_process_estimates("0.3", SCHEMES),
+                                   SCHEMES)
 
     def test_a_topic_its_permissions_do_not_grant_is_refused(self):
         self.secure(self.make_keystore("keystore"))
