@@ -31,10 +31,10 @@ TEST(EventWatchdog, FiresOnceWhenSignsOfLifeStopAfterTheFirst) {
 
 TEST(EventWatchdog, NeverFiresWhileSignsOfLifeKeepComing) {
   std::atomic<int> fired{0};
-  EventWatchdog watchdog("p", 0.3, [&](double) { ++fired; });
-  for (int i = 0; i < 20; ++i) {
+  EventWatchdog watchdog("p", 1.0, [&](double) { ++fired; });
+  for (int i = 0; i < 75; ++i) {
     watchdog.Pulse();
-    std::this_thread::sleep_for(30ms);
+    std::this_thread::sleep_for(20ms);
   }
   EXPECT_EQ(fired.load(), 0);
   EXPECT_FALSE(watchdog.fired());

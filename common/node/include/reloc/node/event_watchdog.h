@@ -14,15 +14,14 @@
 // counts too. A healthy participant gives one or the other: an idle writer misses its deadline, a
 // busy one writes; a write that blocks on a slow or stopped reader still leaves the deadline
 // timers running. A deadlocked one gives neither once its histories are full. No sign of life for
-// `stall_s` after the first (a pause of the whole process, SIGSTOP or a debugger, does not
-// count): the participant is lost, and on_stall runs (by default: log the
-// reason and exit with kExitDdsStalled at once, without the destructors that would wait for the
-// deadlocked thread, so that the supervisor restarts the stage: compose's restart policy, the
-// rejoin of docs/operations.md).
+// `stall_s` after the first (a pause of the whole process, SIGSTOP or a debugger, does not count):
+// the participant is lost, and on_stall runs. By default it logs the reason and exits with
+// kExitDdsStalled at once, without the destructors that would wait for the deadlocked thread, so
+// that the supervisor restarts the stage (compose's restart policy; the rejoin of
+// docs/operations.md).
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <cstdint>
 #include <functional>
 #include <mutex>
 #include <string>
