@@ -163,12 +163,7 @@ class ComposeFileTest(PipelineTestCase):
             self.assertEqual(env["RELOC_DDS_INTERFACE"], "192.0.2.7", name)
             self.assertEqual(env["RELOC_DDS_DISCOVERY_SERVER"], "", name)
         # Without the interface the file does not resolve: the LAN profile needs it.
-        env = {k: v for k, v in os.environ.items() if k != "RELOC_DDS_INTERFACE"}
-        done = subprocess.run(["docker-compose", "-f", str(COMPOSE), "-f", str(COMPOSE_LAN),
-                               "config", "-q"], capture_output=True, text=True, timeout=60,
-                              env=env)
-        self.assertNotEqual(done.returncode, 0)
-        self.assertIn("RELOC_DDS_INTERFACE", done.stderr)
+        self.assert_refused_without(COMPOSE_LAN, "RELOC_DDS_INTERFACE")
 
     def test_the_secure_override_mounts_each_stage_its_own_identity_and_the_ca_certificates(self):
         keystore = "/srv/reloc/keystore"
@@ -205,12 +200,17 @@ class ComposeFileTest(PipelineTestCase):
             self.assertEqual(set(env["RELOC_DDS_PEERS"].split(",")), set(STAGES), name)
         self.assertEqual(volumes(config["services"]["discovery"]), [])
         # Without the keystore the file does not resolve.
-        env = {k: v for k, v in os.environ.items() if k != "RELOC_KEYSTORE"}
-        done = subprocess.run(["docker-compose", "-f", str(COMPOSE), "-f", str(COMPOSE_SECURE),
+        self.assert_refused_without(COMPOSE_SECURE, "RELOC_KEYSTORE")
+
+    def assert_refused_without(self, override, variable):
+        """docker-compose refuses the base file with `override` when `variable` is unset, and
+        names it."""
+        env = {k: v for k, v in os.environ.items() if k != variable}
+        done = subprocess.run(["docker-compose", "-f", str(COMPOSE), "-f", str(override),
                                "config", "-q"], capture_output=True, text=True, timeout=60,
                               env=env)
         self.assertNotEqual(done.returncode, 0)
-        self.assertIn("RELOC_KEYSTORE", done.stderr)
+        self.assertIn(variable, done.stderr)
 
     def test_the_services_start_the_pipeline_descriptions_processes(self):
         """The compose file is held equal to pipelines/default.textproto (reloc-plan): one service
