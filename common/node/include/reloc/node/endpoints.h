@@ -102,6 +102,7 @@ class Writer {
          QosPreset preset,
          int stream_history = kStreamWriterHistory)
       : participant_(participant),
+        pulses_(preset == QosPreset::kStream),
         listener_(&participant.watchdog()),
         writer_(internal::CreateWriter(participant,
                                        participant.GetTopic<PubSubType>(topic),
@@ -118,7 +119,10 @@ class Writer {
       const Sample& sample, const std::function<bool()>& keep_trying = [] { return true; }) {
     const bool written =
         internal::WriteBlocking(writer_, const_cast<Sample*>(&sample), keep_trying);
-    if (written) participant_.watchdog().Pulse();  // a completed write: a sign of life
+    // A completed stream write: a sign of life, and the start of this writer's deadline timer
+    // (a latched write starts none: it must not arm the watchdog of a source that then only
+    // waits, for consumers or their acknowledgements).
+    if (written && pulses_) participant_.watchdog().Pulse();
     return written;
   }
 
@@ -133,6 +137,7 @@ class Writer {
 
  private:
   Participant& participant_;
+  bool pulses_;
   internal::WriterListener listener_;
   eprosima::fastdds::dds::DataWriter* writer_;
 };

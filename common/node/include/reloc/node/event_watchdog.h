@@ -11,7 +11,8 @@
 //
 // Signs of life: a stream writer offers a deadline (kWriterPulsePeriod), so the event thread
 // reports every writer idle for that long (on_offered_deadline_missed), and every completed write
-// counts too. A healthy participant gives one or the other: an idle writer misses its deadline, a
+// counts too (a stream writer's: a latched one has no deadline, so its write does not arm the
+// watchdog). A healthy participant gives one or the other: an idle writer misses its deadline, a
 // busy one writes; a write that blocks on a slow or stopped reader still leaves the deadline
 // timers running. A deadlocked one gives neither once its histories are full. No sign of life for
 // `stall_s` after the first (a pause of the whole process, SIGSTOP or a debugger, does not count):
