@@ -134,4 +134,23 @@ std::optional<ResumePoint> FindResumePoint(const std::vector<std::string>& expec
   return best;
 }
 
+std::vector<HeardAck> ResumeAcks(const std::vector<std::string>& expected,
+                                 const std::vector<HeardAck>& heard,
+                                 const ResumePoint& point) {
+  std::vector<HeardAck> acks;
+  std::set<std::string> on_run;
+  for (const auto& ack : heard) {
+    if (ack.run_id != point.run_id) continue;
+    acks.push_back(ack);
+    on_run.insert(ack.consumer);
+  }
+  for (const auto& name : expected) {
+    if (on_run.count(name) > 0) continue;
+    for (const auto& [robot, last] : point.last_done) {
+      acks.push_back(HeardAck{point.run_id, name, last, robot});
+    }
+  }
+  return acks;
+}
+
 }  // namespace reloc

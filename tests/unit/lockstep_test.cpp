@@ -5,6 +5,40 @@
 namespace reloc {
 namespace {
 
+TEST(ResumeAcks, AConsumerNotHeardIsBookedAtThePointSoThatTheRunGoesOn) {
+  // SEIF was killed with the source: not heard. The point's viewpoint went out with the killed
+  // source, so the restarted SEIF can only start on the next one; waiting for its
+  // acknowledgement of 1634 would stall the run for good.
+  const std::vector<std::string> expected{"evaluator", "landmark-detector", "seif"};
+  const std::vector<HeardAck> heard{{7, "landmark-detector", 1634, 3},
+                                    {7, "evaluator", 1634, 3},
+                                    {9, "seif", 12, 3}};  // another run's
+  const auto point = FindResumePoint(expected, heard);
+  ASSERT_TRUE(point.has_value());
+  EXPECT_EQ(point->last_done.at(3), 1634u);
+  AckBook book(expected);
+  book.set_robots({{3, 2421}});
+  for (const auto& ack : ResumeAcks(expected, heard, *point)) {
+    book.Record(ack.consumer, ack.robot, ack.seq);
+  }
+  EXPECT_TRUE(book.AllAcknowledged(3, 1634)) << ::testing::PrintToString(book.Missing(3, 1634));
+  EXPECT_FALSE(book.AllAcknowledged(3, 1635));
+}
+
+TEST(ResumeAcks, HeardConsumersKeepWhatTheyAcknowledged) {
+  const std::vector<std::string> expected{"a", "b"};
+  const std::vector<HeardAck> heard{{7, "a", 40, 1}, {7, "b", 38, 1}};
+  const auto point = FindResumePoint(expected, heard);
+  ASSERT_TRUE(point.has_value());
+  const auto acks = ResumeAcks(expected, heard, *point);
+  ASSERT_EQ(acks.size(), 2u);  // nothing added: both were heard
+  AckBook book(expected);
+  book.set_robots({{1, 400}});
+  for (const auto& ack : acks) book.Record(ack.consumer, ack.robot, ack.seq);
+  EXPECT_TRUE(book.AllAcknowledged(1, 38));
+  EXPECT_FALSE(book.AllAcknowledged(1, 39));  // b has not done 39: the source waits for it
+}
+
 TEST(FindResumePoint, NothingHeardIsANewRun) {
   EXPECT_FALSE(FindResumePoint({"seif"}, {}).has_value());
   EXPECT_FALSE(FindResumePoint({"seif"}, {{7, "someone-else", 40}}).has_value());

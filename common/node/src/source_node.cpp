@@ -307,8 +307,8 @@ class SourceNode {
                    last,
                    source->viewpoint_count());
     }
-    for (const auto& ack : heard) {
-      if (ack.run_id == point->run_id) gate_.book().Record(ack.consumer, ack.robot, ack.seq);
+    for (const auto& ack : ResumeAcks(gate_.book().expected(), heard, *point)) {
+      gate_.book().Record(ack.consumer, ack.robot, ack.seq);
     }
     return true;
   }

@@ -84,4 +84,13 @@ struct ResumePoint {
 std::optional<ResumePoint> FindResumePoint(const std::vector<std::string>& expected,
                                            const std::vector<HeardAck>& heard);
 
+// What a resumed source's AckBook starts from: every heard acknowledgement of the point's run,
+// and, for each expected consumer not heard on it, the point itself. The viewpoints up to the
+// point went out with the killed source: a consumer killed too (not heard) starts again on the
+// resumed source's viewpoints and could never acknowledge the point's, so waiting for that would
+// stall the run for good (scripts/soak --mrclam 3: source, SEIF and detector killed within 3 s).
+std::vector<HeardAck> ResumeAcks(const std::vector<std::string>& expected,
+                                 const std::vector<HeardAck>& heard,
+                                 const ResumePoint& point);
+
 }  // namespace reloc
