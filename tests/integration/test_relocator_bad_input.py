@@ -21,6 +21,10 @@ wait-estimate hybrid 1
 global-map 0 0 0 0
 global-map -50 -50 50 50 part=1 parts=2 first=3 count=6 7:7 -20:3 12:-9
 global-map -50 -50 50 50 part=0 parts=2 first=0 count=6 0:0 5:0 0:5
+# DDS orders samples within a topic, not across topics: the map's parts must be in before the
+# next local map for its state to be no-hypothesis (without this pause 1 run in 4 to 8 saw the
+# local map first, and said waiting-for-map).
+sleep 0.5
 # Two features only: nothing to make a triple of.
 local-map 2 1:0:0 2:5:0
 wait-estimate hybrid 2
