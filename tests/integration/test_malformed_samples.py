@@ -176,6 +176,9 @@ class MalformedSamplesTest(PipelineTestCase):
         self.assertIn("global map part refused: landmarks holds 65537 (at most 65536)", relocator)
         self.assertIn("local_map seq 22 rejected: features holds 1048577", relocator)
         self.assertIn("local map 23: repeated or older", relocator)
+        # The oversized truth is a large fragmented sample: under a full suite's load it can be
+        # taken after the script's last line (once in a fresh-clone suite); wait for its line.
+        evaluator.wait_for_line("ground_truth seq 2 rejected", 30)
         ev = evaluator.output()
         self.assertIn("non-finite pose rejected", ev)
         self.assertIn("valid with a non-finite pose, rejected", ev)
