@@ -179,6 +179,12 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
   p.NonNegative(s.laser().range_sigma_m(), "laser.range_sigma_m");
   p.InRange(
       s.laser().bearing_sigma_deg(), 0.0, 180.0, false, "laser.bearing_sigma_deg", "[0, 180]");
+  p.Require(s.laser().field_of_view_deg() > 0.0 && s.laser().field_of_view_deg() <= 360.0,
+            "laser.field_of_view_deg",
+            "must be in (0, 360]");
+  for (const double pd : s.laser().detection_probability()) {
+    p.InRange(pd, 0.0, 1.0, false, "laser.detection_probability", "[0, 1]");
+  }
 
   p.NonNegative(s.odometry().translation_sigma_ratio(), "odometry.translation_sigma_ratio");
   p.NonNegative(s.odometry().rotation_sigma_ratio(), "odometry.rotation_sigma_ratio");

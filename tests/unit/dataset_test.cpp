@@ -3,11 +3,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "reloc/common/config_error.h"
 #include "reloc/common/scenario.h"
 #include "reloc/dataset/dataset_source.h"
 #include "reloc/dataset/mrclam.h"
+#include "reloc/dataset/sensor_model.h"
 
 namespace reloc::dataset {
 namespace {
@@ -225,6 +227,64 @@ TEST(DatasetDirectory, AMissingDatasetSaysWhereItLooked) {
   }
 }
 
+// A robot standing at the origin facing +x for 400 frames. Landmark 6 at 1.5 m ahead is
+// detected in every other frame, landmark 7 at 3.5 m (bearing 0.14 rad) in every fourth, with
+// range errors -0.1, 0, +0.1 in turn; landmark 8 at bearing 0.3 rad (outside every return's
+// bearing, so outside the camera's view) and landmark 9 behind it never are; robot 2 is seen in
+// every frame.
+MrclamRobotData StandingRobot() {
+  MrclamRobotData data;
+  data.robot = 1;
+  data.subject_of_barcode = {{5, 1}, {14, 2}, {63, 6}, {81, 7}, {90, 8}, {91, 9}};
+  data.landmarks = {{6, {1.5, 0.0}},
+                    {7, {3.5, 0.5}},
+                    {8, {2.0 * std::cos(0.3), 2.0 * std::sin(0.3)}},
+                    {9, {-2.0, 0.0}}};
+  data.truth = {{-1.0, Pose2()}, {500.0, Pose2()}};
+  const double noise[3] = {-0.1, 0.0, 0.1};
+  int a = 0, b = 0;
+  for (int k = 0; k < 400; ++k) {
+    const double t = k;
+    data.measurements.push_back({t, 14, 2.0, 0.0});
+    if (k % 2 == 0) data.measurements.push_back({t, 63, 1.5 + noise[a++ % 3], 0.0});
+    if (k % 4 == 0) {
+      data.measurements.push_back(
+          {t, 81, std::hypot(3.5, 0.5) + noise[b++ % 3], std::atan2(0.5, 3.5)});
+    }
+  }
+  return data;
+}
+
+TEST(SensorModel, MeasuresNoiseViewAndDetectionProbabilityAgainstTheTruth) {
+  const SensorModelFit fit = FitSensorModel({StandingRobot()}, 0.01);
+  EXPECT_EQ(fit.frames, 400u);
+  EXPECT_EQ(fit.landmark_returns, 300u);
+  EXPECT_EQ(fit.robot_returns, 400u);
+  EXPECT_NEAR(fit.range_bias_m, 0.0, 1e-9);
+  EXPECT_NEAR(fit.range_sigma_m, 0.14826, 1e-4);  // 1.4826 x a median deviation of 0.1
+  EXPECT_NEAR(fit.range_rms_m, 0.1 * std::sqrt(2.0 / 3.0), 1e-6);
+  EXPECT_NEAR(fit.bearing_sigma_rad, 0.0, 1e-9);
+  EXPECT_NEAR(fit.field_of_view_deg, 2.0 * std::atan2(0.5, 3.5) * 180.0 / M_PI, 1e-6);
+  EXPECT_NEAR(fit.max_range_m, std::hypot(3.5, 0.5) + 0.1, 1e-9);
+  // Bins 0-3: landmark 6 in bin 1 (1 of 2 frames), landmark 7 in bin 3 (1 of 4); landmarks 8 and
+  // 9 are never in view. Bins 0 and 2 hold nothing and take their nearest measured neighbour's.
+  ASSERT_EQ(fit.detection_probability.size(), 4u);
+  EXPECT_EQ(fit.in_view, (std::vector<std::uint64_t>{0, 400, 0, 400}));
+  EXPECT_DOUBLE_EQ(fit.detection_probability[0], 0.5);
+  EXPECT_DOUBLE_EQ(fit.detection_probability[1], 0.5);
+  EXPECT_DOUBLE_EQ(fit.detection_probability[3], 0.25);
+  std::ostringstream json;
+  PrintSensorModel(fit, json);
+  EXPECT_NE(json.str().find("detection_probability: [0.50, 0.50, 0.50, 0.25]"), std::string::npos)
+      << json.str();
+}
+
+TEST(SensorModel, DataWithoutALandmarkReturnIsAClearError) {
+  MrclamRobotData data = StandingRobot();
+  data.measurements = {{1.0, 14, 2.0, 0.0}};
+  EXPECT_THROW(FitSensorModel({data}, 0.01), ConfigError);
+}
+
 // The real data, when it is here (it is not in the repository): Dataset 6, robot 1.
 TEST(MrclamDataset6, Robot1PlaysWithOtherRobotsAsMovingObjects) {
   config::Scenario scenario =
@@ -254,6 +314,29 @@ TEST(MrclamDataset6, Robot1PlaysWithOtherRobotsAsMovingObjects) {
     }
   }
   EXPECT_GT(static_cast<double>(near), 0.95 * static_cast<double>(landmark_returns));
+}
+
+// The camera of Dataset 6 (all five robots), measured against the motion capture: what the
+// scenario's comments and docs quote (`dataset-player --sensor-model --robots 1,2,3,4,5`).
+TEST(MrclamDataset6, TheSensorModelIsACameraThatMissesMoreWithRange) {
+  config::Scenario scenario =
+      LoadScenario(std::string(RELOC_SOURCE_DIR) + "/scenarios/mrclam6-robot1.textproto");
+  std::string dir;
+  try {
+    dir = ResolveDatasetDirectory(scenario);
+  } catch (const ConfigError& e) {
+    GTEST_SKIP() << e.what();
+  }
+  std::vector<MrclamRobotData> robots;
+  for (int r = 1; r <= kMrclamRobots; ++r) robots.push_back(ReadMrclam(dir, r));
+  const SensorModelFit fit = FitSensorModel(robots, scenario.dataset().frame_tolerance_s());
+  EXPECT_GT(fit.frames, 9000u);
+  EXPECT_NEAR(fit.field_of_view_deg, 68.0, 3.0);
+  EXPECT_NEAR(fit.range_rms_m, 0.17, 0.03);
+  EXPECT_NEAR(fit.bearing_rms_rad, 0.011, 0.003);
+  ASSERT_GE(fit.detection_probability.size(), 8u);
+  EXPECT_NEAR(fit.detection_probability[1], 0.5, 0.1);
+  EXPECT_LT(fit.detection_probability[7], 0.5 * fit.detection_probability[1]);
 }
 
 }  // namespace

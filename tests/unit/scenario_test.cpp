@@ -146,6 +146,27 @@ TEST(Scenario, NegativeNoiseIsRejected) {
               HasSubstr("odometry.translation_sigma_ratio"));
 }
 
+TEST(Scenario, TheFieldOfViewAndTheDetectionProbabilitiesAreBounded) {
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_laser()->set_field_of_view_deg(0); }),
+              HasSubstr("laser.field_of_view_deg: must be in (0, 360]"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_laser()->set_field_of_view_deg(361); }),
+              HasSubstr("laser.field_of_view_deg"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) {
+                s.mutable_laser()->add_detection_probability(0.5);
+                s.mutable_laser()->add_detection_probability(1.5);
+              }),
+              HasSubstr("laser.detection_probability: is 1.5, allowed [0, 1]"));
+  EXPECT_THAT(
+      ProblemsAfter([](auto& s) { s.mutable_laser()->add_detection_probability(std::nan("")); }),
+      HasSubstr("laser.detection_probability"));
+  EXPECT_EQ(ProblemsAfter([](auto& s) {
+              s.mutable_laser()->set_field_of_view_deg(68);
+              s.mutable_laser()->add_detection_probability(0.5);
+              s.mutable_laser()->add_detection_probability(0.0);
+            }),
+            "");
+}
+
 TEST(Scenario, AnInvertedBoxAndAPathOutsideTheWorldAreRejected) {
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_world()->mutable_bounds()->set_min_y_m(200); }),
               HasSubstr("world.bounds: min_y_m must be less than max_y_m"));

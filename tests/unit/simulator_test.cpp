@@ -83,6 +83,39 @@ TEST(Simulator, ScansSeeEveryLandmarkAndObjectInRangeAndNothingBeyond) {
   }
 }
 
+TEST(Simulator, AFieldOfViewAndADetectionProbabilityThinTheScans) {
+  config::Scenario scenario = testing::SmallScenario();
+  scenario.mutable_laser()->set_field_of_view_deg(90.0);
+  config::Scenario thinned = scenario;
+  thinned.mutable_laser()->add_detection_probability(1.0);  // below 1 m
+  thinned.mutable_laser()->add_detection_probability(0.5);  // every range beyond
+  Simulator simulator(scenario, 1), sparse(thinned, 1);
+  double in_view = 0.0, detected = 0.0;
+  while (!simulator.done()) {
+    const Viewpoint v = simulator.Next();
+    const Viewpoint w = sparse.Next();
+    const Pose2& robot = v.truth.robot_in_world;
+    std::size_t expected = 0;
+    for (const auto& l : simulator.world().landmarks) {
+      const Eigen::Vector2d d = l.position_m - robot.translation();
+      const double bearing = NormalizeAngle(std::atan2(d.y(), d.x()) - robot.theta());
+      expected += d.norm() <= scenario.laser().max_range_m() && std::abs(bearing) <= M_PI / 4;
+    }
+    std::size_t landmark_returns = 0;
+    for (std::size_t i = 0; i < v.scan.returns.size(); ++i) {
+      // Bearing noise may carry a return just past the edge (0.5 deg sigma here).
+      EXPECT_LE(std::abs(v.scan.returns[i].bearing_rad), M_PI / 4 + 0.05);
+      landmark_returns += v.truth.returns[i].landmark_id >= 0 ? 1 : 0;
+    }
+    EXPECT_NEAR(static_cast<double>(landmark_returns), static_cast<double>(expected), 1.0);
+    in_view += static_cast<double>(v.scan.returns.size());
+    detected += static_cast<double>(w.scan.returns.size());
+  }
+  ASSERT_GT(in_view, 500.0);
+  // Each return survives with probability 0.5 (nearly all are beyond 1 m): 5 binomial sigmas.
+  EXPECT_NEAR(detected, 0.5 * in_view, 5.0 * std::sqrt(0.25 * in_view));
+}
+
 TEST(Simulator, MovingObjectsAppearInScansAndStayInTheWorld) {
   const config::Scenario scenario = testing::PaperScenario();
   Simulator simulator(scenario, 1);

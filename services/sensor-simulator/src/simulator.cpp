@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "reloc/common/scenario.h"
+#include "reloc/common/sensor_model.h"
 #include "reloc/simulator/trajectory.h"
 
 namespace reloc::sim {
@@ -159,6 +160,7 @@ void Simulator::SenseAt(const Pose2& robot_in_world, Scan* scan, GroundTruth* tr
   const double max_range = laser.max_range_m();
   const double bearing_sigma = laser.bearing_sigma_deg() * kDegToRad;
   std::normal_distribution<double> unit(0.0, 1.0);
+  std::uniform_real_distribution<double> detect(0.0, 1.0);
 
   struct Sensed {
     RangeBearing measured;
@@ -170,6 +172,13 @@ void Simulator::SenseAt(const Pose2& robot_in_world, Scan* scan, GroundTruth* tr
     const double range = delta.norm();
     if (range > max_range) return;
     const double bearing = std::atan2(delta.y(), delta.x()) - robot_in_world.theta();
+    if (!InFieldOfView(laser, bearing)) return;
+    // Missed detections: drawn only when the scenario gives a detection probability, so that
+    // a laser that sees every landmark in view draws exactly the noise it always did.
+    if (laser.detection_probability_size() > 0 &&
+        detect(laser_rng_) >= DetectionProbability(laser, range)) {
+      return;
+    }
     const double noisy_range = range + laser.range_sigma_m() * unit(laser_rng_);
     const double noisy_bearing = NormalizeAngle(bearing + bearing_sigma * unit(laser_rng_));
     // A return closer than the noise can place it: the laser reports nothing sensible, drop it.

@@ -105,6 +105,12 @@ inline Eigen::Vector2d ReturnToPoint(const Pose2& robot, const RangeBearing& r) 
   return robot.translation() + r.range_m * Eigen::Vector2d(std::cos(a), std::sin(a));
 }
 
+// The inverse: the return a point of the robot's parent frame would give from `robot`.
+inline RangeBearing PointToReturn(const Pose2& robot, const Eigen::Vector2d& point) {
+  const Eigen::Vector2d d = point - robot.translation();
+  return RangeBearing{d.norm(), NormalizeAngle(std::atan2(d.y(), d.x()) - robot.theta())};
+}
+
 // d ReturnToPoint / d (range, bearing) for a robot heading `theta`: maps a return's noise to the
 // point's covariance, J Q J^T.
 inline Eigen::Matrix2d ReturnJacobian(double theta, const RangeBearing& r) {
