@@ -333,5 +333,40 @@ TEST(LocalMapper, ALandmarkUnobservedOverTheTravelWindowLeavesThePublishedMapAnd
   EXPECT_EQ(run(2.0, 41), 2u) << "A observed again";
 }
 
+TEST(LocalMapper, KnownClosuresPairAReturnItsAssociationLeavesUnpairedWithItsOldLandmark) {
+  // A robot at rest sees landmark A (label 6) 3 m ahead; at viewpoint 11 its odometry reports a
+  // turn of 0.3 rad that never happened, with sigmas too small to doubt it, so from then on A's
+  // return lands 0.9 m from A's estimate and fails the gate. Its own association maps A again;
+  // with closures known it pairs the return with A. A label of -1 (a mover) gets no help.
+  const auto run = [&](bool closures, std::int64_t label, int* a) {
+    LocalMapper mapper(config::Seif(), PreciseLaser());
+    LocalMapUpdate update;
+    for (int t = 1; t <= 20; ++t) {
+      const StampedSeq stamp = StampAt(t, 0.25);
+      const OdometryStep step = PreciseStep(stamp, Pose2(0.0, 0.0, t == 11 ? 0.3 : 0.0));
+      const Features f = FeaturesAt(stamp, {Eigen::Vector2d(3.0, 0.0)});
+      update =
+          closures ? mapper.ProcessWithKnownClosures(step, f, {label}) : mapper.Process(step, f);
+      if (t == 10) *a = update.return_landmarks[0];  // A, mapped by now
+    }
+    EXPECT_EQ(mapper.stats().lost_steps, 0u);
+    return std::make_pair(mapper.filter().landmark_count(), update.return_landmarks[0]);
+  };
+  int a = -1;
+  const auto own = run(false, 6, &a);
+  ASSERT_GE(a, 0);
+  EXPECT_EQ(own.first, 2) << "its own association maps A again";
+  EXPECT_NE(own.second, a);
+  const auto known = run(true, 6, &a);
+  EXPECT_EQ(known.first, 1);
+  EXPECT_EQ(known.second, a) << "the return is paired with A";
+  EXPECT_EQ(run(true, -1, &a).first, 2) << "no label, no closure";
+  LocalMapper mapper(config::Seif(), PreciseLaser());
+  const StampedSeq stamp = StampAt(1, 0.25);
+  EXPECT_THROW(mapper.ProcessWithKnownClosures(
+                   PreciseStep(stamp, Pose2()), FeaturesAt(stamp, {Eigen::Vector2d(3.0, 0.0)}), {}),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace reloc::seif

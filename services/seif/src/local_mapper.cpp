@@ -106,9 +106,22 @@ LocalMapUpdate LocalMapper::ProcessWithKnownCorrespondences(
   return Associate(odometry, features, &labels);
 }
 
+LocalMapUpdate LocalMapper::ProcessWithKnownClosures(const OdometryStep& odometry,
+                                                     const Features& features,
+                                                     const std::vector<std::int64_t>& labels) {
+  if (labels.size() != features.returns.size()) {
+    throw std::invalid_argument("ProcessWithKnownClosures: one label per return");
+  }
+  return Associate(odometry, features, &labels, true);
+}
+
 LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
                                       const Features& features,
-                                      const std::vector<std::int64_t>* labels) {
+                                      const std::vector<std::int64_t>* given,
+                                      bool closures_only) {
+  // The known correspondences; with closures_only the labels only close loops below.
+  const std::vector<std::int64_t>* labels = closures_only ? nullptr : given;
+  const std::vector<std::int64_t>* closure_labels = closures_only ? given : nullptr;
   ++stats_.viewpoints;
   const std::uint64_t seq = features.stamp.seq;
   const double t_s = static_cast<double>(features.stamp.stamp_ns) * 1e-9;
@@ -237,6 +250,10 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
     const RangeBearing& z = features.returns[i];
     const Eigen::Vector2d& point = points[i];
     int k = update.return_landmarks[i];
+    if (k < 0 && closure_labels != nullptr) {
+      k = KnownClosure((*closure_labels)[i], update.return_landmarks);
+      update.return_landmarks[i] = k;
+    }
     if (k >= 0) {
       ++stats_.associations;
     } else if (labels != nullptr) {
@@ -268,6 +285,9 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
       }
       if (match->sightings < options_.provisional_sightings()) continue;
       k = seif_.AddLandmark(point);
+      if (closure_labels != nullptr && (*closure_labels)[i] >= 0) {
+        landmark_of_label_.emplace((*closure_labels)[i], k);
+      }
       match->last_seq = 0;  // promoted: dropped below without counting
       match->sightings = 0;
       AddLandmarkRecord(seq, t_s);
@@ -302,6 +322,14 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
   std::sort(out.observed_ids.begin(), out.observed_ids.end());
   out.return_landmarks = std::move(update.return_landmarks);
   return out;
+}
+
+int LocalMapper::KnownClosure(std::int64_t label, const std::vector<std::int32_t>& paired) const {
+  if (label < 0) return -1;
+  const auto known = landmark_of_label_.find(label);
+  if (known == landmark_of_label_.end() || !landmarks_[known->second].alive) return -1;
+  const bool taken = std::find(paired.begin(), paired.end(), known->second) != paired.end();
+  return taken ? -1 : known->second;
 }
 
 void LocalMapper::Record(int k, const Eigen::Vector2d& point, double t_s) {

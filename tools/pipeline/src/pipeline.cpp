@@ -76,8 +76,7 @@ ViewpointResult InProcessPipeline::Next() {
   result.seq = v.scan.stamp.seq;
   result.true_robot_in_world = v.truth.robot_in_world;
   const auto start = std::chrono::steady_clock::now();
-  result.local_map =
-      seif::ToLocalMap(MapViewpoint(impl_->mapper, v, features, impl_->oracles));
+  result.local_map = seif::ToLocalMap(MapViewpoint(impl_->mapper, v, features, impl_->oracles));
   result.seif_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   for (auto& relocator : impl_->relocators) {
@@ -87,6 +86,7 @@ ViewpointResult InProcessPipeline::Next() {
 }
 
 std::string OraclesName(const Oracles& oracles) {
+  if (oracles.closure) return "closure";
   if (oracles.detector && oracles.association) return "both";
   if (oracles.detector) return "detector";
   if (oracles.association) return "association";
@@ -94,10 +94,11 @@ std::string OraclesName(const Oracles& oracles) {
 }
 
 bool ParseOracles(const std::string& name, Oracles* oracles) {
-  for (const Oracles o : {Oracles{false, false},
-                          Oracles{true, false},
-                          Oracles{false, true},
-                          Oracles{true, true}}) {
+  for (const Oracles o : {Oracles{false, false, false},
+                          Oracles{true, false, false},
+                          Oracles{false, true, false},
+                          Oracles{true, true, false},
+                          Oracles{false, false, true}}) {
     if (name == OraclesName(o)) {
       *oracles = o;
       return true;
@@ -142,9 +143,17 @@ seif::LocalMapUpdate MapViewpoint(seif::LocalMapper& mapper,
                                   const SensorViewpoint& v,
                                   const Features& features,
                                   const Oracles& oracles) {
-  return oracles.association
-             ? mapper.ProcessWithKnownCorrespondences(v.odometry, features, TrueLabels(v, features))
-             : mapper.Process(v.odometry, features);
+  if (oracles.association) {
+    return mapper.ProcessWithKnownCorrespondences(v.odometry, features, TrueLabels(v, features));
+  }
+  if (oracles.closure) {
+    std::vector<std::int64_t> landmarks;  // the true landmark of each return, -1 for a mover
+    landmarks.reserve(features.scan_indices.size());
+    for (const auto i : features.scan_indices)
+      landmarks.push_back(v.truth.returns.at(i).landmark_id);
+    return mapper.ProcessWithKnownClosures(v.odometry, features, landmarks);
+  }
+  return mapper.Process(v.odometry, features);
 }
 
 std::unique_ptr<SensorSource> MakeSensorSource(const config::Scenario& scenario,

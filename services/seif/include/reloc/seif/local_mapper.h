@@ -82,6 +82,14 @@ class LocalMapper {
   LocalMapUpdate ProcessWithKnownCorrespondences(const OdometryStep& odometry,
                                                  const Features& features,
                                                  const std::vector<std::int64_t>& labels);
+  // Its own association, with loop closures known: a return that its association leaves
+  // unpaired, whose label (`labels[i]`, or -1: none) created a landmark before, is paired with
+  // that landmark (if alive and not paired this viewpoint), whatever the gate says; a landmark a
+  // labelled return creates is that label's. For evaluation only (the tools' closure oracle,
+  // labels from ground truth): what closing loops would buy, apart from the rest of association.
+  LocalMapUpdate ProcessWithKnownClosures(const OdometryStep& odometry,
+                                          const Features& features,
+                                          const std::vector<std::int64_t>& labels);
   // A viewpoint without features: the robot moved. The map observes nothing new.
   LocalMapUpdate Coast(const OdometryStep& odometry);
   // A viewpoint whose odometry never arrived: the robot moved by an unknown step. Predicts the
@@ -101,9 +109,12 @@ class LocalMapper {
     std::uint64_t last_seq = 0;
   };
   bool Move(const OdometryStep& odometry);
+  // given: known correspondences (every return's object), or with `closures_only` the labels
+  // of ProcessWithKnownClosures; nullptr: the mapper's own association.
   LocalMapUpdate Associate(const OdometryStep& odometry,
                            const Features& features,
-                           const std::vector<std::int64_t>* labels);
+                           const std::vector<std::int64_t>* given,
+                           bool closures_only = false);
   // The dead-reckoning variance and path length a (predicted) step adds.
   void AccrueOdometry(const OdometryStep& step);
   // The landmarks observed in the last viewpoints and the active ones, ascending, once each.
@@ -117,6 +128,8 @@ class LocalMapper {
                               const Features& features,
                               std::vector<double>* reach_m);
   void AddLandmarkRecord(std::uint64_t seq, double t_s);
+  // ProcessWithKnownClosures: the landmark `label` created, if alive and not in `paired`; -1.
+  int KnownClosure(std::int64_t label, const std::vector<std::int32_t>& paired) const;
   void Record(int k, const Eigen::Vector2d& point, double t_s);
   // Merges the landmarks observed now with any live landmark within the resolution radius.
   void MergeUnresolved(const std::vector<int>& observed);
@@ -144,7 +157,7 @@ class LocalMapper {
   std::vector<std::vector<int>> recent_;  // landmarks observed in each of the last viewpoints
   MapperStats stats_;
   OdometryStep last_step_;  // the last applied odometry: a lost step's prediction
-  std::map<std::int64_t, int> landmark_of_label_;  // known correspondences only
+  std::map<std::int64_t, int> landmark_of_label_;  // known correspondences or closures only
 };
 
 }  // namespace reloc::seif

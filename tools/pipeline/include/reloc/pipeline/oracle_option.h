@@ -15,8 +15,10 @@ inline CLI::Option* AddOracleOption(CLI::App& app, Oracles* oracles) {
           "--oracle",
           [oracles](const std::string& name) { ParseOracles(name, oracles); },
           "Ablation, evaluation only: none, detector (only true landmark returns reach SEIF), "
-          "association (SEIF told which object each return is), both")
-      ->check(CLI::IsMember({"none", "detector", "association", "both"}));
+          "association (SEIF told which object each return is), both, closure (SEIF's own "
+          "association, but a landmark return it leaves unpaired is paired with the landmark "
+          "its true landmark made before: loop closure known)")
+      ->check(CLI::IsMember({"none", "detector", "association", "both", "closure"}));
 }
 
 }  // namespace reloc::pipeline

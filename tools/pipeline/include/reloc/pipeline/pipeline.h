@@ -35,9 +35,13 @@ struct Oracles {
   // SEIF is told which object each return came from (known correspondences), and still
   // estimates the robot and the landmark positions.
   bool association = false;
+  // SEIF's own association, with loop closures known: a landmark return it leaves unpaired is
+  // paired with the landmark its true landmark created before (LocalMapper::
+  // ProcessWithKnownClosures; movers get no such help). Not with the two above.
+  bool closure = false;
 };
 
-// "none", "detector", "association", "both" (the names the tools' --oracle takes).
+// "none", "detector", "association", "both", "closure" (the names the tools' --oracle takes).
 std::string OraclesName(const Oracles& oracles);
 bool ParseOracles(const std::string& name, Oracles* oracles);
 
@@ -73,7 +77,8 @@ Features FeaturesOf(const SensorViewpoint& v,
 // offset past every landmark id): the labels of SEIF's known-correspondence ablation.
 std::vector<std::int64_t> TrueLabels(const SensorViewpoint& v, const Features& features);
 // One viewpoint of the mapper: Process, or with oracles.association the known-correspondence
-// update labelled by TrueLabels.
+// update labelled by TrueLabels, or with oracles.closure the known-closure one (each return's
+// true landmark, -1 for a mover).
 seif::LocalMapUpdate MapViewpoint(seif::LocalMapper& mapper,
                                   const SensorViewpoint& v,
                                   const Features& features,
