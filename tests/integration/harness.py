@@ -16,6 +16,10 @@ import unittest.mock
 
 BIN_DIR = pathlib.Path(os.environ.get("RELOC_BIN_DIR", "../../build/bin")).resolve()
 SOURCE_DIR = pathlib.Path(os.environ.get("RELOC_SOURCE_DIR", "../..")).resolve()
+# MR.CLAM Dataset 6, where the dataset player finds it ($RELOC_DATA_DIR, else the shared data
+# folder beside the project); the tests that read it are skipped when it is not there.
+DATA_DIR = pathlib.Path(os.environ.get("RELOC_DATA_DIR", SOURCE_DIR.parent / "shared" / "data"))
+MRCLAM_DATASET6 = DATA_DIR / "mrclam" / "MRCLAM_Dataset6"
 DOMAIN = os.environ.get("RELOC_TEST_DOMAIN", "42")
 
 

@@ -10,16 +10,13 @@ it is not there (it is outside the repository, unlike a tool scripts/setup insta
 - a malformed data file stops the player before any DDS, with the file and line named;
 - a missing dataset says where it was looked for."""
 
-import os
-import pathlib
 import shutil
 import unittest
 
+from harness import MRCLAM_DATASET6 as DATASET
 from harness import SOURCE_DIR, PipelineTestCase, read_viewpoints
 
 SCENARIO = SOURCE_DIR / "scenarios" / "mrclam6-robot1.textproto"
-DATA = pathlib.Path(os.environ.get("RELOC_DATA_DIR", SOURCE_DIR.parent / "shared" / "data"))
-DATASET = DATA / "mrclam" / "MRCLAM_Dataset6"
 SCHEMES = ("hybrid", "depth-first")
 CONFIG_ERROR_EXIT = 2
 

@@ -4,14 +4,17 @@ every stage SIGKILLed and restarted at a random moment (the simulator with --res
 evaluator continuing its record from its journal), one host's link cut for 5 s, 10 % of one host's packets dropped for a while.
 The pipeline completes; no viewpoint is missing from the evaluator's record (gaps by sequence
 number); the hybrid relocates again after its restart and after SEIF's; the simulator's and
-detector's resident memory stays flat; no shared-memory segment is left behind."""
+detector's resident memory stays flat; no shared-memory segment is left behind. The same with a
+real robot as the source (MR.CLAM Dataset 6, robot 1's first 400 s; skipped without the data):
+nothing missing (scripts/soak --mrclam R for whole robots)."""
 
 import os
+import re
 import unittest
 
 import netns
 import soak
-from harness import DOMAIN, PipelineTestCase, skip_unless
+from harness import DOMAIN, MRCLAM_DATASET6, PipelineTestCase, skip_unless
 
 WHY_NOT = netns.available()
 LEGS = int(os.environ.get("RELOC_SOAK_LEGS", "3"))
@@ -46,6 +49,28 @@ class SoakTest(PipelineTestCase):
         # SEIF's map grows, but its writer no longer keeps thousands of local maps (it grew by
         # 15 MB over 300 viewpoints of this run when it did).
         self.assertLess(r["memory"]["seif"]["growth_mb"], 10.0, text)
+        self.assertEqual(r["shm_left"], [], text)
+        self.assertEqual(run.net.leftovers(), [])
+
+    def test_a_real_robot_as_the_source_survives_kills_a_cut_link_and_packet_loss(self):
+        # The dataset-player on MR.CLAM Dataset 6 (robot 1's first 400 s: about 450 viewpoints),
+        # every stage killed and restarted once, a cut link and drops: nothing missing.
+        if not (MRCLAM_DATASET6 / "Barcodes.dat").exists():
+            self.skipTest(f"no MR.CLAM Dataset 6 at {MRCLAM_DATASET6}")
+        scenario = re.sub(r"(?m)^(\s*robot: 1)$", r"\1\n  duration_s: 400",
+                          soak.mrclam_scenario(1), count=1)
+        run = soak.Soak(self, f"rr{DOMAIN}", f"10.234.{DOMAIN}", legs=0, drops=[0.10], kills=1,
+                        cut_s=5, seed=SEED, scenario=scenario)
+        self.addCleanup(run.net.destroy)
+        r = run.run(self.tmp / "out-mrclam")
+        text = soak.format_report(r)
+        print(text)
+        self.assertEqual(r["exit_code"], 0, text + "\n" + self.outputs())
+        self.assertTrue(r["summary"]["complete"], text)
+        self.assertGreater(r["viewpoints"], 300, text)
+        for scheme, s in r["summary"]["schemes"].items():
+            self.assertEqual(s["viewpoints"], r["viewpoints"], f"{scheme}\n{text}")
+            self.assertEqual(s["missing"], 0, f"{scheme}\n{text}")
         self.assertEqual(r["shm_left"], [], text)
         self.assertEqual(run.net.leftovers(), [])
 

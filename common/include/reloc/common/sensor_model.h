@@ -1,8 +1,7 @@
 #pragma once
 // What the scenario's laser section says a scan sees: its field of view and the probability
-// that a landmark in view is detected at a range. The simulator draws its scans with it; the
-// local mapper reads a landmark in view but not detected as evidence (config::Seif's
-// unpublish_missed_probability). No DDS.
+// that a landmark or object in view is detected at a range (the simulator draws its scans with
+// it; `dataset-player --sensor-model` measures both on real data). No DDS.
 
 #include "scenario.pb.h"
 
