@@ -285,16 +285,22 @@ TEST(SensorModel, DataWithoutALandmarkReturnIsAClearError) {
   EXPECT_THROW(FitSensorModel({data}, 0.01), ConfigError);
 }
 
-// The real data, when it is here (it is not in the repository): Dataset 6, robot 1.
-TEST(MrclamDataset6, Robot1PlaysWithOtherRobotsAsMovingObjects) {
-  config::Scenario scenario =
-      LoadScenario(std::string(RELOC_SOURCE_DIR) + "/scenarios/mrclam6-robot1.textproto");
-  std::string dir;
-  try {
-    dir = ResolveDatasetDirectory(scenario);
-  } catch (const ConfigError& e) {
-    GTEST_SKIP() << e.what();
+// The real data, when it is here (it is not in the repository): Dataset 6, robot 1's scenario.
+class MrclamDataset6 : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scenario = LoadScenario(std::string(RELOC_SOURCE_DIR) + "/scenarios/mrclam6-robot1.textproto");
+    try {
+      dir = ResolveDatasetDirectory(scenario);
+    } catch (const ConfigError& e) {
+      GTEST_SKIP() << e.what();
+    }
   }
+  config::Scenario scenario;
+  std::string dir;
+};
+
+TEST_F(MrclamDataset6, Robot1PlaysWithOtherRobotsAsMovingObjects) {
   DatasetSource source(scenario, dir, 1);
   EXPECT_GT(source.viewpoint_count(), 1000u);
   EXPECT_EQ(source.global_map().landmarks.size(), 15u);
@@ -318,15 +324,7 @@ TEST(MrclamDataset6, Robot1PlaysWithOtherRobotsAsMovingObjects) {
 
 // The camera of Dataset 6 (all five robots), measured against the motion capture: what the
 // scenario's comments and docs quote (`dataset-player --sensor-model --robots 1,2,3,4,5`).
-TEST(MrclamDataset6, TheSensorModelIsACameraThatMissesMoreWithRange) {
-  config::Scenario scenario =
-      LoadScenario(std::string(RELOC_SOURCE_DIR) + "/scenarios/mrclam6-robot1.textproto");
-  std::string dir;
-  try {
-    dir = ResolveDatasetDirectory(scenario);
-  } catch (const ConfigError& e) {
-    GTEST_SKIP() << e.what();
-  }
+TEST_F(MrclamDataset6, TheSensorModelIsACameraThatMissesMoreWithRange) {
   std::vector<MrclamRobotData> robots;
   for (int r = 1; r <= kMrclamRobots; ++r) robots.push_back(ReadMrclam(dir, r));
   const SensorModelFit fit = FitSensorModel(robots, scenario.dataset().frame_tolerance_s());
