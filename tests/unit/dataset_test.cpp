@@ -279,6 +279,15 @@ TEST(SensorModel, MeasuresNoiseViewAndDetectionProbabilityAgainstTheTruth) {
       << json.str();
 }
 
+TEST(SensorModel, FramesTheMotionCaptureDoesNotCoverAreLeftOut) {
+  MrclamRobotData data = StandingRobot();
+  data.measurements.push_back({600.0, 63, 9.0, 0.0});  // after the truth ends: not compared
+  const SensorModelFit fit = FitSensorModel({data}, 0.01);
+  EXPECT_EQ(fit.frames, 400u);
+  EXPECT_EQ(fit.landmark_returns, 300u);
+  EXPECT_NEAR(fit.max_range_m, std::hypot(3.5, 0.5) + 0.1, 1e-9);
+}
+
 TEST(SensorModel, DataWithoutALandmarkReturnIsAClearError) {
   MrclamRobotData data = StandingRobot();
   data.measurements = {{1.0, 14, 2.0, 0.0}};

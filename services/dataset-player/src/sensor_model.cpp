@@ -42,6 +42,11 @@ double TrimmedRms(const std::vector<double>& v, double median, double sigma) {
   return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
 }
 
+// Whether the motion capture covers time t (outside, InterpolatePose holds the end pose).
+bool Covered(const MrclamRobotData& data, double t) {
+  return !data.truth.empty() && t >= data.truth.front().t && t <= data.truth.back().t;
+}
+
 // The measurements of one frame: [begin, end) of a robot's measurements.
 template <typename F>
 void ForEachFrame(const MrclamRobotData& data, double tolerance_s, F&& frame) {
@@ -63,10 +68,9 @@ SensorModelFit FitSensorModel(const std::vector<MrclamRobotData>& robots,
   double widest = 0.0;
   // First pass: the noise, the view's extent.
   for (const auto& data : robots) {
-    if (data.truth.empty()) continue;
     for (const auto& m : data.measurements) {
       const auto subject = data.subject_of_barcode.find(m.barcode);
-      if (subject == data.subject_of_barcode.end()) continue;
+      if (subject == data.subject_of_barcode.end() || !Covered(data, m.t)) continue;
       widest = std::max(widest, std::abs(m.bearing_rad));
       fit.max_range_m = std::max(fit.max_range_m, m.range_m);
       const auto landmark = data.landmarks.find(subject->second);
@@ -93,8 +97,8 @@ SensorModelFit FitSensorModel(const std::vector<MrclamRobotData>& robots,
   const auto bins = static_cast<std::size_t>(std::floor(fit.max_range_m)) + 1;
   std::vector<std::uint64_t> in_view(bins, 0), detected(bins, 0);
   for (const auto& data : robots) {
-    if (data.truth.empty()) continue;
     ForEachFrame(data, frame_tolerance_s, [&](std::size_t begin, std::size_t end) {
+      if (!Covered(data, data.measurements[begin].t)) return;
       ++fit.frames;
       std::set<int> seen;
       for (std::size_t i = begin; i < end; ++i) {

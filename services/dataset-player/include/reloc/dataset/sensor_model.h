@@ -1,9 +1,9 @@
 #pragma once
 // The sensor model of a recorded dataset, measured against its motion capture: what the
 // scenario's laser section should say for the data (scenarios/mrclam6-robot1.textproto). Per
-// camera frame (the measurements of one time stamp, within frame_tolerance_s), the robot's
-// true pose is interpolated at the frame's time and every landmark return is compared with the
-// range and bearing the true landmark would give:
+// camera frame (the measurements of one time stamp, within frame_tolerance_s) that the motion
+// capture covers, the robot's true pose is interpolated at the frame's time and every landmark
+// return is compared with the range and bearing the true landmark would give:
 //   range / bearing noise  robust standard deviations of the errors (1.4826 x the median
 //                          absolute deviation: a few returns of a frame stamped late or a
 //                          barcode misread must not widen it), and their medians (bias);
