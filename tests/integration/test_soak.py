@@ -53,7 +53,7 @@ class SoakTest(PipelineTestCase):
         self.assertEqual(run.net.leftovers(), [])
 
     def test_a_real_robot_as_the_source_survives_kills_a_cut_link_and_packet_loss(self):
-        # The dataset-player on MR.CLAM Dataset 6 (robot 1's first 400 s: about 450 viewpoints),
+        # The dataset-player on MR.CLAM Dataset 6 (robot 1's first 400 s: about 500 viewpoints),
         # every stage killed and restarted once, a cut link and drops: nothing missing.
         if not (MRCLAM_DATASET6 / "Barcodes.dat").exists():
             self.skipTest(f"no MR.CLAM Dataset 6 at {MRCLAM_DATASET6}")
