@@ -6,8 +6,10 @@ import csv
 import json
 import os
 import pathlib
+import shutil
 import signal
 import subprocess
+import sys
 import tempfile
 import threading
 import time
@@ -164,6 +166,19 @@ class PipelineTestCase(unittest.TestCase):
     def setUp(self):
         self.processes = []
         self.tmp = pathlib.Path(tempfile.mkdtemp(prefix="reloc-test-"))
+        # Registered first, so run last (after tearDown and every other cleanup).
+        self.addCleanup(self._remove_tmp_if_passed)
+
+    def _remove_tmp_if_passed(self):
+        """The test's folder (logs, plans, keystores with their CA keys) goes once the test has
+        passed or was skipped; a failed test's stays for its logs (and RELOC_KEEP_TMP=1 keeps
+        every one)."""
+        result = getattr(getattr(self, "_outcome", None), "result", None)
+        failed = result is None or any(t is self for t, _ in (*result.errors, *result.failures))
+        if failed or os.environ.get("RELOC_KEEP_TMP"):
+            print(f"{self.id()}: its files are in {self.tmp}", file=sys.stderr)
+            return
+        shutil.rmtree(self.tmp, ignore_errors=True)
 
     def tearDown(self):
         # SIGINT first: a participant that exits cleanly removes its shared-memory segments
