@@ -152,8 +152,7 @@ void DatasetSource::Cut(const MrclamRobotData& data) {
   const auto& m = data.measurements;
   while (i < m.size() && m[i].t < start) ++i;
   while (i < m.size() && m[i].t <= end) {
-    std::size_t j = i;
-    while (j < m.size() && m[j].t - m[i].t <= d.frame_tolerance_s()) ++j;
+    const std::size_t j = FrameEnd(m, i, d.frame_tolerance_s());
     const double t = m[i].t;
     ++counts_.frames;
     const Pose2 motion = IntegrateOdometry(data.odometry, last_t, t);

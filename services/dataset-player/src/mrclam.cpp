@@ -141,6 +141,16 @@ Pose2 InterpolatePose(const std::vector<MrclamPose>& truth, double t) {
   return Pose2(xy.x(), xy.y(), NormalizeAngle(theta));
 }
 
+std::size_t FrameEnd(const std::vector<MrclamMeasurement>& measurements,
+                     std::size_t begin,
+                     double tolerance_s) {
+  std::size_t end = begin + 1;
+  while (end < measurements.size() && measurements[end].t - measurements[begin].t <= tolerance_s) {
+    ++end;
+  }
+  return end;
+}
+
 Pose2 IntegrateOdometry(const std::vector<MrclamOdometry>& odometry, double t0, double t1) {
   Pose2 motion;  // identity
   // The command in force at t0: the last one at or before it.

@@ -50,10 +50,8 @@ bool Covered(const MrclamRobotData& data, double t) {
 // The measurements of one frame: [begin, end) of a robot's measurements.
 template <typename F>
 void ForEachFrame(const MrclamRobotData& data, double tolerance_s, F&& frame) {
-  const auto& m = data.measurements;
-  for (std::size_t i = 0; i < m.size();) {
-    std::size_t j = i + 1;
-    while (j < m.size() && m[j].t - m[i].t <= tolerance_s) ++j;
+  for (std::size_t i = 0; i < data.measurements.size();) {
+    const std::size_t j = FrameEnd(data.measurements, i, tolerance_s);
     frame(i, j);
     i = j;
   }

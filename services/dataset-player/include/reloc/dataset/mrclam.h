@@ -50,6 +50,12 @@ MrclamRobotData ReadMrclam(const std::string& directory, int robot);
 // clamped to the first / last sample outside their span. `truth` must not be empty.
 Pose2 InterpolatePose(const std::vector<MrclamPose>& truth, double t);
 
+// A camera frame: the measurements of one time stamp, those within tolerance_s of the first.
+// Returns the end of the frame that starts at measurements[begin] (begin < size).
+std::size_t FrameEnd(const std::vector<MrclamMeasurement>& measurements,
+                     std::size_t begin,
+                     double tolerance_s);
+
 // The motion from t0 to t1 (t0 <= t1) in the robot frame at t0, integrating the velocities
 // exactly (each command holds until the next one's time; before the first: at rest).
 Pose2 IntegrateOdometry(const std::vector<MrclamOdometry>& odometry, double t0, double t1);
