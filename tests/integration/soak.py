@@ -43,11 +43,13 @@ def zigzag_scenario(legs):
     return text.replace('name: "paper"', f'name: "soak-{legs}-legs"')
 
 
-def mrclam_scenario(robot):
-    """A real robot as the source: scenarios/mrclam6-robot1.textproto with dataset.robot set
-    (the dataset-player plays UTIAS MR.CLAM Dataset 6 from the shared data folder)."""
+def mrclam_scenario(robot, duration_s=0):
+    """A real robot as the source: scenarios/mrclam6-robot1.textproto with dataset.robot set,
+    and dataset.duration_s when given (the dataset-player plays UTIAS MR.CLAM Dataset 6 from the
+    shared data folder)."""
     text = (SOURCE_DIR / "scenarios" / "mrclam6-robot1.textproto").read_text()
-    text = re.sub(r"(?m)^(\s*robot:) 1$", rf"\1 {robot}", text, count=1)
+    duration = f"\n  duration_s: {duration_s}" if duration_s else ""
+    text = re.sub(r"(?m)^(\s*robot:) 1$", rf"\1 {robot}{duration}", text, count=1)
     return re.sub(r'(?m)^name: "mrclam6-robot1"', f'name: "mrclam6-robot{robot}"', text, count=1)
 
 

@@ -9,7 +9,6 @@ real robot as the source (MR.CLAM Dataset 6, robot 1's first 400 s; skipped with
 nothing missing (scripts/soak --mrclam R for whole robots)."""
 
 import os
-import re
 import unittest
 
 import netns
@@ -24,11 +23,12 @@ SEED = int(os.environ.get("RELOC_SOAK_SEED", "1"))
 @skip_unless(WHY_NOT)
 class SoakTest(PipelineTestCase):
 
-    def test_the_pipeline_survives_kills_a_cut_link_and_packet_loss(self):
-        run = soak.Soak(self, f"rs{DOMAIN}", f"10.233.{DOMAIN}", legs=LEGS, drops=[0.10],
-                        kills=1, cut_s=5, seed=SEED)
+    def soak(self, run, out):
+        """Runs `run` into `out`, prints its report and checks what every soak must give: the
+        pipeline completed, every scheme's record has every viewpoint and none missing, nothing
+        left in /dev/shm or of the namespaces. Returns the report and its text."""
         self.addCleanup(run.net.destroy)
-        r = run.run(self.tmp / "out")
+        r = run.run(out)
         text = soak.format_report(r)
         print(text)
         self.assertEqual(r["exit_code"], 0, text + "\n" + self.outputs())
@@ -36,6 +36,14 @@ class SoakTest(PipelineTestCase):
         for scheme, s in r["summary"]["schemes"].items():
             self.assertEqual(s["viewpoints"], r["viewpoints"], f"{scheme}\n{text}")
             self.assertEqual(s["missing"], 0, f"{scheme}\n{text}")
+        self.assertEqual(r["shm_left"], [], text)
+        self.assertEqual(run.net.leftovers(), [])
+        return r, text
+
+    def test_the_pipeline_survives_kills_a_cut_link_and_packet_loss(self):
+        r, text = self.soak(soak.Soak(self, f"rs{DOMAIN}", f"10.233.{DOMAIN}", legs=LEGS,
+                                      drops=[0.10], kills=1, cut_s=5, seed=SEED),
+                            self.tmp / "out")
         # The record is whole although the evaluator that wrote it is not the first one.
         self.assertEqual(r["memory"]["evaluator"]["instances"], 2, text)
         hybrid = r["summary"]["schemes"]["hybrid"]
@@ -49,31 +57,17 @@ class SoakTest(PipelineTestCase):
         # SEIF's map grows, but its writer no longer keeps thousands of local maps (it grew by
         # 15 MB over 300 viewpoints of this run when it did).
         self.assertLess(r["memory"]["seif"]["growth_mb"], 10.0, text)
-        self.assertEqual(r["shm_left"], [], text)
-        self.assertEqual(run.net.leftovers(), [])
 
     def test_a_real_robot_as_the_source_survives_kills_a_cut_link_and_packet_loss(self):
         # The dataset-player on MR.CLAM Dataset 6 (robot 1's first 400 s: about 500 viewpoints),
         # every stage killed and restarted once, a cut link and drops: nothing missing.
         if not (MRCLAM_DATASET6 / "Barcodes.dat").exists():
             self.skipTest(f"no MR.CLAM Dataset 6 at {MRCLAM_DATASET6}")
-        scenario = re.sub(r"(?m)^(\s*robot: 1)$", r"\1\n  duration_s: 400",
-                          soak.mrclam_scenario(1), count=1)
-        run = soak.Soak(self, f"rr{DOMAIN}", f"10.234.{DOMAIN}", legs=0, drops=[0.10], kills=1,
-                        cut_s=5, seed=SEED, scenario=scenario)
-        self.addCleanup(run.net.destroy)
-        r = run.run(self.tmp / "out-mrclam")
-        text = soak.format_report(r)
-        print(text)
-        self.assertEqual(r["exit_code"], 0, text + "\n" + self.outputs())
-        self.assertTrue(r["summary"]["complete"], text)
+        r, text = self.soak(soak.Soak(self, f"rr{DOMAIN}", f"10.234.{DOMAIN}", legs=0,
+                                      drops=[0.10], kills=1, cut_s=5, seed=SEED,
+                                      scenario=soak.mrclam_scenario(1, duration_s=400)),
+                            self.tmp / "out-mrclam")
         self.assertGreater(r["viewpoints"], 300, text)
-        for scheme, s in r["summary"]["schemes"].items():
-            self.assertEqual(s["viewpoints"], r["viewpoints"], f"{scheme}\n{text}")
-            self.assertEqual(s["missing"], 0, f"{scheme}\n{text}")
-        self.assertEqual(r["shm_left"], [], text)
-        self.assertEqual(run.net.leftovers(), [])
-
 
 if __name__ == "__main__":
     unittest.main()
