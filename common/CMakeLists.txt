@@ -5,6 +5,7 @@ add_library(reloc_common
     src/estimate.cpp
     src/scenario.cpp
     src/scenario_settings.cpp
+    src/scenario_validation.cpp
     src/sensor_model.cpp
     src/text_proto.cpp
     src/pipeline_plan.cpp
