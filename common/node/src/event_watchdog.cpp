@@ -68,8 +68,7 @@ void EventWatchdog::Run() {
       continue;
     }
     const double silent_s =
-        std::chrono::duration<double>(Clock::now().time_since_epoch() - Clock::duration(last))
-            .count();
+        std::chrono::duration<double>(now.time_since_epoch() - Clock::duration(last)).count();
     if (silent_s > stall_s_) {
       fired_ = true;
       on_stall_(silent_s);
