@@ -1,6 +1,7 @@
 # The dataset player: a recorded dataset (UTIAS MR.CLAM) as a sensor source on the simulator's
 # topics. The core (readers, viewpoint cutting; no DDS) and the dataset-player executable.
-add_library(reloc_dataset src/mrclam.cpp src/dataset_source.cpp src/sensor_model.cpp)
+add_library(reloc_dataset src/mrclam.cpp src/dataset_source.cpp src/sensor_model.cpp
+                          src/odometry_model.cpp)
 add_library(reloc::dataset ALIAS reloc_dataset)
 reloc_target_defaults(reloc_dataset)
 target_include_directories(reloc_dataset PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -3,12 +3,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "reloc/common/config_error.h"
 #include "reloc/common/scenario.h"
 #include "reloc/dataset/dataset_source.h"
 #include "reloc/dataset/mrclam.h"
+#include "reloc/dataset/odometry_model.h"
 #include "reloc/dataset/sensor_model.h"
 
 namespace reloc::dataset {
@@ -294,6 +296,84 @@ TEST(SensorModel, DataWithoutALandmarkReturnIsAClearError) {
   EXPECT_THROW(FitSensorModel({data}, 0.01), ConfigError);
 }
 
+// A robot that drives 4 s straight (0.1 m/s), turns 4 s in place (0.5 rad/s), drives 4 s on an
+// arc (0.08 m/s, 0.2 rad/s), over and over, with a camera frame every 0.25 s. Its true motion
+// is the commanded one with the player's noise model drawn at every frame-to-frame step: the
+// heading off by N(0, (rotation_ratio |dtheta|)^2 + heading_sigma^2 d), the step's length
+// scaled by 1 + N(0, translation_ratio^2); the rotation also scaled by turn_scale.
+MrclamRobotData NoisyRobot(double rotation_ratio,
+                           double heading_sigma,
+                           double translation_ratio,
+                           double turn_scale,
+                           double duration_s) {
+  MrclamRobotData data;
+  data.robot = 1;
+  data.subject_of_barcode = {{5, 1}, {63, 6}};
+  data.landmarks = {{6, {0.0, 0.0}}};
+  const double dt = 0.25;
+  const auto steps = static_cast<int>(duration_s / dt);
+  for (int k = 0; k <= steps; ++k) {
+    const double t = k * dt;
+    const int phase = static_cast<int>(t / 4.0) % 3;
+    const double v = phase == 0 ? 0.1 : phase == 1 ? 0.0 : 0.08;
+    const double w = phase == 0 ? 0.0 : phase == 1 ? 0.5 : 0.2;
+    data.odometry.push_back({t, v, w});
+    data.measurements.push_back({t, 63, 1.0, 0.0});
+  }
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Pose2 pose;
+  data.truth.push_back({0.0, pose});
+  for (int k = 0; k < steps; ++k) {
+    const Pose2 step = IntegrateOdometry(data.odometry, k * dt, (k + 1) * dt);
+    const double d = step.translation().norm();
+    const double sigma =
+        std::sqrt(std::pow(rotation_ratio * step.theta(), 2) + heading_sigma * heading_sigma * d);
+    const Pose2 truth(step.translation() * (1.0 + translation_ratio * normal(rng)),
+                      turn_scale * step.theta() + sigma * normal(rng));
+    pose = pose * truth;
+    data.truth.push_back({(k + 1) * dt, pose});
+  }
+  return data;
+}
+
+TEST(OdometryModel, RecoversTheNoiseModelTheMotionWasDrawnFrom) {
+  const OdometryModelFit fit =
+      FitOdometryModel({NoisyRobot(0.1, 0.05, 0.2, 1.0, 4000.0)}, 0.01, 2.0);
+  EXPECT_EQ(fit.steps, 16000u);
+  EXPECT_EQ(fit.windows, 2000u);
+  EXPECT_NEAR(fit.rotation_sigma_ratio, 0.1, 0.015);
+  EXPECT_NEAR(fit.heading_sigma_rad_per_sqrt_m, 0.05, 0.008);
+  EXPECT_NEAR(fit.translation_sigma_ratio, 0.2, 0.03);
+  EXPECT_NEAR(fit.heading_within_2_sigma, 0.954, 0.03);
+  EXPECT_NEAR(fit.turn_rate_scale, 1.0, 0.02);
+  EXPECT_NEAR(fit.forward_scale, 1.0, 0.02);
+  std::ostringstream json;
+  PrintOdometryModel(fit, json);
+  EXPECT_NE(json.str().find("\"odometry\": \"odometry { translation_sigma_ratio: "),
+            std::string::npos)
+      << json.str();
+}
+
+TEST(OdometryModel, ARobotThatTurnsLessThanCommandedShowsItsScale) {
+  const OdometryModelFit fit =
+      FitOdometryModel({NoisyRobot(0.0, 0.01, 0.0, 0.9, 1200.0)}, 0.01, 2.0);
+  EXPECT_NEAR(fit.turn_rate_scale, 0.9, 0.005);
+  ASSERT_EQ(fit.turn_rate_scale_per_robot.size(), 1u);
+  EXPECT_NEAR(fit.turn_rate_scale_per_robot[0], 0.9, 0.005);
+  // A bias a per-step random walk stands for: larger fitted over longer windows.
+  const OdometryModelFit longer =
+      FitOdometryModel({NoisyRobot(0.0, 0.01, 0.0, 0.9, 1200.0)}, 0.01, 12.0);
+  EXPECT_GT(longer.rotation_sigma_ratio, fit.rotation_sigma_ratio);
+}
+
+TEST(OdometryModel, TooLittleDataOrNoWindowIsAClearError) {
+  const MrclamRobotData data = NoisyRobot(0.1, 0.05, 0.2, 1.0, 10.0);
+  EXPECT_THROW(FitOdometryModel({data}, 0.01, 2.0), ConfigError);  // 5 windows
+  EXPECT_THROW(FitOdometryModel({data}, 0.01, 0.0), ConfigError);
+  EXPECT_THROW(FitOdometryModel({data}, 0.01, std::nan("")), ConfigError);
+}
+
 // The real data, when it is here (it is not in the repository): Dataset 6, robot 1's scenario.
 class MrclamDataset6 : public ::testing::Test {
  protected:
@@ -344,6 +424,20 @@ TEST_F(MrclamDataset6, TheSensorModelIsACameraThatMissesMoreWithRange) {
   ASSERT_GE(fit.detection_probability.size(), 8u);
   EXPECT_NEAR(fit.detection_probability[1], 0.5, 0.1);
   EXPECT_LT(fit.detection_probability[7], 0.5 * fit.detection_probability[1]);
+}
+
+// The odometry of Dataset 6 (velocity commands) against the motion capture, over 30 s windows:
+// what the scenario's odometry section and comments quote (`dataset-player --odometry-model
+// --robots 1,2,3,4,5 --odometry-window-s 30`).
+TEST_F(MrclamDataset6, TheRobotsTurnLessThanCommanded) {
+  std::vector<MrclamRobotData> robots;
+  for (int r = 1; r <= kMrclamRobots; ++r) robots.push_back(ReadMrclam(dir, r));
+  const OdometryModelFit fit =
+      FitOdometryModel(robots, scenario.dataset().frame_tolerance_s(), 30.0);
+  EXPECT_GT(fit.windows, 100u);
+  EXPECT_NEAR(fit.heading_sigma_rad_per_sqrt_m, 0.14, 0.04);
+  EXPECT_NEAR(fit.turn_rate_scale, 0.9, 0.04);
+  EXPECT_NEAR(fit.heading_within_2_sigma, 0.95, 0.04);
 }
 
 }  // namespace

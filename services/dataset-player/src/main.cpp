@@ -7,6 +7,7 @@
 #include "reloc/common/config_error.h"
 #include "reloc/common/scenario.h"
 #include "reloc/dataset/dataset_source.h"
+#include "reloc/dataset/odometry_model.h"
 #include "reloc/dataset/sensor_model.h"
 #include "reloc/node/shutdown.h"
 #include "reloc/node/source_node.h"
@@ -19,6 +20,8 @@ int main(int argc, char** argv) {
   std::optional<unsigned> robot;
   bool describe = false;
   bool sensor_model = false;
+  bool odometry_model = false;
+  double odometry_window_s = 10.0;
   std::string map_csv;
   reloc::AddSourceOptions(app, cli);
   app.add_flag("--describe", describe, "Print what the dataset plays as JSON and exit");
@@ -27,6 +30,15 @@ int main(int argc, char** argv) {
                "Measure the sensor against the motion capture (noise, field of view, detection "
                "probability per metre of range) over the scenario's robots (or --robots), print "
                "it as JSON with the scenario's laser section, and exit");
+  app.add_flag("--odometry-model",
+               odometry_model,
+               "Measure the odometry against the motion capture (the noise model the player "
+               "reports, fitted over windows of --odometry-window-s; the turn-rate and forward "
+               "scales) over the scenario's robots (or --robots), print it as JSON with the "
+               "scenario's odometry section, and exit");
+  app.add_option("--odometry-window-s",
+                 odometry_window_s,
+                 "With --odometry-model: the horizon the model is fitted over, in seconds");
   app.add_option("--map-csv",
                  map_csv,
                  "With --describe: write the global map as CSV (x_m,y_m,changed), for pictures");
@@ -41,7 +53,7 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   return reloc::RunMain("dataset-player", app, argc, argv, [&] {
     reloc::SetupCommon("dataset-player", cli.node.common);
-    reloc::ApplySourceOptions(cli, !describe && !sensor_model);
+    reloc::ApplySourceOptions(cli, !describe && !sensor_model && !odometry_model);
     if (!cli.node.scenario.has_dataset()) {
       throw reloc::ConfigError(
           "the scenario has no dataset section (the sensor-simulator plays "
@@ -58,15 +70,22 @@ int main(int argc, char** argv) {
       reloc::CheckScenario(cli.node.scenario, "--robots");
     }
     const std::string dir = reloc::dataset::ResolveDatasetDirectory(cli.node.scenario, dataset_dir);
-    if (sensor_model) {
+    if (sensor_model || odometry_model) {
       const auto& d = cli.node.scenario.dataset();
       std::vector<reloc::dataset::MrclamRobotData> data;
       if (d.robots_size() == 0)
         data.push_back(reloc::dataset::ReadMrclam(dir, static_cast<int>(d.robot())));
       for (const auto r : d.robots())
         data.push_back(reloc::dataset::ReadMrclam(dir, static_cast<int>(r)));
-      reloc::dataset::PrintSensorModel(reloc::dataset::FitSensorModel(data, d.frame_tolerance_s()),
-                                       std::cout);
+      if (sensor_model) {
+        reloc::dataset::PrintSensorModel(
+            reloc::dataset::FitSensorModel(data, d.frame_tolerance_s()), std::cout);
+      }
+      if (odometry_model) {
+        reloc::dataset::PrintOdometryModel(
+            reloc::dataset::FitOdometryModel(data, d.frame_tolerance_s(), odometry_window_s),
+            std::cout);
+      }
       return 0;
     }
     if (describe) {
