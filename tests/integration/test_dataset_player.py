@@ -8,8 +8,11 @@ it is not there (it is outside the repository, unlike a tool scripts/setup insta
   stage, each keeping every robot's state apart): each robot's estimates are those of its run
   alone in-process;
 - a malformed data file stops the player before any DDS, with the file and line named;
-- a missing dataset says where it was looked for."""
+- a missing dataset says where it was looked for;
+- the sensor and odometry models measured from the data print the scenario's sections, and a
+  window of no length is refused."""
 
+import json
 import shutil
 import unittest
 
@@ -76,6 +79,24 @@ class DatasetPlayerTest(PipelineTestCase):
         self.assertEqual(code, CONFIG_ERROR_EXIT, text)
         self.assertIn("not found", text)
         self.assertIn(str(self.tmp / "nothing-here"), text)
+
+    def test_the_measured_models_print_the_scenarios_sections(self):
+        code, text = self.run_tool("dataset-player", "--scenario", SCENARIO, "--sensor-model",
+                                   "--odometry-model", "--robots", "1,2")
+        self.assertEqual(code, 0, text)
+        lines = [json.loads(line) for line in text.splitlines() if line.startswith("{")]
+        self.assertEqual(len(lines), 2, text)
+        sensor, odometry = lines
+        self.assertTrue(sensor["laser"].startswith("laser { max_range_m: "), sensor)
+        self.assertEqual(odometry["robots"], [1, 2])
+        self.assertEqual(odometry["window_s"], 10)
+        self.assertTrue(odometry["odometry"].startswith("odometry { translation_sigma_ratio: "),
+                        odometry)
+        self.assertGreater(odometry["windows"], 100)
+        code, text = self.run_tool("dataset-player", "--scenario", SCENARIO, "--odometry-model",
+                                   "--odometry-window-s", "0")
+        self.assertEqual(code, CONFIG_ERROR_EXIT, text)
+        self.assertIn("window must be a positive number", text)
 
 
 if __name__ == "__main__":
