@@ -1,6 +1,8 @@
 """scripts/sweep: reloc-eval's tables, then the plotting script's figure on its folder (reloc-eval
-itself runs no interpreter). Also: reloc-eval's exit codes (2 for bad input)."""
+itself runs no interpreter). Also: reloc-eval's exit codes (2 for bad input), and its dump of
+every hypothesis at chosen viewpoints (--hypotheses-at) beside the truth."""
 
+import csv
 import subprocess
 import unittest
 
@@ -21,6 +23,37 @@ class SweepTest(PipelineTestCase):
         for name in ("results.csv", "summary.md", "performance.png"):
             self.assertTrue((out / name).stat().st_size > 0, name)
         self.assertIn("the figure: tools/plots/plot_sweep.py", done.stderr)
+
+    def test_every_hypothesis_at_the_chosen_viewpoints_beside_the_truth(self):
+        out = self.tmp / "hypotheses"
+        code, text = self.run_tool("reloc-eval", "--ratios", "0.3", "--seeds", "1", "--schemes",
+                                   "hybrid,exhaustive", "--jobs", "1", "--hypotheses-at",
+                                   "100,400", "--out", out)
+        self.assertEqual(code, 0, text)
+        with open(out / "hypotheses.csv") as f:
+            rows = list(csv.DictReader(f))
+        with open(out / "results.csv") as f:
+            results = {r["scheme"]: r for r in csv.DictReader(f)}
+        for scheme in ("hybrid", "exhaustive"):
+            for seq in ("100", "400"):
+                mine = [r for r in rows if r["scheme"] == scheme and r["seq"] == seq]
+                self.assertGreater(len(mine), 100, (scheme, seq))
+                self.assertEqual([int(r["hypothesis"]) for r in mine], list(range(len(mine))))
+                self.assertEqual(sum(int(r["chosen"]) for r in mine), 1, (scheme, seq))
+            # The last viewpoint's chosen hypothesis is the estimate the run ends with.
+            chosen = [r for r in rows if r["scheme"] == scheme and r["seq"] == "400"
+                      and r["chosen"] == "1"][0]
+            self.assertLess(float(chosen["robot_error_m"]), 2.0)
+            self.assertAlmostEqual(float(chosen["robot_error_m"]),
+                                   float(results[scheme]["goal_error_raw_m"]), places=6)
+            self.assertGreaterEqual(int(chosen["matched_refined_final"]), 3)
+        code, text = self.run_tool("reloc-eval", "--ratios", "0.3", "--hypotheses-at", "100")
+        self.assertEqual(code, 2, text)
+        self.assertIn("--hypotheses-at needs --out", text)
+        code, text = self.run_tool("reloc-eval", "--ratios", "0.3", "--hypotheses-at", "1e2",
+                                   "--out", out)
+        self.assertEqual(code, 2, text)
+        self.assertIn("'1e2' is not a viewpoint seq", text)
 
     def test_bad_input_exits_2(self):
         code, text = self.run_tool("reloc-eval", "--ratios", "0.5", "--schemes", "nonesuch")

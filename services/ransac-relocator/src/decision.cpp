@@ -142,6 +142,7 @@ IncrementalRansac::HypothesisView IncrementalRansac::hypothesis(std::size_t k) c
   view.global_from_local = Pose2(h.x, h.y, h.theta);
   view.inliers = h.inliers;
   view.scorings = h.scorings;
+  view.preference = h.preference;
   for (int i = 0; i < 3; ++i) view.feature_ids[i] = features_[h.generators[i]].id;
   for (std::uint32_t v = 0; v < h.verified_count; ++v) {
     view.verified_ids.push_back(features_[verified_pool_[h.verified_begin + v]].id);

@@ -2,7 +2,7 @@
 // the DDS services, no DDS) over change ratios x seeds x pair budgets (x a fleet's robots, with
 // --robots), every scheme on the same local maps, and scores each scheme's estimate against
 // ground truth. Writes DIR/results.csv (one row per run) and, with --viewpoints,
-// DIR/viewpoints.csv (one row per run and viewpoint).
+// DIR/viewpoints.csv (one row per run and viewpoint), with --hypotheses-at DIR/hypotheses.csv.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -20,6 +20,7 @@
 #include <sstream>
 #include <thread>
 
+#include "hypotheses.h"
 #include "reloc/app/cli.h"
 #include "reloc/common/config_error.h"
 #include "reloc/common/scenario.h"
@@ -113,13 +114,15 @@ struct RunResult {
   double mean_seif_ms = 0.0;
   std::vector<SchemeResult> schemes;
   std::string viewpoint_rows;
+  std::string hypothesis_rows;  // --hypotheses-at
 };
 
 RunResult Run(const reloc::config::Scenario& base,
               const RunSpec& spec,
               const std::vector<Variant>& schemes,
               const reloc::pipeline::Oracles& oracles,
-              bool keep_viewpoints) {
+              bool keep_viewpoints,
+              const std::set<std::uint64_t>& hypotheses_at) {
   reloc::config::Scenario scenario = base;
   if (spec.robot != ScenarioRobot(base)) SetRobot(&scenario, spec.robot);
   scenario.set_seed(spec.seed);
@@ -133,6 +136,9 @@ RunResult Run(const reloc::config::Scenario& base,
   result.spec = spec;
   result.schemes.resize(n);
   std::uint64_t last_seq = 0;
+  std::ostringstream run_prefix;
+  run_prefix << std::setprecision(10) << spec.change_ratio << ',' << spec.seed << ',' << spec.np
+             << ',' << spec.robot << ',';
   while (!pipeline.done()) {
     const auto v = pipeline.Next();
     last_seq = v.seq;
@@ -141,6 +147,16 @@ RunResult Run(const reloc::config::Scenario& base,
     for (std::size_t k = 0; k < n; ++k) {
       const auto& e = v.estimates[k];
       record.AddEstimate(schemes[k].label, e);
+      if (hypotheses_at.count(v.seq) > 0) {
+        result.hypothesis_rows +=
+            reloc::evaluation::HypothesisRows(run_prefix.str(),
+                                              schemes[k].label,
+                                              v.seq,
+                                              pipeline.relocator(k),
+                                              e.valid ? static_cast<std::int64_t>(e.best_id) : -1,
+                                              v.local_map.robot_in_local,
+                                              v.true_robot_in_world);
+      }
       if (pipeline.done() && e.valid) {
         result.schemes[k].goal_error_raw_m =
             ((e.raw_global_from_local * v.local_map.robot_in_local).translation() -
@@ -152,12 +168,9 @@ RunResult Run(const reloc::config::Scenario& base,
   const auto summaries = record.Summaries(last_seq);
   for (std::size_t k = 0; k < n; ++k) result.schemes[k].summary = summaries[k];
   if (keep_viewpoints) {
-    std::ostringstream prefix;
-    prefix << std::setprecision(10) << spec.change_ratio << ',' << spec.seed << ',' << spec.np
-           << ',' << spec.robot << ',';
     std::ostringstream rows;
     for (const auto& row : record.Rows()) {
-      rows << reloc::evaluation::RunRecord::CsvLine(prefix.str(), row) << '\n';
+      rows << reloc::evaluation::RunRecord::CsvLine(run_prefix.str(), row) << '\n';
     }
     result.viewpoint_rows = rows.str();
   }
@@ -323,6 +336,12 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "Output folder for results.csv (default: none, table only)");
   app.add_option("--jobs", jobs, "Runs in parallel (default: all cores)");
   app.add_flag("--viewpoints", viewpoints, "Also write DIR/viewpoints.csv (every viewpoint)");
+  std::vector<std::string> hypotheses_args;
+  app.add_option("--hypotheses-at",
+                 hypotheses_args,
+                 "Also write DIR/hypotheses.csv: every hypothesis of every scheme at these "
+                 "viewpoints (comma-separated seqs), where it puts the robot against the truth "
+                 "and what it matches");
   reloc::pipeline::Oracles oracles;
   reloc::pipeline::AddOracleOption(app, &oracles);
   bool bench = false;
@@ -400,6 +419,16 @@ int main(int argc, char** argv) {
     }
 
     const std::vector<std::uint32_t> robots = RobotsToRun(base, SplitList(robot_args));
+    std::set<std::uint64_t> hypotheses_at;
+    for (const auto& s : SplitList(hypotheses_args)) {
+      if (s.find_first_not_of("0123456789") != std::string::npos || s.size() > 18) {
+        throw reloc::ConfigError("--hypotheses-at: '" + s + "' is not a viewpoint seq");
+      }
+      hypotheses_at.insert(std::stoull(s));
+    }
+    if (!hypotheses_at.empty() && out_dir.empty()) {
+      throw reloc::ConfigError("--hypotheses-at needs --out (it writes DIR/hypotheses.csv)");
+    }
 
     if (bench) return Bench(base, variants);
 
@@ -414,7 +443,7 @@ int main(int argc, char** argv) {
     const auto start = Clock::now();
     auto worker = [&] {
       for (std::size_t i = next++; i < specs.size(); i = next++) {
-        results[i] = Run(base, specs[i], variants, oracles, viewpoints);
+        results[i] = Run(base, specs[i], variants, oracles, viewpoints, hypotheses_at);
         const std::size_t done = ++finished;
         std::lock_guard<std::mutex> lock(print);
         const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
@@ -489,9 +518,15 @@ int main(int argc, char** argv) {
         v << reloc::evaluation::RunRecord::CsvHeader("change_ratio,seed,np,robot,") << '\n';
         for (const auto& run : results) v << run.viewpoint_rows;
       }
+      if (!hypotheses_at.empty()) {
+        std::ofstream h(out_dir + "/hypotheses.csv");
+        h << "change_ratio,seed,np,robot," << reloc::evaluation::HypothesesCsvHeader() << '\n';
+        for (const auto& run : results) h << run.hypothesis_rows;
+      }
       // The figure is the plotting script's (scripts/sweep runs both).
       std::cerr << "reloc-eval: " << out_dir << "/results.csv, summary.md"
                 << (viewpoints ? ", viewpoints.csv" : "")
+                << (hypotheses_at.empty() ? "" : ", hypotheses.csv")
                 << " (the figure: tools/plots/plot_sweep.py " << out_dir << ")\n";
     }
     return 0;

@@ -170,9 +170,17 @@ class IncrementalRansac {
   // Records every scored pair into `trace` (nullptr: off).
   void set_trace(std::vector<ScoredPair>* trace) { trace_ = trace; }
 
+  // psi refined by least squares over the active features it puts within the inlier radius of a
+  // landmark (kRefineRounds rounds); *matched: the features of the last fit (0: psi unchanged,
+  // fewer than 3 matched).
+  Pose2 Refine(const Pose2& psi, std::uint32_t* matched) const;
+  // Active features that psi puts within `radius` of a landmark.
+  std::uint32_t CountWithin(const Pose2& psi, double radius) const;
+
   struct HypothesisView {
     Pose2 global_from_local;
     std::uint32_t inliers, scorings;
+    double preference;
     std::array<std::uint32_t, 3> feature_ids;
     std::vector<std::uint32_t> verified_ids;  // the features its pre-verification used
   };
@@ -246,12 +254,6 @@ class IncrementalRansac {
   int GroupOf(double ratio) const;
   double Preference(std::uint32_t s, std::uint32_t q) const;
   void Conclude(const LocalMap& local, Estimate* out);
-  // psi refined by least squares over the active features it puts within the inlier radius of a
-  // landmark (kRefineRounds rounds); *matched: the features of the last fit (0: psi unchanged,
-  // fewer than 3 matched).
-  Pose2 Refine(const Pose2& psi, std::uint32_t* matched) const;
-  // Active features that psi puts within `radius` of a landmark.
-  std::uint32_t CountWithin(const Pose2& psi, double radius) const;
   // The finalist that matches most features (final_candidates), or `best` itself.
   std::int64_t ChooseFinalist(std::int64_t best, std::uint32_t* final_inliers) const;
 
