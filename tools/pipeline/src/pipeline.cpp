@@ -1,7 +1,9 @@
 #include "reloc/pipeline/pipeline.h"
 
 #include <chrono>
+#include <stdexcept>
 
+#include "reloc/common/point_index.h"
 #include "reloc/dataset/dataset_source.h"
 #include "reloc/detector/detector.h"
 #include "reloc/seif/local_mapper.h"
@@ -17,6 +19,9 @@ struct InProcessPipeline::Impl {
         detector(s.detector(), s.laser()),
         mapper(s.seif(), s.laser()),
         map(source->global_map()) {
+    if (o.closure && o.by_cluster) {
+      clusters = LandmarkClusters(source->world_landmarks(), 2.0 * s.laser().range_sigma_m());
+    }
     for (const auto& options : schemes) {
       relocators.emplace_back(options, s.seed());
       std::string why;
@@ -30,6 +35,7 @@ struct InProcessPipeline::Impl {
   seif::LocalMapper mapper;
   GlobalMap map;
   std::vector<relocator::IncrementalRansac> relocators;
+  std::map<int, int> clusters;  // oracles.by_cluster
 };
 
 InProcessPipeline::InProcessPipeline(const config::Scenario& scenario,
@@ -76,7 +82,8 @@ ViewpointResult InProcessPipeline::Next() {
   result.seq = v.scan.stamp.seq;
   result.true_robot_in_world = v.truth.robot_in_world;
   const auto start = std::chrono::steady_clock::now();
-  result.local_map = seif::ToLocalMap(MapViewpoint(impl_->mapper, v, features, impl_->oracles));
+  result.local_map =
+      seif::ToLocalMap(MapViewpoint(impl_->mapper, v, features, impl_->oracles, &impl_->clusters));
   result.seif_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   for (auto& relocator : impl_->relocators) {
@@ -86,7 +93,7 @@ ViewpointResult InProcessPipeline::Next() {
 }
 
 std::string OraclesName(const Oracles& oracles) {
-  if (oracles.closure) return "closure";
+  if (oracles.closure) return oracles.by_cluster ? "closure-cluster" : "closure";
   if (oracles.detector && oracles.association) return "both";
   if (oracles.detector) return "detector";
   if (oracles.association) return "association";
@@ -98,7 +105,8 @@ bool ParseOracles(const std::string& name, Oracles* oracles) {
                           Oracles{true, false, false},
                           Oracles{false, true, false},
                           Oracles{true, true, false},
-                          Oracles{false, false, true}}) {
+                          Oracles{false, false, true},
+                          Oracles{false, false, true, true}}) {
     if (name == OraclesName(o)) {
       *oracles = o;
       return true;
@@ -139,18 +147,55 @@ std::vector<std::int64_t> TrueLabels(const SensorViewpoint& v, const Features& f
   return labels;
 }
 
+std::map<int, int> LandmarkClusters(const std::map<int, Eigen::Vector2d>& landmarks,
+                                    double within_m) {
+  std::vector<int> ids;
+  std::vector<Eigen::Vector2d> points;
+  std::map<int, int> parent;
+  for (const auto& [id, p] : landmarks) {
+    ids.push_back(id);
+    points.push_back(p);
+    parent[id] = id;
+  }
+  const auto root = [&](int id) {
+    while (parent.at(id) != id) id = parent.at(id);
+    return id;
+  };
+  const PointIndex2d index(points);
+  std::vector<std::size_t> near;
+  for (std::size_t a = 0; a < ids.size(); ++a) {
+    index.RadiusSearch(points[a], within_m, &near);
+    for (const std::size_t b : near) {
+      const int ra = root(ids[a]), rb = root(ids[b]);
+      if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+    }
+  }
+  std::map<int, int> cluster;
+  for (const int id : ids) cluster[id] = root(id);
+  return cluster;
+}
+
 seif::LocalMapUpdate MapViewpoint(seif::LocalMapper& mapper,
                                   const SensorViewpoint& v,
                                   const Features& features,
-                                  const Oracles& oracles) {
+                                  const Oracles& oracles,
+                                  const std::map<int, int>* clusters) {
   if (oracles.association) {
     return mapper.ProcessWithKnownCorrespondences(v.odometry, features, TrueLabels(v, features));
   }
   if (oracles.closure) {
     std::vector<std::int64_t> landmarks;  // the true landmark of each return, -1 for a mover
     landmarks.reserve(features.scan_indices.size());
-    for (const auto i : features.scan_indices)
-      landmarks.push_back(v.truth.returns.at(i).landmark_id);
+    for (const auto i : features.scan_indices) {
+      const int landmark = v.truth.returns.at(i).landmark_id;
+      if (landmark >= 0 && oracles.by_cluster) {
+        if (clusters == nullptr)
+          throw std::logic_error("MapViewpoint: by_cluster without clusters");
+        landmarks.push_back(clusters->at(landmark));
+      } else {
+        landmarks.push_back(landmark);
+      }
+    }
     return mapper.ProcessWithKnownClosures(v.odometry, features, landmarks);
   }
   return mapper.Process(v.odometry, features);

@@ -96,31 +96,10 @@ SeifAccuracy MeasureSeif(const config::Scenario& scenario,
   std::map<int, Eigen::Vector2d> world;  // landmark id -> world position
   world = simulator.world_landmarks();
   const Pose2 local_from_world = simulator.true_poses().front().Inverse();
-  // Clusters: connected components of the true landmarks under "closer than 2 range sigmas".
-  const double resolution = 2.0 * scenario.laser().range_sigma_m();
-  std::map<int, int> cluster;
-  for (const auto& [id, p] : world) cluster[id] = id;
-  const auto root = [&](int id) {
-    while (cluster.at(id) != id) id = cluster.at(id);
-    return id;
-  };
-  {
-    std::vector<int> ids;
-    std::vector<Eigen::Vector2d> points;
-    for (const auto& [id, p] : world) {
-      ids.push_back(id);
-      points.push_back(p);
-    }
-    const PointIndex2d index(points);
-    std::vector<std::size_t> near;
-    for (std::size_t a = 0; a < ids.size(); ++a) {
-      index.RadiusSearch(points[a], resolution, &near);
-      for (const std::size_t b : near) {
-        const int ra = root(ids[a]), rb = root(ids[b]);
-        if (ra != rb) cluster[std::max(ra, rb)] = std::min(ra, rb);
-      }
-    }
-  }
+  // Clusters: connected components of the true landmarks within 2 range sigmas of each other.
+  const std::map<int, int> cluster =
+      pipeline::LandmarkClusters(world, 2.0 * scenario.laser().range_sigma_m());
+  const auto root = [&](int id) { return cluster.at(id); };
   const auto same_cluster = [&](int a, int b) {
     return a == b || (a >= 0 && b >= 0 && root(a) == root(b));
   };
@@ -155,7 +134,7 @@ SeifAccuracy MeasureSeif(const config::Scenario& scenario,
     const auto detection = detector.Process(v.odometry, v.scan);
     const Features features = pipeline::FeaturesOf(v, detection.static_indices, oracles);
     const auto start = std::chrono::steady_clock::now();
-    const auto update = pipeline::MapViewpoint(mapper, v, features, oracles);
+    const auto update = pipeline::MapViewpoint(mapper, v, features, oracles, &cluster);
     costs.push_back(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
             .count());

@@ -17,8 +17,11 @@ inline CLI::Option* AddOracleOption(CLI::App& app, Oracles* oracles) {
           "Ablation, evaluation only: none, detector (only true landmark returns reach SEIF), "
           "association (SEIF told which object each return is), both, closure (SEIF's own "
           "association, but a landmark return it leaves unpaired is paired with the landmark "
-          "its true landmark made before: loop closure known)")
-      ->check(CLI::IsMember({"none", "detector", "association", "both", "closure"}));
+          "its true landmark made before: loop closure known), closure-cluster (the same, "
+          "known only to the cluster: paired with the landmark its true landmark's cluster, "
+          "landmarks closer than 2 range sigmas, made first)")
+      ->check(
+          CLI::IsMember({"none", "detector", "association", "both", "closure", "closure-cluster"}));
 }
 
 }  // namespace reloc::pipeline

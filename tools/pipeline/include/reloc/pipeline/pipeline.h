@@ -4,6 +4,7 @@
 // viewpoint at a time. The evaluation sweep and the tests run it; given one scenario and seed it
 // gives the estimates the multi-process pipeline gives in lockstep.
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,11 +40,21 @@ struct Oracles {
   // paired with the landmark its true landmark created before (LocalMapper::
   // ProcessWithKnownClosures; movers get no such help). Not with the two above.
   bool closure = false;
+  // With closure: the closure known only to the cluster (LandmarkClusters at 2 range sigmas):
+  // an unpaired return is paired with the landmark its true landmark's cluster created first,
+  // whichever member that was. What knowing "which cluster" alone would buy.
+  bool by_cluster = false;
 };
 
-// "none", "detector", "association", "both", "closure" (the names the tools' --oracle takes).
+// "none", "detector", "association", "both", "closure", "closure-cluster" (the names the
+// tools' --oracle takes).
 std::string OraclesName(const Oracles& oracles);
 bool ParseOracles(const std::string& name, Oracles* oracles);
+
+// Clusters of landmarks: the connected components under "within within_m of each other"; each
+// landmark id mapped to its cluster's smallest id.
+std::map<int, int> LandmarkClusters(const std::map<int, Eigen::Vector2d>& landmarks,
+                                    double within_m);
 
 class InProcessPipeline {
  public:
@@ -78,11 +89,13 @@ Features FeaturesOf(const SensorViewpoint& v,
 std::vector<std::int64_t> TrueLabels(const SensorViewpoint& v, const Features& features);
 // One viewpoint of the mapper: Process, or with oracles.association the known-correspondence
 // update labelled by TrueLabels, or with oracles.closure the known-closure one (each return's
-// true landmark, -1 for a mover).
+// true landmark, -1 for a mover; with oracles.by_cluster its cluster in `clusters`, which must
+// then hold every landmark).
 seif::LocalMapUpdate MapViewpoint(seif::LocalMapper& mapper,
                                   const SensorViewpoint& v,
                                   const Features& features,
-                                  const Oracles& oracles);
+                                  const Oracles& oracles,
+                                  const std::map<int, int>* clusters = nullptr);
 
 // The scenario's sensor source: the dataset player when it names a dataset (found as
 // ResolveDatasetDirectory finds it), else the simulator. Throws ConfigError.
