@@ -97,6 +97,10 @@ class DatasetPlayerTest(PipelineTestCase):
                                    "--odometry-window-s", "0")
         self.assertEqual(code, CONFIG_ERROR_EXIT, text)
         self.assertIn("window must be a positive number", text)
+        code, text = self.run_tool("dataset-player", "--scenario", SCENARIO,
+                                   "--odometry-window-s", "30", "--expect", "nobody")
+        self.assertEqual(code, CONFIG_ERROR_EXIT, text)
+        self.assertIn("--odometry-model", text)
 
 
 if __name__ == "__main__":

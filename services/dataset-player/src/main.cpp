@@ -30,15 +30,17 @@ int main(int argc, char** argv) {
                "Measure the sensor against the motion capture (noise, field of view, detection "
                "probability per metre of range) over the scenario's robots (or --robots), print "
                "it as JSON with the scenario's laser section, and exit");
-  app.add_flag("--odometry-model",
-               odometry_model,
-               "Measure the odometry against the motion capture (the noise model the player "
-               "reports, fitted over windows of --odometry-window-s; the turn-rate and forward "
-               "scales) over the scenario's robots (or --robots), print it as JSON with the "
-               "scenario's odometry section, and exit");
+  CLI::Option* odometry_flag =
+      app.add_flag("--odometry-model",
+                   odometry_model,
+                   "Measure the odometry against the motion capture (the noise model the player "
+                   "reports, fitted over windows of --odometry-window-s; the turn-rate and forward "
+                   "scales) over the scenario's robots (or --robots), print it as JSON with the "
+                   "scenario's odometry section, and exit");
   app.add_option("--odometry-window-s",
                  odometry_window_s,
-                 "With --odometry-model: the horizon the model is fitted over, in seconds");
+                 "With --odometry-model: the horizon the model is fitted over, in seconds")
+      ->needs(odometry_flag);
   app.add_option("--map-csv",
                  map_csv,
                  "With --describe: write the global map as CSV (x_m,y_m,changed), for pictures");
