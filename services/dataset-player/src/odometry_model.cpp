@@ -38,23 +38,22 @@ void CollectWindows(const MrclamRobotData& data,
   const double lo = std::max(data.odometry.front().t, data.truth.front().t);
   const double hi = std::min(data.odometry.back().t, data.truth.back().t);
   std::vector<double> times;
-  for (std::size_t i = 0; i < data.measurements.size();) {
-    const std::size_t j = FrameEnd(data.measurements, i, frame_tolerance_s);
-    const double t = data.measurements[i].t;
+  ForEachFrame(data, frame_tolerance_s, [&](std::size_t begin, std::size_t) {
+    const double t = data.measurements[begin].t;
     if (t >= lo && t <= hi) times.push_back(t);
-    i = j;
-  }
+  });
   Window w;
+  Pose2 odometry;  // the window's steps composed
   std::size_t begin = 0;
   for (std::size_t k = 1; k < times.size(); ++k) {
     const Pose2 step = IntegrateOdometry(data.odometry, times[k - 1], times[k]);
     ++*steps;
+    odometry = odometry * step;
     w.rotation_sq += step.theta() * step.theta();
     const double d = step.translation().norm();
     w.length += d;
     w.length_sq += d * d;
     if (times[k] - times[begin] < window_s) continue;
-    const Pose2 odometry = IntegrateOdometry(data.odometry, times[begin], times[k]);
     const Pose2 truth =
         InterpolatePose(data.truth, times[begin]).Inverse() * InterpolatePose(data.truth, times[k]);
     w.robot = data.robot;
@@ -70,6 +69,7 @@ void CollectWindows(const MrclamRobotData& data,
     w.true_distance = truth.translation().norm();
     windows->push_back(w);
     w = Window{};
+    odometry = Pose2();
     begin = k;
   }
 }

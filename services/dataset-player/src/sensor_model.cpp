@@ -47,16 +47,6 @@ bool Covered(const MrclamRobotData& data, double t) {
   return !data.truth.empty() && t >= data.truth.front().t && t <= data.truth.back().t;
 }
 
-// The measurements of one frame: [begin, end) of a robot's measurements.
-template <typename F>
-void ForEachFrame(const MrclamRobotData& data, double tolerance_s, F&& frame) {
-  for (std::size_t i = 0; i < data.measurements.size();) {
-    const std::size_t j = FrameEnd(data.measurements, i, tolerance_s);
-    frame(i, j);
-    i = j;
-  }
-}
-
 }  // namespace
 
 SensorModelFit FitSensorModel(const std::vector<MrclamRobotData>& robots,

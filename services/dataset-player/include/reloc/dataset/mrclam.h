@@ -56,6 +56,17 @@ std::size_t FrameEnd(const std::vector<MrclamMeasurement>& measurements,
                      std::size_t begin,
                      double tolerance_s);
 
+// Calls frame(begin, end) for every camera frame of the robot's measurements, in order: the
+// frame is measurements [begin, end).
+template <typename F>
+void ForEachFrame(const MrclamRobotData& data, double tolerance_s, F&& frame) {
+  for (std::size_t i = 0; i < data.measurements.size();) {
+    const std::size_t j = FrameEnd(data.measurements, i, tolerance_s);
+    frame(i, j);
+    i = j;
+  }
+}
+
 // The motion from t0 to t1 (t0 <= t1) in the robot frame at t0, integrating the velocities
 // exactly (each command holds until the next one's time; before the first: at rest).
 Pose2 IntegrateOdometry(const std::vector<MrclamOdometry>& odometry, double t0, double t1);
