@@ -1,17 +1,14 @@
-#include <gtest/gtest.h>
-
 #include "reloc/pipeline/pipeline.h"
+
+#include <gtest/gtest.h>
 
 namespace reloc::pipeline {
 namespace {
 
 TEST(LandmarkClusters, ChainsOfNeighboursAreOneClusterNamedByTheirSmallestId) {
   // 7 - 3 - 9 chained 0.2 m apart (7 and 9 are 0.4 m apart), 5 alone 1 m away, 4 on its own.
-  const std::map<int, Eigen::Vector2d> landmarks = {{7, {0.0, 0.0}},
-                                                    {3, {0.2, 0.0}},
-                                                    {9, {0.4, 0.0}},
-                                                    {5, {1.4, 0.0}},
-                                                    {4, {-3.0, 2.0}}};
+  const std::map<int, Eigen::Vector2d> landmarks = {
+      {7, {0.0, 0.0}}, {3, {0.2, 0.0}}, {9, {0.4, 0.0}}, {5, {1.4, 0.0}}, {4, {-3.0, 2.0}}};
   const std::map<int, int> clusters = LandmarkClusters(landmarks, 0.3);
   EXPECT_EQ(clusters, (std::map<int, int>{{3, 3}, {4, 4}, {5, 5}, {7, 3}, {9, 3}}));
   // A radius that reaches 5 from 9 joins it too; one that reaches nothing leaves every one alone.
@@ -22,8 +19,10 @@ TEST(LandmarkClusters, ChainsOfNeighboursAreOneClusterNamedByTheirSmallestId) {
 }
 
 TEST(Oracles, EveryNameParsesToTheOraclesThatPrintIt) {
-  for (const std::string name :
-       {"none", "detector", "association", "both", "closure", "closure-cluster"}) {
+  EXPECT_EQ(OracleNames(),
+            (std::vector<std::string>{
+                "none", "detector", "association", "both", "closure", "closure-cluster"}));
+  for (const std::string& name : OracleNames()) {
     Oracles oracles;
     ASSERT_TRUE(ParseOracles(name, &oracles)) << name;
     EXPECT_EQ(OraclesName(oracles), name);

@@ -100,13 +100,27 @@ std::string OraclesName(const Oracles& oracles) {
   return "none";
 }
 
+namespace {
+// Every ablation the tools offer (OraclesName names each).
+constexpr Oracles kOracleChoices[] = {{false, false, false},
+                                      {true, false, false},
+                                      {false, true, false},
+                                      {true, true, false},
+                                      {false, false, true},
+                                      {false, false, true, true}};
+}  // namespace
+
+const std::vector<std::string>& OracleNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const Oracles& o : kOracleChoices) out.push_back(OraclesName(o));
+    return out;
+  }();
+  return names;
+}
+
 bool ParseOracles(const std::string& name, Oracles* oracles) {
-  for (const Oracles o : {Oracles{false, false, false},
-                          Oracles{true, false, false},
-                          Oracles{false, true, false},
-                          Oracles{true, true, false},
-                          Oracles{false, false, true},
-                          Oracles{false, false, true, true}}) {
+  for (const Oracles& o : kOracleChoices) {
     if (name == OraclesName(o)) {
       *oracles = o;
       return true;

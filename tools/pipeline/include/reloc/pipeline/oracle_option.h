@@ -19,9 +19,8 @@ inline CLI::Option* AddOracleOption(CLI::App& app, Oracles* oracles) {
           "association, but a landmark return it leaves unpaired is paired with the landmark "
           "its true landmark made before: loop closure known), closure-cluster (the same, "
           "known only to the cluster: paired with the landmark its true landmark's cluster, "
-          "landmarks closer than 2 range sigmas, made first)")
-      ->check(
-          CLI::IsMember({"none", "detector", "association", "both", "closure", "closure-cluster"}));
+          "landmarks within 2 range sigmas of each other, made first)")
+      ->check(CLI::IsMember(OracleNames()));
 }
 
 }  // namespace reloc::pipeline

@@ -50,6 +50,8 @@ struct Oracles {
 // tools' --oracle takes).
 std::string OraclesName(const Oracles& oracles);
 bool ParseOracles(const std::string& name, Oracles* oracles);
+// Every name ParseOracles takes, "none" first.
+const std::vector<std::string>& OracleNames();
 
 // Clusters of landmarks: the connected components under "within within_m of each other"; each
 // landmark id mapped to its cluster's smallest id.
