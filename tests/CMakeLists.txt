@@ -43,7 +43,8 @@ reloc_unit_test(batch_reference_test SOURCES unit/batch_reference_test.cpp
 reloc_unit_test(simulator_test
   SOURCES unit/world_test.cpp unit/trajectory_test.cpp unit/simulator_test.cpp
   LIBS reloc::simulator)
-reloc_unit_test(dataset_test SOURCES unit/dataset_test.cpp LIBS reloc::dataset)
+reloc_unit_test(dataset_test SOURCES unit/dataset_test.cpp unit/dataset_models_test.cpp
+                LIBS reloc::dataset)
 reloc_unit_test(pipeline_test SOURCES unit/pipeline_test.cpp LIBS reloc::pipeline)
 reloc_unit_test(run_record_test SOURCES unit/run_record_test.cpp unit/run_collation_test.cpp
                 LIBS reloc::evaluation)
