@@ -52,7 +52,7 @@ reloc_unit_test(relocator_test
   SOURCES unit/relocator_test.cpp unit/relocator_geometry_test.cpp unit/relocator_index_test.cpp
           unit/relocator_preference_test.cpp
           unit/relocator_order_test.cpp unit/relocator_order_rule_test.cpp
-          unit/relocator_bad_input_test.cpp
+          unit/relocator_bad_input_test.cpp unit/relocator_decision_test.cpp
   LIBS reloc::relocator reloc::pipeline)
 
 # reloc-inject: a scripted fake sensor source for the bad-input integration tests.

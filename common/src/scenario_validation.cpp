@@ -289,6 +289,10 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
   p.Require(reloc.final_radius_m() <= reloc.inlier_radius_m(),
             "relocator.final_radius_m",
             "must not exceed relocator.inlier_radius_m");
+  p.Require(!reloc.hold_answer() || reloc.final_candidates() > 1,
+            "relocator.hold_answer",
+            "needs relocator.final_candidates > 1 (the held answer is weighed against the chosen "
+            "finalist)");
   if (reloc.verify_features() > 0) {
     p.InRange(reloc.verify_min_inliers(),
               1,

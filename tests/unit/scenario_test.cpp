@@ -239,6 +239,8 @@ TEST(Scenario, TheSeifAndRelocatorSectionsAreValidated) {
               HasSubstr("relocator.final_candidates: is 1001, allowed [0, 1000]"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_final_radius_m(0.5); }),
               HasSubstr("relocator.final_radius_m: must not exceed relocator.inlier_radius_m"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_hold_answer(true); }),
+              HasSubstr("relocator.hold_answer: needs relocator.final_candidates > 1"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_inlier_radius_m(NAN); }),
               HasSubstr("relocator.inlier_radius_m"));
   EXPECT_THAT(

@@ -53,6 +53,9 @@ void IncrementalRansac::Conclude(const LocalMap& local, Estimate* out) {
     const Pose2 psi = Refine(out->raw_global_from_local, &out->refined_inliers);
     if (out->refined_inliers >= 3) out->global_from_local = psi;
   }
+  if (options_.hold_answer() && options_.final_candidates() > 1) {
+    HoldAnswer(local.robot_in_local, out);
+  }
   out->robot_in_global = out->global_from_local * local.robot_in_local;
   // A contrario: the expected number of false hypotheses that would score this well.
   const double false_alarms = static_cast<double>(hyps_.size()) *
@@ -113,8 +116,7 @@ std::int64_t IncrementalRansac::ChooseFinalist(std::int64_t best,
   const std::size_t keep = std::min<std::size_t>(options_.final_candidates(), finalists.size());
   std::partial_sort(finalists.begin(), finalists.begin() + keep, finalists.end(), ahead);
   finalists.resize(keep);
-  const double radius =
-      options_.final_radius_m() > 0.0 ? options_.final_radius_m() : options_.inlier_radius_m();
+  const double radius = FinalRadius();
   std::int64_t chosen = best;
   std::uint32_t most = 0;
   bool any = false;
@@ -134,6 +136,41 @@ std::int64_t IncrementalRansac::ChooseFinalist(std::int64_t best,
   }
   *final_inliers = most;
   return chosen;
+}
+
+double IncrementalRansac::FinalRadius() const {
+  return options_.final_radius_m() > 0.0 ? options_.final_radius_m() : options_.inlier_radius_m();
+}
+
+void IncrementalRansac::HoldAnswer(const Pose2& robot_in_local, Estimate* out) {
+  if (held_) {
+    const double radius = FinalRadius();
+    // The held psi follows the local map as the front end revises it: refined again, but only
+    // when that matches more (a refinement over two or three pairs can turn it by tenths of a
+    // radian).
+    Pose2 psi = *held_;
+    std::uint32_t count = CountWithin(psi, radius);
+    if (options_.refine()) {
+      std::uint32_t matched = 0;
+      const Pose2 refined = Refine(psi, &matched);
+      const std::uint32_t refined_count = CountWithin(refined, radius);
+      if (refined_count > count) {
+        psi = refined;
+        count = refined_count;
+      }
+    }
+    // The finalist that puts the robot where the held psi does is the same answer, fitted to
+    // the current map: it is taken.
+    const bool same_place = ((psi * robot_in_local).translation() -
+                             (out->global_from_local * robot_in_local).translation())
+                                .norm() <= options_.inlier_radius_m();
+    if (!same_place && count >= out->final_inliers) {
+      out->global_from_local = psi;
+      out->final_inliers = count;
+      out->answer_held = true;
+    }
+  }
+  held_ = out->global_from_local;
 }
 
 IncrementalRansac::HypothesisView IncrementalRansac::hypothesis(std::size_t k) const {

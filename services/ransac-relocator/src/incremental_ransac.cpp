@@ -161,6 +161,7 @@ void IncrementalRansac::Reset() {
   local_index_.reset();
   local_index_slots_.clear();
   last_seq_ = 0;
+  held_.reset();
   any_viewpoint_ = false;
   moves_ = 0;
 }
@@ -212,6 +213,7 @@ bool IncrementalRansac::SetGlobalMap(const GlobalMap& map, std::string* why) {
   if (replacing) {
     // Hypotheses refer to the old map: start over, but keep the features (re-queued).
     hyps_.clear();
+    held_.reset();
     verified_pool_.clear();
     groups_.assign(options_.preference_groups(), {});
     touched_.clear();

@@ -1,8 +1,8 @@
 #pragma once
 // A relocator's answer at one viewpoint: what every relocator produces (the core's Process), the
 // `estimate` topic carries (reloc/node/convert.h) and the evaluator judges. Fields the topic does
-// not carry (final_inliers, generated_from, scoring_ms, moved_draws) are the core's diagnostics
-// for the in-process tools.
+// not carry (final_inliers, answer_held, generated_from, scoring_ms, moved_draws) are the core's
+// diagnostics for the in-process tools.
 
 #include <cstdint>
 #include <vector>
@@ -36,6 +36,9 @@ struct Estimate {
   // final_candidates: the chosen finalist's features within final_radius_m after refinement
   // (0 without finalists).
   std::uint32_t final_inliers = 0;
+  // hold_answer: psi is the previous answer (refined again when that matched more), not the
+  // chosen finalist's, which matched no more of the local map than it.
+  bool answer_held = false;
   std::uint64_t best_id = 0;          // the best hypothesis' index (creation order)
   std::uint64_t hypotheses = 0;       // |S_h| after this viewpoint
   std::uint64_t features = 0;         // features in the local map that can be scored

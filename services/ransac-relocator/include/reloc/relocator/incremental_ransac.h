@@ -256,6 +256,10 @@ class IncrementalRansac {
   void Conclude(const LocalMap& local, Estimate* out);
   // The finalist that matches most features (final_candidates), or `best` itself.
   std::int64_t ChooseFinalist(std::int64_t best, std::uint32_t* final_inliers) const;
+  // hold_answer: the previous answer instead of `out`'s when the chosen finalist, elsewhere,
+  // matches no more features at the final radius; remembers the answer given.
+  void HoldAnswer(const Pose2& robot_in_local, Estimate* out);
+  double FinalRadius() const;  // final_radius_m, or the inlier radius
 
   config::Relocator options_;
   std::uint64_t seed_;
@@ -264,6 +268,7 @@ class IncrementalRansac {
   RelocatorStats stats_;
   std::vector<ScoredPair>* trace_ = nullptr;
   std::uint64_t last_seq_ = 0;
+  std::optional<Pose2> held_;  // hold_answer: the last answer's psi
   bool any_viewpoint_ = false;
   std::uint64_t map_id_ = 0;  // of the local maps being processed
   std::uint64_t moves_ = 0;   // features moved beyond follow_tolerance_m, ever (a clock)
