@@ -36,7 +36,7 @@ reloc_unit_test(node_test SOURCES unit/convert_test.cpp unit/convert_estimate_te
 reloc_unit_test(detector_test SOURCES unit/detector_test.cpp
   LIBS reloc::detector reloc::simulator)
 reloc_unit_test(seif_test SOURCES unit/seif_test.cpp unit/local_mapper_test.cpp
-  unit/joint_compatibility_test.cpp
+  unit/joint_compatibility_test.cpp unit/seif_rigidity_test.cpp
   LIBS reloc::seif reloc::detector reloc::simulator)
 reloc_unit_test(batch_reference_test SOURCES unit/batch_reference_test.cpp
   LIBS reloc::batch_reference)

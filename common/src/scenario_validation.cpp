@@ -245,6 +245,10 @@ std::vector<std::string> ValidateScenario(const config::Scenario& s) {
   p.NonNegative(seif.ambiguity_margin_chi2(), "seif.ambiguity_margin_chi2");
   p.NonNegative(seif.confirm_span_s(), "seif.confirm_span_s");
   p.NonNegative(seif.publish_travel_m(), "seif.publish_travel_m");
+  p.NonNegative(seif.localize_confirm_s(), "seif.localize_confirm_s");
+  p.NonNegative(seif.rigidity_speed_mps(), "seif.rigidity_speed_mps");
+  p.Positive(seif.rigidity_z(), "seif.rigidity_z");
+  p.Positive(seif.rigidity_gap_s(), "seif.rigidity_gap_s");
   p.NonNegative(seif.drift_speed_mps(), "seif.drift_speed_mps");
   p.Positive(seif.drift_chi2(), "seif.drift_chi2");
 

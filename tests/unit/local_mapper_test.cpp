@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "local_mapper_scenes.h"
 #include "reloc/detector/detector.h"
 #include "reloc/simulator/simulator.h"
 #include "reloc/testing/test_support.h"
@@ -201,36 +202,6 @@ TEST(LocalMapper, KnownCorrespondencesCreateALandmarkPerLabelAndUpdateItAfter) {
   const sim::Viewpoint v = simulator.Next();
   const Features f = StaticFeatures(v, detector.Process(v.odometry, v.scan));
   EXPECT_THROW(mapper.ProcessWithKnownCorrespondences(v.odometry, f, {}), std::invalid_argument);
-}
-
-// Scripted scenes: a precise sensor, viewpoint t stamped t x dt_s, odometry `step` per viewpoint
-// with small sigmas, and features from points in the robot's frame.
-config::Laser PreciseLaser() {
-  config::Laser laser;
-  laser.set_range_sigma_m(0.05);
-  laser.set_bearing_sigma_deg(0.5);
-  return laser;
-}
-StampedSeq StampAt(int t, double dt_s) {
-  return StampedSeq{1, static_cast<std::uint64_t>(t), std::llround(t * dt_s * 1e9), 1};
-}
-OdometryStep PreciseStep(const StampedSeq& stamp, const Pose2& step) {
-  OdometryStep odometry;
-  odometry.stamp = stamp;
-  odometry.prev_from_current = step;
-  odometry.sigma_forward_m = odometry.sigma_lateral_m = 0.001;
-  odometry.sigma_theta_rad = 0.0005;
-  return odometry;
-}
-Features FeaturesAt(const StampedSeq& stamp, const std::vector<Eigen::Vector2d>& in_robot) {
-  Features f;
-  f.stamp = stamp;
-  f.max_range_m = 10.0;
-  for (const Eigen::Vector2d& p : in_robot) {
-    f.returns.push_back(RangeBearing{p.norm(), std::atan2(p.y(), p.x())});
-    f.scan_indices.push_back(static_cast<std::uint32_t>(f.scan_indices.size()));
-  }
-  return f;
 }
 
 // A robot at rest seeing a static point and, from viewpoint 1, an object moving at `speed` m/s

@@ -219,6 +219,14 @@ TEST(Scenario, TheSeifAndRelocatorSectionsAreValidated) {
               HasSubstr("seif.confirm_span_s"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_publish_travel_m(-2); }),
               HasSubstr("seif.publish_travel_m: is -2, allowed [0, inf)"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_localize_confirm_s(-1); }),
+              HasSubstr("seif.localize_confirm_s: is -1, allowed [0, inf)"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_rigidity_speed_mps(NAN); }),
+              HasSubstr("seif.rigidity_speed_mps"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_rigidity_z(0); }),
+              HasSubstr("seif.rigidity_z"));
+  EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_rigidity_gap_s(-3); }),
+              HasSubstr("seif.rigidity_gap_s"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_seif()->set_drift_chi2(0); }),
               HasSubstr("seif.drift_chi2: is 0, allowed (0, inf)"));
   EXPECT_THAT(ProblemsAfter([](auto& s) { s.mutable_relocator()->set_pairs_per_viewpoint(0); }),

@@ -22,10 +22,22 @@ LocalMap ToLocalMap(const LocalMapUpdate& update) {
   return map;
 }
 
+namespace {
+PairRigidity::Options RigidityOptions(const config::Seif& options) {
+  PairRigidity::Options o;
+  o.min_span_s = options.localize_confirm_s();
+  o.speed_mps = options.rigidity_speed_mps();
+  o.z = options.rigidity_z();
+  o.gap_s = options.rigidity_gap_s();
+  return o;
+}
+}  // namespace
+
 LocalMapper::LocalMapper(const config::Seif& options, const config::Laser& laser)
     : options_(options),
       seif_(options),
-      resolution_m_(options.resolution_range_sigmas() * laser.range_sigma_m()) {
+      resolution_m_(options.resolution_range_sigmas() * laser.range_sigma_m()),
+      rigidity_(RigidityOptions(options)) {
   const double sb = laser.bearing_sigma_deg() * kDegToRad;
   q_ << laser.range_sigma_m() * laser.range_sigma_m(), 0.0, 0.0, sb * sb;
 }
@@ -245,6 +257,7 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
 
   // Matched returns update their landmarks; the others go through the provisional list.
   std::vector<int> observed;
+  std::vector<std::pair<int, Eigen::Vector2d>> observed_points;  // for the rigidity test
   for (std::size_t i = 0; i < n; ++i) {
     if (!valid[i]) continue;
     const RangeBearing& z = features.returns[i];
@@ -294,11 +307,15 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
       ++stats_.landmarks_created;
       update.return_landmarks[i] = k;
     }
-    if (seif_.Observe(k, z, q_)) {
+    const bool localizes = Localizes(k);
+    if (!localizes) ++stats_.unconfirmed_returns;
+    if (localizes ? seif_.Observe(k, z, q_) : seif_.ObserveLandmarkOnly(k, z, q_, robot_cov)) {
       observed.push_back(k);
+      observed_points.emplace_back(k, point);
       Record(k, point, t_s);
     }
   }
+  if (options_.localize_confirm_s() > 0.0) rigidity_.Observe(observed_points, t_s);
   // Provisional entries not seen now are dropped (a landmark must be seen in consecutive views).
   provisional_.erase(std::remove_if(provisional_.begin(),
                                     provisional_.end(),
@@ -360,6 +377,10 @@ void LocalMapper::MergeUnresolved(const std::vector<int>& observed) {
       if (a_leaves) break;
     }
   }
+}
+
+bool LocalMapper::Localizes(int k) const {
+  return options_.localize_confirm_s() <= 0.0 || rigidity_.Confirmed(k);
 }
 
 bool LocalMapper::Published(int k) const {

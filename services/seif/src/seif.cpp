@@ -123,6 +123,20 @@ void Seif::Predict(const OdometryStep& odometry) {
 }
 
 bool Seif::Observe(int landmark, const RangeBearing& z, const Eigen::Matrix2d& q) {
+  return Update(landmark, z, q, nullptr);
+}
+
+bool Seif::ObserveLandmarkOnly(int landmark,
+                               const RangeBearing& z,
+                               const Eigen::Matrix2d& q,
+                               const Eigen::Matrix3d& robot_cov) {
+  return Update(landmark, z, q, &robot_cov);
+}
+
+bool Seif::Update(int landmark,
+                  const RangeBearing& z,
+                  const Eigen::Matrix2d& q,
+                  const Eigen::Matrix3d* robot_cov) {
   const int j = Var(landmark);
   const Eigen::Vector3d x = mu_.head<3>();
   const Eigen::Vector2d m = mu_.segment<2>(info_.offset(j));
@@ -130,8 +144,14 @@ bool Seif::Observe(int landmark, const RangeBearing& z, const Eigen::Matrix2d& q
   if (!LinearizeRangeBearing(x, m, &model)) return false;  // a landmark on the robot
   const auto& hx = model.h_robot;
   const auto& hm = model.h_landmark;
-  const Eigen::Matrix2d q_inv = q.inverse();
   const Eigen::Vector2d innovation = RangeBearingInnovation(z, model);
+  if (robot_cov != nullptr) {  // the landmark alone, the pose taken as known
+    const Eigen::Matrix2d q_inv = (q + hx * *robot_cov * hx.transpose()).inverse();
+    info_.AddBlock(j, j, hm.transpose() * q_inv * hm);
+    xi_.segment<2>(info_.offset(j)) += hm.transpose() * q_inv * (innovation + hm * m);
+    return true;
+  }
+  const Eigen::Matrix2d q_inv = q.inverse();
   const Eigen::Vector2d target = innovation + hx * x + hm * m;
   info_.AddBlock(0, 0, hx.transpose() * q_inv * hx);
   info_.AddBlock(0, j, hx.transpose() * q_inv * hm);

@@ -62,13 +62,14 @@ class SeifCore : public dds::PairedCore<Features, msg::LocalMap> {
     const auto& s = mapper_.stats();
     return fmt::format(
         "{} landmarks; {} associations, {} landmarks created, {} provisional dropped, {} lost "
-        "steps; local maps sent {} whole ({} asked for), {} as deltas; rejected: {} returns, {} "
-        "odometry",
+        "steps, {} returns of landmarks not yet confirmed static; local maps sent {} whole ({} "
+        "asked for), {} as deltas; rejected: {} returns, {} odometry",
         mapper_.filter().landmark_count(),
         s.associations,
         s.landmarks_created,
         s.provisional_dropped,
         s.lost_steps,
+        s.unconfirmed_returns,
         keyframes_,
         requested_,
         deltas_,

@@ -28,6 +28,7 @@
 #include "reloc/common/point_index.h"
 #include "reloc/common/types.h"
 #include "reloc/seif/landmark_record.h"
+#include "reloc/seif/rigidity.h"
 #include "reloc/seif/seif.h"
 #include "scenario.pb.h"
 
@@ -60,9 +61,10 @@ struct MapperStats {
   std::uint64_t joint_budget_exhausted = 0;  // viewpoints whose joint search hit its budget
   std::uint64_t landmarks_created = 0;       // provisional entries promoted
   std::uint64_t provisional_dropped = 0;
-  std::uint64_t rejected_returns = 0;   // non-finite or non-positive range
-  std::uint64_t rejected_odometry = 0;  // non-finite odometry (replaced by a lost step)
-  std::uint64_t lost_steps = 0;         // predicted without odometry (LoseStep or rejected)
+  std::uint64_t rejected_returns = 0;     // non-finite or non-positive range
+  std::uint64_t rejected_odometry = 0;    // non-finite odometry (replaced by a lost step)
+  std::uint64_t lost_steps = 0;           // predicted without odometry (LoseStep or rejected)
+  std::uint64_t unconfirmed_returns = 0;  // localize_confirm_s: updated their landmark alone
 };
 
 // The local map a mapper update publishes (the seif node and the in-process pipeline).
@@ -100,6 +102,10 @@ class LocalMapper {
   // Whether landmark k (a filter index) is in the published map: alive, confirmed static, and
   // observed within the last publish_travel_m of the robot's path (config::Seif).
   bool Published(int k) const;
+  // Whether landmark k's returns update the robot's pose: always, or with localize_confirm_s
+  // while it is confirmed static (rigidity()).
+  bool Localizes(int k) const;
+  const PairRigidity& rigidity() const { return rigidity_; }
   const MapperStats& stats() const { return stats_; }
 
  private:
@@ -158,6 +164,7 @@ class LocalMapper {
   MapperStats stats_;
   OdometryStep last_step_;  // the last applied odometry: a lost step's prediction
   std::map<std::int64_t, int> landmark_of_label_;  // known correspondences or closures only
+  PairRigidity rigidity_;                          // used with localize_confirm_s
 };
 
 }  // namespace reloc::seif

@@ -12,6 +12,8 @@
 //   xi' = xi + (Omega' - Omega) mu + Omega' F_x^T delta,   mu_x' = mu_x + delta
 // Measurement of landmark j, z = (range, bearing), Jacobian H = [H_x 0 .. H_j ..], noise Q:
 //   Omega += H^T Q^-1 H,   xi += H^T Q^-1 (z - h(mu) + H mu)
+// or of landmark j alone (the pose taken as known, Q' = Q + H_x Sigma_x H_x^T):
+//   Omega_jj += H_j^T Q'^-1 H_j,   xi_j += H_j^T Q'^-1 (z - h(mu) + H_j mu_j)
 // Sparsification, active set m+ kept, m0 deactivated (m- the rest), Omega0 = Omega over x, m+, m0:
 //   Omega~ = Omega - Omega0 F_m0 (F_m0^T Omega0 F_m0)^-1 F_m0^T Omega0
 //                  + Omega0 F_x,m0 (F_x,m0^T Omega0 F_x,m0)^-1 F_x,m0^T Omega0
@@ -42,6 +44,13 @@ class Seif {
   // Measurement update: landmark `landmark` seen as `z` with noise covariance `q` (range, bearing).
   // False (and nothing changed) when the landmark's mean is on the robot: no bearing there.
   bool Observe(int landmark, const RangeBearing& z, const Eigen::Matrix2d& q);
+  // The same for the landmark alone: the robot's pose taken as known (its covariance `robot_cov`
+  // added to the measurement's, projected), so the landmark gains information and the robot
+  // none, and no link between them is made.
+  bool ObserveLandmarkOnly(int landmark,
+                           const RangeBearing& z,
+                           const Eigen::Matrix2d& q,
+                           const Eigen::Matrix3d& robot_cov);
 
   // Keeps at most max_active_landmarks linked to the robot: those in `preferred` first (e.g. the
   // ones observed now, most informative first), then the others in index order.
@@ -69,6 +78,11 @@ class Seif {
 
  private:
   static int Var(int landmark) { return landmark + 1; }
+  // Observe (robot_cov null) and ObserveLandmarkOnly.
+  bool Update(int landmark,
+              const RangeBearing& z,
+              const Eigen::Matrix2d& q,
+              const Eigen::Matrix3d* robot_cov);
   void GaussSeidel(int var);
 
   config::Seif options_;
