@@ -68,6 +68,11 @@ class SeifPipelineTest(PipelineTestCase):
         self.assertEqual(r["duplicate_landmarks"], 0, out)
         self.assertLessEqual(r["published_shape_m"], 0.05, out)
 
+    def test_an_oracle_that_only_changes_what_the_relocator_is_given_is_refused(self):
+        code, out = self.run_tool("seif-eval", "--seeds", "1", "--oracle", "movers-hidden")
+        self.assertEqual(code, 2, out)
+        self.assertIn("use reloc-eval", out)
+
     def test_an_unwritable_trace_is_a_clear_error(self):
         code, out = self.run_tool("seif-eval", "--seeds", "1", "--trace",
                                   self.tmp / "missing" / "trace")

@@ -6,7 +6,7 @@ import csv
 import subprocess
 import unittest
 
-from harness import BIN_DIR, SOURCE_DIR, PipelineTestCase
+from harness import BIN_DIR, MRCLAM_DATASET6, SOURCE_DIR, PipelineTestCase
 
 SWEEP = SOURCE_DIR / "scripts" / "sweep"
 
@@ -54,6 +54,27 @@ class SweepTest(PipelineTestCase):
                                    "--out", out)
         self.assertEqual(code, 2, text)
         self.assertIn("'1e2' is not a viewpoint seq", text)
+
+    @unittest.skipUnless((MRCLAM_DATASET6 / "Barcodes.dat").exists(),
+                         f"no MR.CLAM Dataset 6 at {MRCLAM_DATASET6}")
+    def test_the_mover_ablations_on_a_real_robot(self):
+        # Robot 3's first 300 s: the other robots pass by. movers-hidden gives the relocator
+        # fewer features than the pipeline; movers-pose-free changes SEIF, so the estimates.
+        results = {}
+        for oracle in ("none", "movers-hidden", "movers-pose-free"):
+            out = self.tmp / oracle
+            code, text = self.run_tool(
+                "reloc-eval", "--scenario", SOURCE_DIR / "scenarios" / "mrclam6-robot1.textproto",
+                "--set", "dataset.robot=3", "--set", "dataset.duration_s=300", "--ratios", "0",
+                "--seeds", "1", "--schemes", "hybrid", "--jobs", "1", "--oracle", oracle,
+                "--out", out)
+            self.assertEqual(code, 0, text)
+            with open(out / "results.csv") as f:
+                results[oracle] = list(csv.DictReader(f))[0]
+        pipeline, hidden, pose_free = (results[o] for o in ("none", "movers-hidden",
+                                                            "movers-pose-free"))
+        self.assertLess(int(hidden["features_final"]), int(pipeline["features_final"]))
+        self.assertNotEqual(pose_free["goal_error_raw_m"], pipeline["goal_error_raw_m"])
 
     def test_bad_input_exits_2(self):
         code, text = self.run_tool("reloc-eval", "--ratios", "0.5", "--schemes", "nonesuch")

@@ -20,8 +20,14 @@ TEST(LandmarkClusters, ChainsOfNeighboursAreOneClusterNamedByTheirSmallestId) {
 
 TEST(Oracles, EveryNameParsesToTheOraclesThatPrintIt) {
   EXPECT_EQ(OracleNames(),
-            (std::vector<std::string>{
-                "none", "detector", "association", "both", "closure", "closure-cluster"}));
+            (std::vector<std::string>{"none",
+                                      "detector",
+                                      "association",
+                                      "both",
+                                      "closure",
+                                      "closure-cluster",
+                                      "movers-pose-free",
+                                      "movers-hidden"}));
   for (const std::string& name : OracleNames()) {
     Oracles oracles;
     ASSERT_TRUE(ParseOracles(name, &oracles)) << name;
@@ -32,6 +38,47 @@ TEST(Oracles, EveryNameParsesToTheOraclesThatPrintIt) {
   EXPECT_TRUE(oracles.closure && oracles.by_cluster);
   EXPECT_FALSE(oracles.detector || oracles.association);
   EXPECT_FALSE(ParseOracles("cluster", &oracles));
+  ASSERT_TRUE(ParseOracles("movers-hidden", &oracles));
+  EXPECT_TRUE(oracles.movers_hidden);
+  EXPECT_FALSE(oracles.movers_pose_free || oracles.closure || oracles.detector);
+}
+
+TEST(MoverOwners, HidesTheLandmarksMostOfWhoseReturnsCameFromMovers) {
+  // Returns 0 and 1 are of landmarks, 2 of a mover; SEIF put them on landmarks 5, 6 and 7, and
+  // on the next viewpoint a mover return on 6 and a landmark return on 7 (7: one each, a tie).
+  SensorViewpoint v;
+  v.truth.returns.resize(3);
+  v.truth.returns[0].landmark_id = 11;
+  v.truth.returns[1].landmark_id = 12;
+  v.truth.returns[2].object_id = 4;  // landmark_id -1: a mover
+  Features features;
+  features.scan_indices = {0, 1, 2};
+  seif::LocalMapUpdate update;
+  update.return_landmarks = {5, 6, 7};
+  MoverOwners owners;
+  owners.Count(v, features, update);
+  features.scan_indices = {2, 0};
+  update.return_landmarks = {6, 7};
+  owners.Count(v, features, update);
+  owners.Count(v, features, seif::LocalMapUpdate{});  // nothing associated: nothing counted
+  LocalMap local;
+  for (const std::uint32_t id : {5u, 6u, 7u, 8u}) {
+    LocalMapFeature f;
+    f.id = id;
+    local.features.push_back(f);
+  }
+  local.observed_ids = {5, 6, 7};
+  owners.Hide(&local);
+  std::vector<std::uint32_t> kept;
+  for (const auto& f : local.features) kept.push_back(f.id);
+  EXPECT_EQ(kept, (std::vector<std::uint32_t>{5, 6, 7, 8})) << "6 and 7 are ties, 8 unseen";
+  update.return_landmarks = {7, 5};
+  owners.Count(v, features, update);  // 7 now two mover returns against one
+  owners.Hide(&local);
+  kept.clear();
+  for (const auto& f : local.features) kept.push_back(f.id);
+  EXPECT_EQ(kept, (std::vector<std::uint32_t>{5, 6, 8}));
+  EXPECT_EQ(local.observed_ids, (std::vector<std::uint32_t>{5, 6}));
 }
 
 }  // namespace

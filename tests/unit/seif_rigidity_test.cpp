@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -130,6 +131,31 @@ MoverRun RunMover(double localize_confirm_s) {
   run.stats = mapper.stats();
   run.walker_confirmed = walker >= 0 && mapper.rigidity().Confirmed(walker);
   return run;
+}
+
+TEST(LocalMapper, PoseFreeReturnsUpdateTheirLandmarkAloneAndNeedOneFlagEach) {
+  // The walker's returns flagged (the tools' movers-pose-free ablation): no drag either.
+  config::Seif options;
+  LocalMapper mapper(options, PreciseLaser());
+  for (int t = 1; t <= 80; ++t) {
+    const StampedSeq stamp = StampAt(t, 0.5);
+    OdometryStep step = PreciseStep(stamp, Pose2());
+    step.sigma_forward_m = step.sigma_lateral_m = 0.02;
+    step.sigma_theta_rad = 0.01;
+    mapper.ProcessWithPoseFreeReturns(step,
+                                      FeaturesAt(stamp,
+                                                 {Eigen::Vector2d(3.0, -1.0),
+                                                  Eigen::Vector2d(2.5, 1.5),
+                                                  Eigen::Vector2d(4.0 + 0.05 * 0.5 * t, 0.5)}),
+                                      {false, false, true});
+  }
+  EXPECT_LT(mapper.filter().robot().translation().norm(), 0.5 * RunMover(0.0).robot_error_m);
+  EXPECT_GT(mapper.stats().unconfirmed_returns, 70u);
+  const StampedSeq stamp = StampAt(81, 0.5);
+  EXPECT_THROW(
+      mapper.ProcessWithPoseFreeReturns(
+          PreciseStep(stamp, Pose2()), FeaturesAt(stamp, {Eigen::Vector2d(3.0, -1.0)}), {}),
+      std::invalid_argument);
 }
 
 TEST(LocalMapper, AWalkerNeverConfirmedStaticNeverDragsTheRobot) {

@@ -108,6 +108,15 @@ LocalMapUpdate LocalMapper::Process(const OdometryStep& odometry, const Features
   return Associate(odometry, features, nullptr);
 }
 
+LocalMapUpdate LocalMapper::ProcessWithPoseFreeReturns(const OdometryStep& odometry,
+                                                       const Features& features,
+                                                       const std::vector<bool>& pose_free) {
+  if (pose_free.size() != features.returns.size()) {
+    throw std::invalid_argument("ProcessWithPoseFreeReturns: one flag per return");
+  }
+  return Associate(odometry, features, nullptr, false, &pose_free);
+}
+
 LocalMapUpdate LocalMapper::ProcessWithKnownCorrespondences(
     const OdometryStep& odometry,
     const Features& features,
@@ -130,7 +139,8 @@ LocalMapUpdate LocalMapper::ProcessWithKnownClosures(const OdometryStep& odometr
 LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
                                       const Features& features,
                                       const std::vector<std::int64_t>* given,
-                                      bool closures_only) {
+                                      bool closures_only,
+                                      const std::vector<bool>* pose_free) {
   // The known correspondences; with closures_only the labels only close loops below.
   const std::vector<std::int64_t>* labels = closures_only ? nullptr : given;
   const std::vector<std::int64_t>* closure_labels = closures_only ? given : nullptr;
@@ -307,7 +317,7 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
       ++stats_.landmarks_created;
       update.return_landmarks[i] = k;
     }
-    const bool localizes = Localizes(k);
+    const bool localizes = Localizes(k) && !(pose_free != nullptr && (*pose_free)[i]);
     if (!localizes) ++stats_.unconfirmed_returns;
     if (localizes ? seif_.Observe(k, z, q_) : seif_.ObserveLandmarkOnly(k, z, q_, robot_cov)) {
       observed.push_back(k);

@@ -1,5 +1,6 @@
 #include "reloc/pipeline/pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -36,6 +37,7 @@ struct InProcessPipeline::Impl {
   GlobalMap map;
   std::vector<relocator::IncrementalRansac> relocators;
   std::map<int, int> clusters;  // oracles.by_cluster
+  MoverOwners mover_owners;     // oracles.movers_hidden
 };
 
 InProcessPipeline::InProcessPipeline(const config::Scenario& scenario,
@@ -82,8 +84,13 @@ ViewpointResult InProcessPipeline::Next() {
   result.seq = v.scan.stamp.seq;
   result.true_robot_in_world = v.truth.robot_in_world;
   const auto start = std::chrono::steady_clock::now();
-  result.local_map =
-      seif::ToLocalMap(MapViewpoint(impl_->mapper, v, features, impl_->oracles, &impl_->clusters));
+  const seif::LocalMapUpdate update =
+      MapViewpoint(impl_->mapper, v, features, impl_->oracles, &impl_->clusters);
+  result.local_map = seif::ToLocalMap(update);
+  if (impl_->oracles.movers_hidden) {
+    impl_->mover_owners.Count(v, features, update);
+    impl_->mover_owners.Hide(&result.local_map);
+  }
   result.seif_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   for (auto& relocator : impl_->relocators) {
@@ -93,6 +100,8 @@ ViewpointResult InProcessPipeline::Next() {
 }
 
 std::string OraclesName(const Oracles& oracles) {
+  if (oracles.movers_pose_free) return "movers-pose-free";
+  if (oracles.movers_hidden) return "movers-hidden";
   if (oracles.closure) return oracles.by_cluster ? "closure-cluster" : "closure";
   if (oracles.detector && oracles.association) return "both";
   if (oracles.detector) return "detector";
@@ -107,7 +116,9 @@ constexpr Oracles kOracleChoices[] = {{false, false, false},
                                       {false, true, false},
                                       {true, true, false},
                                       {false, false, true},
-                                      {false, false, true, true}};
+                                      {false, false, true, true},
+                                      {false, false, false, false, true},
+                                      {false, false, false, false, false, true}};
 }  // namespace
 
 const std::vector<std::string>& OracleNames() {
@@ -212,7 +223,44 @@ seif::LocalMapUpdate MapViewpoint(seif::LocalMapper& mapper,
     }
     return mapper.ProcessWithKnownClosures(v.odometry, features, landmarks);
   }
+  if (oracles.movers_pose_free) {
+    std::vector<bool> movers;
+    movers.reserve(features.scan_indices.size());
+    for (const auto i : features.scan_indices) {
+      movers.push_back(v.truth.returns.at(i).landmark_id < 0);
+    }
+    return mapper.ProcessWithPoseFreeReturns(v.odometry, features, movers);
+  }
   return mapper.Process(v.odometry, features);
+}
+
+void MoverOwners::Count(const SensorViewpoint& v,
+                        const Features& features,
+                        const seif::LocalMapUpdate& update) {
+  for (std::size_t r = 0; r < update.return_landmarks.size(); ++r) {
+    const int k = update.return_landmarks[r];
+    if (k < 0) continue;
+    auto& [mover, landmark] = returns_[static_cast<std::uint32_t>(k)];
+    ++(v.truth.returns.at(features.scan_indices.at(r)).landmark_id < 0 ? mover : landmark);
+  }
+}
+
+bool MoverOwners::MoverOwned(std::uint32_t id) const {
+  const auto it = returns_.find(id);
+  return it != returns_.end() && it->second.first > it->second.second;
+}
+
+void MoverOwners::Hide(LocalMap* local) const {
+  auto& features = local->features;
+  features.erase(std::remove_if(features.begin(),
+                                features.end(),
+                                [&](const LocalMapFeature& f) { return MoverOwned(f.id); }),
+                 features.end());
+  auto& observed = local->observed_ids;
+  observed.erase(
+      std::remove_if(
+          observed.begin(), observed.end(), [&](std::uint32_t id) { return MoverOwned(id); }),
+      observed.end());
 }
 
 std::unique_ptr<SensorSource> MakeSensorSource(const config::Scenario& scenario,

@@ -39,6 +39,11 @@ int main(int argc, char** argv) {
                  "landmark that created it, SEIF's robot pose and the true one (in the start's "
                  "frame); with several seeds, one file per seed (FILE-SEED.csv)");
   return reloc::RunMain("seif-eval", app, argc, argv, [&] {
+    if (oracles.movers_hidden) {
+      std::cerr << "seif-eval: --oracle movers-hidden changes only what the relocator is given "
+                   "(SEIF is unchanged): use reloc-eval\n";
+      return reloc::kConfigErrorExit;
+    }
     const reloc::config::Scenario base = scenario.Load();
     if (!json) {
       std::printf("%5s %9s %10s %9s %10s %9s %9s %10s %9s %10s %9s %10s %9s %8s %8s %9s\n",

@@ -92,6 +92,12 @@ class LocalMapper {
   LocalMapUpdate ProcessWithKnownClosures(const OdometryStep& odometry,
                                           const Features& features,
                                           const std::vector<std::int64_t>& labels);
+  // Its own association, but a return with `pose_free[i]` updates its landmark alone, never the
+  // robot's pose (as a landmark not yet confirmed static does under localize_confirm_s). For
+  // evaluation only (the tools' movers-pose-free ablation, flags from ground truth).
+  LocalMapUpdate ProcessWithPoseFreeReturns(const OdometryStep& odometry,
+                                            const Features& features,
+                                            const std::vector<bool>& pose_free);
   // A viewpoint without features: the robot moved. The map observes nothing new.
   LocalMapUpdate Coast(const OdometryStep& odometry);
   // A viewpoint whose odometry never arrived: the robot moved by an unknown step. Predicts the
@@ -120,7 +126,8 @@ class LocalMapper {
   LocalMapUpdate Associate(const OdometryStep& odometry,
                            const Features& features,
                            const std::vector<std::int64_t>* given,
-                           bool closures_only = false);
+                           bool closures_only = false,
+                           const std::vector<bool>* pose_free = nullptr);
   // The dead-reckoning variance and path length a (predicted) step adds.
   void AccrueOdometry(const OdometryStep& step);
   // The landmarks observed in the last viewpoints and the active ones, ascending, once each.

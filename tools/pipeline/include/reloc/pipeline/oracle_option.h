@@ -19,7 +19,10 @@ inline CLI::Option* AddOracleOption(CLI::App& app, Oracles* oracles) {
           "association, but a landmark return it leaves unpaired is paired with the landmark "
           "its true landmark made before: loop closure known), closure-cluster (the same, "
           "known only to the cluster: paired with the landmark its true landmark's cluster, "
-          "landmarks within 2 range sigmas of each other, made first)")
+          "landmarks within 2 range sigmas of each other, made first), movers-pose-free "
+          "(SEIF's own association, but a mover's return updates its landmark alone, never the "
+          "robot's pose), movers-hidden (the relocator is not given the landmarks most of whose "
+          "returns came from movers; SEIF unchanged)")
       ->check(CLI::IsMember(OracleNames()));
 }
 

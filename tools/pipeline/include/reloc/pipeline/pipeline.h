@@ -44,6 +44,12 @@ struct Oracles {
   // an unpaired return is paired with the landmark its true landmark's cluster created first,
   // whichever member that was. What knowing "which cluster" alone would buy.
   bool by_cluster = false;
+  // SEIF's own association, but a mover's return updates its landmark alone, never the robot's
+  // pose (LocalMapper::ProcessWithPoseFreeReturns): what the movers' returns do to the filter.
+  bool movers_pose_free = false;
+  // The published local map without the landmarks most of whose returns so far came from
+  // movers: what the movers do to the relocator's matching, the filter unchanged.
+  bool movers_hidden = false;
 };
 
 // "none", "detector", "association", "both", "closure", "closure-cluster" (the names the
@@ -92,12 +98,26 @@ std::vector<std::int64_t> TrueLabels(const SensorViewpoint& v, const Features& f
 // One viewpoint of the mapper: Process, or with oracles.association the known-correspondence
 // update labelled by TrueLabels, or with oracles.closure the known-closure one (each return's
 // true landmark, -1 for a mover; with oracles.by_cluster its cluster in `clusters`, which must
-// then hold every landmark).
+// then hold every landmark), or with oracles.movers_pose_free the movers' returns kept from
+// updating the pose.
 seif::LocalMapUpdate MapViewpoint(seif::LocalMapper& mapper,
                                   const SensorViewpoint& v,
                                   const Features& features,
                                   const Oracles& oracles,
                                   const std::map<int, int>* clusters = nullptr);
+// oracles.movers_hidden: per map landmark, how many of its returns came from movers and from
+// landmarks, over a run; Hide takes the mover-owned ones out of a local map.
+class MoverOwners {
+ public:
+  void Count(const SensorViewpoint& v,
+             const Features& features,
+             const seif::LocalMapUpdate& update);
+  void Hide(LocalMap* local) const;
+
+ private:
+  bool MoverOwned(std::uint32_t id) const;
+  std::map<std::uint32_t, std::pair<int, int>> returns_;  // id -> (mover, landmark) returns
+};
 
 // The scenario's sensor source: the dataset player when it names a dataset (found as
 // ResolveDatasetDirectory finds it), else the simulator. Throws ConfigError.
