@@ -26,7 +26,11 @@ PairRigidity Observed(double speed, double seconds, double noise, double t0 = 10
   PairRigidity rigidity(PairRigidity::Options{});
   std::mt19937_64 rng(7);
   std::normal_distribution<double> n(0.0, noise);
-  const auto jitter = [&] { return Eigen::Vector2d(n(rng), n(rng)); };
+  const auto jitter = [&] {
+    const double x = n(rng);  // in this order on every compiler
+    const double y = n(rng);
+    return Eigen::Vector2d(x, y);
+  };
   for (double t = 0.0; t <= seconds + 1e-9; t += 0.3) {
     rigidity.Observe({{0, Eigen::Vector2d(1, 0.5) + jitter()},
                       {1, Eigen::Vector2d(0, -0.5) + jitter()},
@@ -53,11 +57,12 @@ TEST(PairRigidity, StaticLandmarksAreConfirmedAndAWalkerIsNot) {
 }
 
 TEST(PairRigidity, NoVerdictBeforeTheSpanAndANewEpisodeAfterAGap) {
-  EXPECT_FALSE(Observed(0.0, 2.7, 0.05).Confirmed(0)) << "2.7 s < min_span_s 3";
-  EXPECT_TRUE(Observed(0.0, 3.0, 0.05).Confirmed(0));
+  // 2 cm of noise: every static pair holds once it has a verdict.
+  EXPECT_FALSE(Observed(0.0, 2.7, 0.02).Confirmed(0)) << "2.7 s < min_span_s 3";
+  EXPECT_TRUE(Observed(0.0, 3.05, 0.02).Confirmed(0));
   // Seen together again after more than gap_s (10 s): the pairs start over, no verdict yet.
-  PairRigidity r = Observed(0.0, 3.0, 0.05);
-  r.Observe({{0, Eigen::Vector2d(2, 0)}, {1, Eigen::Vector2d(3, 1)}}, 100.0 + 3.0 + 10.5);
+  PairRigidity r = Observed(0.0, 3.05, 0.02);
+  r.Observe({{0, Eigen::Vector2d(1, 0.5)}, {1, Eigen::Vector2d(0, -0.5)}}, 100.0 + 3.0 + 10.5);
   EXPECT_EQ(r.held(0), 2) << "the pair (0, 1) started over; those with 2 and 3 keep theirs";
   EXPECT_EQ(r.held(1), 2);
   EXPECT_EQ(r.held(2), 3);

@@ -9,10 +9,11 @@ void PairRigidity::Observe(const std::vector<std::pair<int, Eigen::Vector2d>>& s
   if (!std::isfinite(t_s)) return;
   std::vector<std::pair<int, Eigen::Vector2d>> points;
   points.reserve(seen.size());
-  for (const auto& [k, p] : seen) {
+  for (const auto& landmark : seen) {
+    const int k = landmark.first;
     const bool listed =
-        std::any_of(points.begin(), points.end(), [&](const auto& q) { return q.first == k; });
-    if (!listed && p.allFinite()) points.emplace_back(k, p);
+        std::any_of(points.begin(), points.end(), [k](const auto& q) { return q.first == k; });
+    if (!listed && landmark.second.allFinite()) points.push_back(landmark);
   }
   for (std::size_t i = 0; i < points.size(); ++i) {
     for (std::size_t j = i + 1; j < points.size(); ++j) {
