@@ -40,12 +40,15 @@ const Recorded& Run() {
 }
 
 // range(0): the window's last viewpoint; range(1): 1 joint compatibility (the default), 0 each
-// return on its own (greedy nearest-first), side by side.
+// return on its own (greedy nearest-first), side by side; range(2): 1 with landmarks localizing
+// only once confirmed static (localize_confirm_s 3 s, as on MR.CLAM: every pair of landmarks
+// observed together is tested), 0 without (the default).
 void BM_SeifViewpoint(benchmark::State& state) {
   constexpr std::size_t kWindow = 10;
   const auto last = static_cast<std::size_t>(state.range(0));
   config::Scenario scenario = testing::PaperScenario();
   scenario.mutable_seif()->set_joint_compatibility(state.range(1) != 0);
+  scenario.mutable_seif()->set_localize_confirm_s(state.range(2) != 0 ? 3.0 : 0.0);
   const Recorded& r = Run();
   LocalMapper before(scenario.seif(), scenario.laser());
   for (std::size_t k = 0; k + kWindow < last; ++k) before.Process(r.odometry[k], r.features[k]);
@@ -63,6 +66,7 @@ void BM_SeifViewpoint(benchmark::State& state) {
   state.counters["per_viewpoint"] = benchmark::Counter(
       kWindow, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["landmarks"] = before.filter().landmark_count();
+  state.counters["rigidity_pairs"] = static_cast<double>(before.rigidity().pair_count());
   // Memory: stored information blocks (3x3 doubles each, both triangles) plus the vectors.
   state.counters["omega_blocks"] = static_cast<double>(before.filter().information().block_count());
   state.counters["approx_bytes"] = static_cast<double>(
@@ -70,8 +74,8 @@ void BM_SeifViewpoint(benchmark::State& state) {
       before.filter().information().total_dim() * 2 * sizeof(double));
 }
 BENCHMARK(BM_SeifViewpoint)
-    ->ArgNames({"last", "joint"})
-    ->ArgsProduct({{50, 100, 200, 300, 400}, {1, 0}})
+    ->ArgNames({"last", "joint", "confirm"})
+    ->ArgsProduct({{50, 100, 200, 300, 400}, {1, 0}, {0, 1}})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

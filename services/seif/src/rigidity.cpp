@@ -19,8 +19,8 @@ void PairRigidity::Observe(const std::vector<std::pair<int, Eigen::Vector2d>>& s
     for (std::size_t j = i + 1; j < points.size(); ++j) {
       const int a = std::min(points[i].first, points[j].first);
       const int b = std::max(points[i].first, points[j].first);
-      Pair& pair = pairs_[(static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-                          static_cast<std::uint32_t>(b)];
+      if (a < 0) continue;  // not a landmark index
+      Pair& pair = Find(a, b);
       if (pair.n > 0 && t_s - pair.last_t > options_.gap_s) {
         SetVerdict(a, b, &pair, -1);  // a new episode: what held then says little now
         pair = Pair{};
@@ -40,6 +40,17 @@ void PairRigidity::Observe(const std::vector<std::pair<int, Eigen::Vector2d>>& s
   }
 }
 
+PairRigidity::Pair& PairRigidity::Find(int a, int b) {
+  if (partners_.size() <= static_cast<std::size_t>(a)) partners_.resize(a + 1);
+  std::vector<Partner>& row = partners_[a];
+  for (Partner& p : row) {
+    if (p.other == b) return p.pair;
+  }
+  ++pair_count_;
+  row.push_back(Partner{b, Pair{}});
+  return row.back().pair;
+}
+
 int PairRigidity::Judge(const Pair& pair) const {
   const double n = pair.n;
   const double sxx = pair.sum_tt - pair.sum_t * pair.sum_t / n;
@@ -54,6 +65,7 @@ int PairRigidity::Judge(const Pair& pair) const {
 
 void PairRigidity::SetVerdict(int a, int b, Pair* pair, int verdict) {
   if (verdict == pair->verdict) return;
+  if (tallies_.size() <= static_cast<std::size_t>(b)) tallies_.resize(b + 1);
   for (const int k : {a, b}) {
     Tally& tally = tallies_[k];
     if (pair->verdict == 0) --tally.held;
@@ -65,8 +77,7 @@ void PairRigidity::SetVerdict(int a, int b, Pair* pair, int verdict) {
 }
 
 PairRigidity::Tally PairRigidity::Votes(int k) const {
-  const auto it = tallies_.find(k);
-  return it == tallies_.end() ? Tally{} : it->second;
+  return k >= 0 && static_cast<std::size_t>(k) < tallies_.size() ? tallies_[k] : Tally{};
 }
 
 bool PairRigidity::Confirmed(int k) const {

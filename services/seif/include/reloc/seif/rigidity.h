@@ -11,11 +11,12 @@
 // while more of its pairs held than drifted. No DDS.
 //
 // Memory: one entry per pair of landmarks ever observed together (the map's co-visibility
-// edges); time per viewpoint: the pairs of the landmarks it observes.
+// edges), kept with the smaller landmark of the pair; time per viewpoint: the pairs of the
+// landmarks it observes, each found among its landmark's partners (a few dozen where the
+// landmarks are dense), so it does not grow with the map.
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -43,7 +44,7 @@ class PairRigidity {
   // Pairs with a verdict, per landmark: held and drifted.
   int held(int k) const { return Votes(k).held; }
   int drifted(int k) const { return Votes(k).drifted; }
-  std::size_t pair_count() const { return pairs_.size(); }
+  std::size_t pair_count() const { return pair_count_; }
 
  private:
   struct Pair {
@@ -53,16 +54,22 @@ class PairRigidity {
     double sum_t = 0.0, sum_tt = 0.0, sum_d = 0.0, sum_td = 0.0, sum_dd = 0.0;
     int verdict = -1;  // -1 none yet, 0 held, 1 drifted
   };
+  struct Partner {
+    int other = 0;  // the larger landmark of the pair
+    Pair pair;
+  };
   struct Tally {
     int held = 0, drifted = 0;
   };
+  Pair& Find(int a, int b);  // a < b; made on first sight
   void SetVerdict(int a, int b, Pair* pair, int verdict);
   int Judge(const Pair& pair) const;
   Tally Votes(int k) const;
 
   Options options_;
-  std::unordered_map<std::uint64_t, Pair> pairs_;
-  std::unordered_map<int, Tally> tallies_;
+  std::vector<std::vector<Partner>> partners_;  // by the smaller landmark of each pair
+  std::vector<Tally> tallies_;                  // by landmark
+  std::size_t pair_count_ = 0;
 };
 
 }  // namespace reloc::seif
