@@ -1,7 +1,8 @@
 # The SEIF local mapper core (no DDS): the filter, joint-compatibility data association, the
 # local mapper; then the node and the seif executable.
 add_library(reloc_seif src/info_matrix.cpp src/seif.cpp src/joint_compatibility.cpp
-  src/landmark_record.cpp src/local_mapper.cpp src/candidates.cpp src/rigidity.cpp)
+  src/landmark_record.cpp src/local_mapper.cpp src/landmark_book.cpp src/candidates.cpp
+  src/rigidity.cpp)
 add_library(reloc::seif ALIAS reloc_seif)
 reloc_target_defaults(reloc_seif)
 target_include_directories(reloc_seif PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
