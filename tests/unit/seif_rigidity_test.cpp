@@ -107,13 +107,14 @@ TEST(Seif, ALandmarkOnlyUpdateInformsTheLandmarkAndNeitherTheRobotNorALink) {
 
 // A robot at rest with loose odometry, two static points and an object walking at 0.05 m/s
 // (2.5 cm a viewpoint: one landmark follows it), viewpoints 0.5 s apart for 40 s. The walker's
-// landmark, fused as static, drags the pose along; confirmed first, it never localizes.
+// landmark, fused as static, drags the pose along; confirmed first, it never localizes. With
+// `flag_walker` its returns are flagged pose-free instead (ProcessWithPoseFreeReturns).
 struct MoverRun {
   double robot_error_m = 0.0;
   MapperStats stats;
   bool walker_confirmed = true;
 };
-MoverRun RunMover(double localize_confirm_s) {
+MoverRun RunMover(double localize_confirm_s, bool flag_walker = false) {
   config::Seif options;
   options.set_localize_confirm_s(localize_confirm_s);
   LocalMapper mapper(options, PreciseLaser());
@@ -123,12 +124,13 @@ MoverRun RunMover(double localize_confirm_s) {
     OdometryStep step = PreciseStep(stamp, Pose2());
     step.sigma_forward_m = step.sigma_lateral_m = 0.02;
     step.sigma_theta_rad = 0.01;
+    const Features features = FeaturesAt(stamp,
+                                         {Eigen::Vector2d(3.0, -1.0),
+                                          Eigen::Vector2d(2.5, 1.5),
+                                          Eigen::Vector2d(4.0 + 0.05 * 0.5 * t, 0.5)});
     const LocalMapUpdate update =
-        mapper.Process(step,
-                       FeaturesAt(stamp,
-                                  {Eigen::Vector2d(3.0, -1.0),
-                                   Eigen::Vector2d(2.5, 1.5),
-                                   Eigen::Vector2d(4.0 + 0.05 * 0.5 * t, 0.5)}));
+        flag_walker ? mapper.ProcessWithPoseFreeReturns(step, features, {false, false, true})
+                    : mapper.Process(step, features);
     if (walker < 0) walker = update.return_landmarks[2];
   }
   MoverRun run;
@@ -140,23 +142,11 @@ MoverRun RunMover(double localize_confirm_s) {
 
 TEST(LocalMapper, PoseFreeReturnsUpdateTheirLandmarkAloneAndNeedOneFlagEach) {
   // The walker's returns flagged (the tools' movers-pose-free ablation): no drag either.
-  config::Seif options;
-  LocalMapper mapper(options, PreciseLaser());
-  for (int t = 1; t <= 80; ++t) {
-    const StampedSeq stamp = StampAt(t, 0.5);
-    OdometryStep step = PreciseStep(stamp, Pose2());
-    step.sigma_forward_m = step.sigma_lateral_m = 0.02;
-    step.sigma_theta_rad = 0.01;
-    mapper.ProcessWithPoseFreeReturns(step,
-                                      FeaturesAt(stamp,
-                                                 {Eigen::Vector2d(3.0, -1.0),
-                                                  Eigen::Vector2d(2.5, 1.5),
-                                                  Eigen::Vector2d(4.0 + 0.05 * 0.5 * t, 0.5)}),
-                                      {false, false, true});
-  }
-  EXPECT_LT(mapper.filter().robot().translation().norm(), 0.5 * RunMover(0.0).robot_error_m);
-  EXPECT_GT(mapper.stats().unconfirmed_returns, 70u);
-  const StampedSeq stamp = StampAt(81, 0.5);
+  const MoverRun flagged = RunMover(0.0, true);
+  EXPECT_LT(flagged.robot_error_m, 0.5 * RunMover(0.0).robot_error_m);
+  EXPECT_GT(flagged.stats.unconfirmed_returns, 70u);
+  LocalMapper mapper(config::Seif(), PreciseLaser());
+  const StampedSeq stamp = StampAt(1, 0.5);
   EXPECT_THROW(
       mapper.ProcessWithPoseFreeReturns(
           PreciseStep(stamp, Pose2()), FeaturesAt(stamp, {Eigen::Vector2d(3.0, -1.0)}), {}),

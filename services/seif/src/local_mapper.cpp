@@ -305,7 +305,7 @@ LocalMapUpdate LocalMapper::Associate(const OdometryStep& odometry,
     if (!localizes) ++stats_.unconfirmed_returns;
     if (localizes ? seif_.Observe(k, z, q_) : seif_.ObserveLandmarkOnly(k, z, q_, robot_cov)) {
       observed.push_back(k);
-      observed_points.emplace_back(k, point);
+      if (options_.localize_confirm_s() > 0.0) observed_points.emplace_back(k, point);
       Record(k, point, t_s);
     }
   }

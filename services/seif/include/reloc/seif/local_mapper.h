@@ -61,10 +61,12 @@ struct MapperStats {
   std::uint64_t joint_budget_exhausted = 0;  // viewpoints whose joint search hit its budget
   std::uint64_t landmarks_created = 0;       // provisional entries promoted
   std::uint64_t provisional_dropped = 0;
-  std::uint64_t rejected_returns = 0;     // non-finite or non-positive range
-  std::uint64_t rejected_odometry = 0;    // non-finite odometry (replaced by a lost step)
-  std::uint64_t lost_steps = 0;           // predicted without odometry (LoseStep or rejected)
-  std::uint64_t unconfirmed_returns = 0;  // localize_confirm_s: updated their landmark alone
+  std::uint64_t rejected_returns = 0;   // non-finite or non-positive range
+  std::uint64_t rejected_odometry = 0;  // non-finite odometry (replaced by a lost step)
+  std::uint64_t lost_steps = 0;         // predicted without odometry (LoseStep or rejected)
+  // Returns that updated their landmark alone: not yet confirmed static (localize_confirm_s),
+  // or flagged so (ProcessWithPoseFreeReturns).
+  std::uint64_t unconfirmed_returns = 0;
 };
 
 // The local map a mapper update publishes (the seif node and the in-process pipeline).
